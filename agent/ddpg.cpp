@@ -1,0 +1,176 @@
+#include "agent/ddpg.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <istream>
+#include <ostream>
+#include <stdexcept>
+
+#include "agent/ddpg_learner.hpp"
+#include "core/error.hpp"
+
+namespace rlnav::agent {
+
+DdpgLearner::DdpgLearner(int obs_dim, int act_dim, const DdpgConfig& c, std::uint64_t seed)
+    : c_(c), obs_(obs_dim), act_(act_dim), rng_(seed, "ddpg"), eps_(c.epsilon),
+      actor_({obs_dim, c.hidden, c.hidden, act_dim}, Activation::Relu, Activation::Tanh), actor_t_(actor_),
+      critic_({obs_dim + act_dim, c.hidden, c.hidden, 1}, Activation::Relu, Activation::Linear), critic_t_(critic_),
+      critic2_(critic_), critic2_t_(critic_),
+      actor_opt_(actor_.num_params(), static_cast<float>(c.actor_lr)),
+      critic_opt_(critic_.num_params(), static_cast<float>(c.critic_lr)),
+      critic2_opt_(c.td3 ? critic_.num_params() : 0, static_cast<float>(c.critic_lr)),
+      ou_(act_dim, c.ou), gauss_(act_dim, c.noise_sigma), mu_(act_dim) {
+  RLNAV_CHECK(obs_dim > 0 && act_dim > 0 && c.batch > 0 && c.buffer > 0);
+  Rng init(seed, "ddpg_init");
+  actor_.init(init);
+  critic_.init(init);
+  actor_t_ = actor_;
+  critic_t_ = critic_;
+  if (c_.td3) {
+    critic2_.init(init);
+    critic2_t_ = critic2_;
+  }
+  if (c_.prioritized) {
+    PrioritizedConfig pc{c.per_alpha, c.per_beta0, c.per_beta_steps, c.per_eps};
+    per_ = new PrioritizedReplay(c.buffer, obs_dim, act_dim, pc);
+    replay_.reset(per_);
+  } else {
+    replay_ = std::make_unique<ReplayBuffer>(c.buffer, obs_dim, act_dim);
+  }
+}
+
+void DdpgLearner::begin_episode() {
+  ou_.reset();
+  gauss_.reset();
+}
+
+Action DdpgLearner::act(const Observation& o, bool explore) {
+  RLNAV_CHECK(o.dim == obs_);
+  Action a;
+  a.value.resize(act_);
+  actor_.forward_one(o.vec(), a.value);
+  if (!explore) return a;
+  const bool random = replay_->size() < c_.warmup || (eps_.value() > 0 && rng_.bernoulli(eps_.value()));
+  if (random) {
+    for (int i = 0; i < act_; ++i) a.value[i] = static_cast<float>(rng_.uniform(-1.0, 1.0));
+    return a;
+  }
+  const Vec& n = c_.ou_noise ? ou_.sample(rng_) : gauss_.sample(rng_);
+  a.value = (a.value + n).cwiseMax(-1.0f).cwiseMin(1.0f);
+  return a;
+}
+
+void DdpgLearner::observe(const Observation& s, const Action& a, double r, const Observation& s2, bool terminated,
+                          bool truncated) {
+  RLNAV_CHECK(a.value.size() == act_);
+  replay_->add(s.vec(), a.value, static_cast<float>(r), s2.vec(), terminated, truncated);
+  if (replay_->size() < std::max(c_.warmup, 1)) return;
+  for (int k = 0; k < c_.updates_per_step; ++k) update();
+}
+
+void DdpgLearner::end_episode(const EpisodeOutcome& e) { eps_.end_episode(e.success); }
+
+void DdpgLearner::update() {
+  replay_->sample(c_.batch, rng_, batch_);
+  update_on(batch_);
+}
+
+void DdpgLearner::critic_step(Mlp& critic, Adam& opt, const Batch& b) {
+  const int B = static_cast<int>(b.r.size());
+  const Mat& q = critic.forward(sa_);
+  td_ = q.row(0).transpose() - y_;
+  dq_.resize(1, B);
+  dq_.row(0) = (2.0f / static_cast<float>(B)) * b.weight.cwiseProduct(td_).transpose();
+  critic.backward(dq_);
+  opt.step(critic.params(), critic.grads());
+}
+
+void DdpgLearner::update_on(const Batch& b) {
+  const int B = static_cast<int>(b.r.size());
+  // TD target: r + gamma * (1 - terminated) * Q'(s', mu'(s')); truncated transitions bootstrap.
+  sa_.resize(obs_ + act_, B);
+  sa_.topRows(obs_) = b.s2;
+  sa_.bottomRows(act_) = actor_t_.forward(b.s2);
+  if (c_.td3) {  // target policy smoothing
+    for (Eigen::Index j = 0; j < sa_.cols(); ++j)
+      for (int i = 0; i < act_; ++i) {
+        const double n = std::clamp(c_.policy_noise * rng_.normal(), -c_.noise_clip, c_.noise_clip);
+        float& v = sa_(obs_ + i, j);
+        v = std::clamp(v + static_cast<float>(n), -1.0f, 1.0f);
+      }
+  }
+  y_ = critic_t_.forward(sa_).row(0).transpose();
+  if (c_.td3) y_ = y_.cwiseMin(critic2_t_.forward(sa_).row(0).transpose());
+  y_ = b.r + static_cast<float>(c_.gamma) * b.not_terminated.cwiseProduct(y_);
+
+  sa_.topRows(obs_) = b.s;
+  sa_.bottomRows(act_) = b.a;
+  critic_step(critic_, critic_opt_, b);
+  if (per_) per_->update_priorities(b.idx, td_.cwiseAbs());
+  if (c_.td3) critic_step(critic2_, critic2_opt_, b);
+  ++updates_;
+
+  if (c_.td3 && updates_ % c_.policy_delay != 0) return;
+  // Actor: ascend Q(s, mu(s)); the critic's input gradient w.r.t. the action rows.
+  const Mat& mu = actor_.forward(b.s);
+  sa_.bottomRows(act_) = mu;
+  critic_.forward(sa_);
+  dq_.setConstant(1, B, -1.0f / static_cast<float>(B));
+  const Mat& dx = critic_.backward(dq_, false, true);
+  dmu_ = dx.bottomRows(act_);
+  if (c_.action_l2 > 0) dmu_ += (2.0f * static_cast<float>(c_.action_l2) / static_cast<float>(B)) * mu;
+  actor_.backward(dmu_);
+  actor_opt_.step(actor_.params(), actor_.grads());
+
+  const float tau = static_cast<float>(c_.tau);
+  actor_t_.soft_update_from(actor_, tau);
+  critic_t_.soft_update_from(critic_, tau);
+  if (c_.td3) critic2_t_.soft_update_from(critic2_, tau);
+}
+
+namespace {
+constexpr std::uint32_t kMagic = 0x44445031;  // "DDP1"
+}
+
+void DdpgLearner::save(std::ostream& out) const {
+  out.write(reinterpret_cast<const char*>(&kMagic), 4);
+  const std::int32_t td3 = c_.td3;
+  out.write(reinterpret_cast<const char*>(&td3), 4);
+  actor_.save(out);
+  actor_t_.save(out);
+  critic_.save(out);
+  critic_t_.save(out);
+  actor_opt_.save(out);
+  critic_opt_.save(out);
+  if (c_.td3) {
+    critic2_.save(out);
+    critic2_t_.save(out);
+    critic2_opt_.save(out);
+  }
+}
+
+void DdpgLearner::load(std::istream& in) {
+  std::uint32_t magic = 0;
+  std::int32_t td3 = 0;
+  in.read(reinterpret_cast<char*>(&magic), 4);
+  in.read(reinterpret_cast<char*>(&td3), 4);
+  if (!in || magic != kMagic) throw std::runtime_error("not a DDPG/TD3 checkpoint");
+  if ((td3 != 0) != c_.td3) throw std::runtime_error("checkpoint is for a different algorithm (DDPG vs TD3)");
+  actor_.load(in);
+  actor_t_.load(in);
+  critic_.load(in);
+  critic_t_.load(in);
+  actor_opt_.load(in);
+  critic_opt_.load(in);
+  if (c_.td3) {
+    critic2_.load(in);
+    critic2_t_.load(in);
+    critic2_opt_.load(in);
+  }
+}
+
+std::unique_ptr<Learner> make_ddpg(int obs_dim, int act_dim, const DdpgConfig& cfg, std::uint64_t seed) {
+  return std::make_unique<DdpgLearner>(obs_dim, act_dim, cfg, seed);
+}
+
+}  // namespace rlnav::agent

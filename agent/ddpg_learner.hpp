@@ -1,0 +1,52 @@
+#pragma once
+// The DDPG/TD3 learner class, exposed for tests and benchmarks (others use make_ddpg).
+#include <memory>
+
+#include "agent/ddpg.hpp"
+#include "agent/nn.hpp"
+#include "agent/replay.hpp"
+
+namespace rlnav::agent {
+
+class DdpgLearner final : public Learner {
+ public:
+  DdpgLearner(int obs_dim, int act_dim, const DdpgConfig& c, std::uint64_t seed);
+  void begin_episode() override;
+  Action act(const Observation& o, bool explore) override;
+  void observe(const Observation& s, const Action& a, double r, const Observation& s2, bool terminated,
+               bool truncated) override;
+  void end_episode(const EpisodeOutcome& e) override;
+  double epsilon() const override { return eps_.value(); }
+  void save(std::ostream& out) const override;
+  void load(std::istream& in) override;
+
+  void update();                     // sample a batch, then update_on it
+  void update_on(const Batch& b);    // one critic step (two for TD3), maybe an actor step, soft updates
+  const Mlp& actor() const { return actor_; }
+  const Mlp& critic() const { return critic_; }
+  Mlp& actor() { return actor_; }
+  Mlp& critic() { return critic_; }
+  const Mlp& critic_target() const { return critic_t_; }
+  ReplayBuffer& replay() { return *replay_; }
+  long long updates() const { return updates_; }
+
+ private:
+  void critic_step(Mlp& critic, Adam& opt, const Batch& b);
+
+  DdpgConfig c_;
+  int obs_, act_;
+  Rng rng_;
+  EpsilonSchedule eps_;
+  Mlp actor_, actor_t_, critic_, critic_t_, critic2_, critic2_t_;
+  Adam actor_opt_, critic_opt_, critic2_opt_;
+  OuNoise ou_;
+  GaussianNoise gauss_;
+  std::unique_ptr<ReplayBuffer> replay_;
+  PrioritizedReplay* per_ = nullptr;  // replay_ when prioritized
+  Batch batch_;
+  Mat sa_, dq_, dmu_;
+  Vec y_, td_, mu_;
+  long long updates_ = 0;
+};
+
+}  // namespace rlnav::agent

@@ -1,0 +1,43 @@
+#include "agent/explore.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.hpp"
+
+namespace rlnav::agent {
+
+EpsilonSchedule::EpsilonSchedule(EpsilonConfig c) : c_(c) { update(); }
+
+void EpsilonSchedule::end_episode(bool success) {
+  ++episodes_;
+  success_avg_ += c_.adapt_rate * ((success ? 1.0 : 0.0) - success_avg_);
+  update();
+}
+
+void EpsilonSchedule::update() {
+  switch (c_.kind) {
+    case EpsilonConfig::Kind::Fixed: value_ = c_.start; break;
+    case EpsilonConfig::Kind::Linear: {
+      const double f = c_.decay_episodes > 0 ? std::min(1.0, episodes_ / static_cast<double>(c_.decay_episodes)) : 1.0;
+      value_ = c_.start + (c_.end - c_.start) * f;
+      break;
+    }
+    case EpsilonConfig::Kind::Adaptive: value_ = c_.max - (c_.max - c_.min) * success_avg_; break;
+  }
+  RLNAV_CHECK(value_ >= 0.0 && value_ <= 1.0);
+}
+
+const Eigen::VectorXf& OuNoise::sample(Rng& rng) {
+  const double sq = std::sqrt(c_.dt);
+  for (Eigen::Index i = 0; i < x_.size(); ++i)
+    x_[i] += static_cast<float>(c_.theta * (c_.mu - x_[i]) * c_.dt + c_.sigma * sq * rng.normal());
+  return x_;
+}
+
+const Eigen::VectorXf& GaussianNoise::sample(Rng& rng) {
+  for (Eigen::Index i = 0; i < x_.size(); ++i) x_[i] = static_cast<float>(sigma_ * rng.normal());
+  return x_;
+}
+
+}  // namespace rlnav::agent

@@ -1,0 +1,44 @@
+#pragma once
+// What every learner sees: plain observations and actions, never a sim type (README, "Layers").
+#include <Eigen/Core>
+#include <iosfwd>
+#include <string>
+
+namespace rlnav::agent {
+
+// A view of one observation: a tabular index and/or a feature vector.
+struct Observation {
+  int state = -1;
+  const float* features = nullptr;
+  int dim = 0;
+  Eigen::Map<const Eigen::VectorXf> vec() const { return {features, dim}; }
+};
+
+struct Action {
+  int index = -1;          // discrete learners
+  Eigen::VectorXf value;   // continuous learners, in [-1, 1]^n
+};
+
+struct EpisodeOutcome {
+  bool success = false;
+  double ret = 0.0;
+  int steps = 0;
+};
+
+class Learner {
+ public:
+  virtual ~Learner() = default;
+  virtual void begin_episode() {}
+  // explore = false is the greedy policy used for evaluation; it never changes learning state.
+  virtual Action act(const Observation& o, bool explore) = 0;
+  // One transition. Bootstraps through truncation, never through termination.
+  virtual void observe(const Observation& s, const Action& a, double r, const Observation& s2, bool terminated,
+                       bool truncated) = 0;
+  virtual void end_episode(const EpisodeOutcome&) {}
+  virtual double epsilon() const { return 0.0; }
+  // Checkpoints: a versioned binary blob; load throws std::runtime_error on a mismatch.
+  virtual void save(std::ostream& out) const = 0;
+  virtual void load(std::istream& in) = 0;
+};
+
+}  // namespace rlnav::agent

@@ -1,0 +1,224 @@
+#include "experiments/config.hpp"
+
+#include <filesystem>
+
+#include "core/error.hpp"
+#include "sim/world/yaml_reader.hpp"
+
+namespace rlnav::exp {
+
+namespace fs = std::filesystem;
+
+void apply_override(YAML::Node& root, const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw InputError("--set '" + assignment + "': expected key=value (for example agent.alpha=0.5)");
+  const std::string key = assignment.substr(0, eq), value = assignment.substr(eq + 1);
+  YAML::Node parsed;
+  try {
+    parsed = YAML::Load(value);
+  } catch (const YAML::Exception& e) {
+    throw InputError("--set " + key + ": cannot read value '" + value + "': " + e.msg);
+  }
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  for (;;) {
+    const auto dot = key.find('.', start);
+    parts.push_back(key.substr(start, dot - start));
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  // Walk by value copies: yaml-cpp nodes are handles, so assigning through them edits `root`.
+  std::vector<YAML::Node> chain{root};
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    if (parts[i].empty()) throw InputError("--set " + key + ": empty key component");
+    YAML::Node next = chain.back()[parts[i]];
+    if (!next.IsDefined() || next.IsNull()) {
+      chain.back()[parts[i]] = YAML::Node(YAML::NodeType::Map);
+      next = chain.back()[parts[i]];
+    } else if (!next.IsMap()) {
+      throw InputError("--set " + key + ": '" + parts[i] + "' is not a mapping");
+    }
+    chain.push_back(next);
+  }
+  if (parts.back().empty()) throw InputError("--set " + key + ": empty key component");
+  YAML::Node old = chain.back()[parts.back()];
+  if (old.IsDefined() && old.IsMap() && !parsed.IsMap())
+    throw InputError("--set " + key + ": is a mapping; set one of its keys instead");
+  chain.back()[parts.back()] = parsed;
+}
+
+static agent::EpsilonConfig parse_epsilon(const YamlReader& r) {
+  agent::EpsilonConfig e;
+  const std::string kind = r.get_string("schedule", "fixed");
+  if (kind == "fixed") {
+    e.kind = agent::EpsilonConfig::Kind::Fixed;
+    e.start = r.get_double("value");
+  } else if (kind == "linear") {
+    e.kind = agent::EpsilonConfig::Kind::Linear;
+    e.start = r.get_double("start");
+    e.end = r.get_double("end");
+    const long long d = r.get_int("decay_episodes");
+    if (d <= 0) r.fail("decay_episodes", "must be positive");
+    e.decay_episodes = static_cast<int>(d);
+  } else if (kind == "adaptive") {
+    e.kind = agent::EpsilonConfig::Kind::Adaptive;
+    e.min = r.get_double("min");
+    e.max = r.get_double("max");
+    e.adapt_rate = r.get_double("adapt_rate", e.adapt_rate);
+    if (e.min > e.max) r.fail("min", "must not exceed max");
+    if (e.adapt_rate <= 0 || e.adapt_rate > 1) r.fail("adapt_rate", "must be in (0, 1]");
+  } else {
+    r.fail("schedule", "expected fixed, linear or adaptive, got '" + kind + "'");
+  }
+  for (const char* k : {"value", "start", "end", "min", "max"})
+    if (r.has(k)) {
+      const double v = r.get_double(k);
+      if (v < 0 || v > 1) r.fail(k, "must be in [0, 1]");
+    }
+  r.finish();
+  return e;
+}
+
+static double positive(const YamlReader& r, const std::string& k, double fallback) {
+  const double v = r.get_double(k, fallback);
+  if (v <= 0) r.fail(k, "must be positive");
+  return v;
+}
+static double unit(const YamlReader& r, const std::string& k, double fallback) {
+  const double v = r.get_double(k, fallback);
+  if (v < 0 || v > 1) r.fail(k, "must be in [0, 1]");
+  return v;
+}
+static int count(const YamlReader& r, const std::string& k, long long fallback, long long lo, long long hi) {
+  const long long v = r.get_int(k, fallback);
+  if (v < lo || v > hi) r.fail(k, "must be in " + std::to_string(lo) + ".." + std::to_string(hi));
+  return static_cast<int>(v);
+}
+
+static AgentConfig parse_agent(const YamlReader& r) {
+  AgentConfig a;
+  a.type = r.get_string("type");
+  if (a.is_tabular()) {
+    auto& t = a.tabular;
+    t.kind = a.type == "q_learning" ? agent::TabularConfig::Kind::QLearning
+             : a.type == "sarsa"    ? agent::TabularConfig::Kind::Sarsa
+                                    : agent::TabularConfig::Kind::DynaQ;
+    t.alpha = unit(r, "alpha", t.alpha);
+    t.gamma = unit(r, "gamma", t.gamma);
+    if (t.kind == agent::TabularConfig::Kind::DynaQ) t.planning_steps = count(r, "planning_steps", 25, 0, 100000);
+    t.q_init = r.get_double("q_init", 0.0);
+    t.epsilon = parse_epsilon(r.child("epsilon"));
+  } else if (a.type == "ddpg" || a.type == "td3") {
+    auto& d = a.ddpg;
+    d.td3 = a.type == "td3";
+    d.hidden = count(r, "hidden", d.hidden, 1, 4096);
+    d.actor_lr = positive(r, "actor_lr", d.actor_lr);
+    d.critic_lr = positive(r, "critic_lr", d.critic_lr);
+    d.gamma = unit(r, "gamma", d.gamma);
+    d.tau = unit(r, "tau", d.tau);
+    d.batch = count(r, "batch", d.batch, 1, 65536);
+    d.buffer = count(r, "buffer", d.buffer, 1, 100000000);
+    d.warmup = count(r, "warmup", d.warmup, 0, 100000000);
+    d.updates_per_step = count(r, "updates_per_step", d.updates_per_step, 0, 1000);
+    d.action_l2 = r.get_double("action_l2", d.action_l2);
+    if (d.action_l2 < 0) r.fail("action_l2", "must be >= 0");
+    if (r.has("replay")) {
+      const YamlReader p = r.child("replay");
+      const std::string kind = p.get_string("kind");
+      if (kind != "uniform" && kind != "prioritized") p.fail("kind", "expected uniform or prioritized, got '" + kind + "'");
+      d.prioritized = kind == "prioritized";
+      d.per_alpha = p.get_double("alpha", d.per_alpha);
+      d.per_beta0 = unit(p, "beta0", d.per_beta0);
+      d.per_beta_steps = count(p, "beta_steps", d.per_beta_steps, 1, 1000000000);
+      d.per_eps = positive(p, "eps", d.per_eps);
+      if (d.per_alpha < 0) p.fail("alpha", "must be >= 0");
+      p.finish();
+    }
+    if (r.has("noise")) {
+      const YamlReader p = r.child("noise");
+      const std::string kind = p.get_string("kind");
+      if (kind != "gaussian" && kind != "ou") p.fail("kind", "expected gaussian or ou, got '" + kind + "'");
+      d.ou_noise = kind == "ou";
+      d.noise_sigma = p.get_double("sigma", d.noise_sigma);
+      if (d.noise_sigma < 0) p.fail("sigma", "must be >= 0");
+      d.ou.sigma = d.noise_sigma;
+      d.ou.theta = p.get_double("theta", d.ou.theta);
+      d.ou.mu = p.get_double("mu", d.ou.mu);
+      d.ou.dt = positive(p, "dt", d.ou.dt);
+      if (!d.ou_noise)
+        for (const char* k : {"theta", "mu", "dt"})
+          if (p.has(k)) p.fail(k, "only for kind: ou");
+      p.finish();
+    }
+    if (r.has("epsilon")) d.epsilon = parse_epsilon(r.child("epsilon"));
+    if (d.td3) {
+      d.policy_noise = r.get_double("policy_noise", d.policy_noise);
+      d.noise_clip = r.get_double("noise_clip", d.noise_clip);
+      d.policy_delay = count(r, "policy_delay", d.policy_delay, 1, 1000);
+    }
+  } else {
+    r.fail("type", "unknown agent '" + a.type + "' (expected q_learning, sarsa, dyna_q, ddpg or td3)");
+  }
+  r.finish();
+  return a;
+}
+
+RunConfig parse_run_config(YAML::Node node, const std::string& file) {
+  RunConfig c;
+  c.file = file;
+  YamlReader y(node, file);
+  std::string world = y.get_string("world");
+  if (fs::path(world).is_relative()) world = (fs::path(file).parent_path() / world).lexically_normal().string();
+  if (!fs::exists(world)) y.fail("world", "file not found: " + world);
+  c.world = world;
+  const long long seed = y.get_int("seed", 0);
+  if (seed < 0) y.fail("seed", "must be >= 0");
+  c.seed = static_cast<std::uint64_t>(seed);
+  c.agent = parse_agent(y.child("agent"));
+  if (y.has("reward")) {
+    const YamlReader r = y.child("reward");
+    c.reward.goal = r.get_double("goal", c.reward.goal);
+    c.reward.collision = r.get_double("collision", c.reward.collision);
+    c.reward.step = r.get_double("step", c.reward.step);
+    c.reward.shaping = r.get_bool("shaping", c.reward.shaping);
+    c.reward.shaping_scale = r.get_double("shaping_scale", c.reward.shaping_scale);
+    r.finish();
+  }
+  if (y.has("env")) {
+    const YamlReader e = y.child("env");
+    const std::string ts = e.get_string("tabular_state", "cell_phase");
+    if (ts == "cell_phase") c.tabular_state = TabularState::CellPhase;
+    else if (ts == "cell") c.tabular_state = TabularState::Cell;
+    else e.fail("tabular_state", "expected cell_phase or cell, got '" + ts + "'");
+    e.finish();
+  }
+  c.reward.shaping_gamma = c.agent.is_tabular() ? c.agent.tabular.gamma : c.agent.ddpg.gamma;
+  if (y.has("prior")) {
+    const YamlReader p = y.child("prior");
+    c.prior.filter_illegal = p.get_bool("filter_illegal", false);
+    c.prior.demonstrations = count(p, "demonstrations", 0, 0, 100000);
+    p.finish();
+  }
+  {
+    const YamlReader t = y.child("train");
+    c.train.episodes = count(t, "episodes", c.train.episodes, 1, 100000000);
+    c.train.eval_every = count(t, "eval_every", c.train.eval_every, 1, 100000000);
+    c.train.progress_every = count(t, "progress_every", 0, 0, 100000000);
+    t.finish();
+  }
+  if (y.has("provenance")) y.raw("provenance");  // written by rlnav run into config.resolved.yaml; informational
+  y.finish();
+  c.node = YAML::Clone(node);
+  c.node["world"] = c.world;
+  return c;
+}
+
+RunConfig load_run_config(const std::string& file, const std::vector<std::string>& overrides) {
+  YAML::Node node = load_yaml_file(file);
+  if (!node.IsMap()) throw InputError(file + ": expected a mapping of keys");
+  for (const auto& o : overrides) apply_override(node, o);
+  return parse_run_config(node, file);
+}
+
+}  // namespace rlnav::exp

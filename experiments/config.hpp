@@ -1,0 +1,53 @@
+#pragma once
+// Run configs (README, "Run configs"): one YAML file names the world, the agent, the reward and
+// the training budget. Parsed strictly; `--set key=value` overrides are applied before parsing.
+#include <yaml-cpp/yaml.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "agent/ddpg.hpp"
+#include "agent/tabular.hpp"
+#include "sim/env/grid_env.hpp"
+
+namespace rlnav::exp {
+
+struct AgentConfig {
+  std::string type;  // q_learning | sarsa | dyna_q | ddpg | td3
+  agent::TabularConfig tabular;
+  agent::DdpgConfig ddpg;
+  bool is_tabular() const { return type == "q_learning" || type == "sarsa" || type == "dyna_q"; }
+};
+
+// The paper's a priori knowledge (README, "Improved DDPG"): each part a switch.
+struct PriorConfig {
+  bool filter_illegal = false;  // replace actions the static map says are illegal by the nearest legal one
+  int demonstrations = 0;       // planner (A*) episodes fed to the learner before training
+};
+
+struct TrainConfig {
+  int episodes = 500;
+  int eval_every = 1;       // greedy evaluation after every Nth training episode
+  int progress_every = 0;   // plain progress line every N episodes when stderr is not a terminal; 0: 10%
+};
+
+struct RunConfig {
+  std::string file;        // the config file as given
+  YAML::Node node;         // after overrides, with paths made absolute
+  std::string world;       // resolved world file
+  std::uint64_t seed = 0;
+  AgentConfig agent;
+  GridRewardConfig reward;
+  TabularState tabular_state = TabularState::CellPhase;
+  PriorConfig prior;
+  TrainConfig train;
+};
+
+// Applies one "dotted.key=value" override; the value is read as YAML (so 0.5, true, [1, 2] keep their type).
+void apply_override(YAML::Node& root, const std::string& assignment);
+
+RunConfig load_run_config(const std::string& file, const std::vector<std::string>& overrides = {});
+RunConfig parse_run_config(YAML::Node node, const std::string& file);
+
+}  // namespace rlnav::exp

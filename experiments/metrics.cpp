@@ -1,0 +1,98 @@
+#include "experiments/metrics.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "core/error.hpp"
+
+namespace rlnav::exp {
+
+const std::vector<std::string>& episode_columns() {
+  static const std::vector<std::string> c = {
+      "episode",          "steps",        "return",           "success",     "collision",
+      "illegal_actions",  "filtered_actions", "path_length",  "epsilon",     "eval_success",
+      "eval_path_length", "eval_return",  "eval_steps",  "eval_collision",       "wall_time_s", "cpu_time_s"};
+  return c;
+}
+
+bool is_timing_column(const std::string& name) { return name == "wall_time_s" || name == "cpu_time_s"; }
+
+std::string csv_header() {
+  std::string h;
+  for (const auto& c : episode_columns()) h += (h.empty() ? "" : ",") + c;
+  return h + "\n";
+}
+
+static std::string num(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.9g", v);
+  return b;
+}
+
+std::string csv_row(const EpisodeRow& r) {
+  std::string s;
+  auto add = [&](const std::string& v) { s += (s.empty() ? "" : ",") + v; };
+  add(std::to_string(r.episode));
+  add(std::to_string(r.steps));
+  add(num(r.ret));
+  add(r.success ? "1" : "0");
+  add(r.collision);
+  add(std::to_string(r.illegal_actions));
+  add(std::to_string(r.filtered_actions));
+  add(num(r.path_length));
+  add(num(r.epsilon));
+  add(r.evaluated ? (r.eval_success ? "1" : "0") : "");
+  add(r.evaluated ? num(r.eval_path_length) : "");
+  add(r.evaluated ? num(r.eval_return) : "");
+  add(r.evaluated ? std::to_string(r.eval_steps) : "");
+  add(r.evaluated ? r.eval_collision : "");
+  add(num(r.wall_time_s));
+  add(num(r.cpu_time_s));
+  return s + "\n";
+}
+
+RunMetrics compute_metrics(const std::vector<EpisodeRow>& rows, double optimal_length) {
+  RLNAV_CHECK(!rows.empty());
+  RunMetrics m;
+  const int n = static_cast<int>(rows.size());
+  m.episodes = n;
+  // Convergence: the first E whose evaluations E..E+19 all succeed (unevaluated rows break a run).
+  m.episodes_to_converge = n;
+  m.cpu_s_to_converge = rows.back().cpu_time_s;
+  int streak = 0;
+  for (int i = 0; i < n; ++i) {
+    streak = (rows[i].evaluated && rows[i].eval_success) ? streak + 1 : 0;
+    if (streak == kConvergeRun) {
+      const int first = i - kConvergeRun + 1;
+      m.converged = true;
+      m.episodes_to_converge = rows[first].episode;
+      m.cpu_s_to_converge = rows[first].cpu_time_s;
+      break;
+    }
+  }
+  const int from = std::max(0, n - kFinalWindow);
+  int evals = 0, succ = 0;
+  double path = 0.0, ret = 0.0;
+  for (int i = from; i < n; ++i) {
+    ret += rows[i].ret;
+    if (!rows[i].evaluated) continue;
+    ++evals;
+    if (rows[i].eval_success) {
+      ++succ;
+      path += rows[i].eval_path_length;
+    }
+  }
+  m.final_success = evals ? static_cast<double>(succ) / evals : 0.0;
+  m.path_ratio = succ ? (path / succ) / optimal_length : std::numeric_limits<double>::quiet_NaN();
+  m.mean_return_last = ret / (n - from);
+  long long steps = 0, illegal = 0;
+  for (const auto& r : rows) {
+    steps += r.steps;
+    illegal += r.illegal_actions;
+  }
+  m.illegal_action_rate = steps ? static_cast<double>(illegal) / static_cast<double>(steps) : 0.0;
+  return m;
+}
+
+}  // namespace rlnav::exp

@@ -1,0 +1,145 @@
+#include "sim/world/world.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+
+#include "core/error.hpp"
+#include "sim/world/yaml_reader.hpp"
+
+namespace rlnav {
+
+namespace fs = std::filesystem;
+
+std::vector<CellXY> line_cells(CellXY a, CellXY b) {
+  std::vector<CellXY> out;
+  const int dx = std::abs(b.x - a.x), dy = -std::abs(b.y - a.y);
+  const int sx = a.x < b.x ? 1 : -1, sy = a.y < b.y ? 1 : -1;
+  int err = dx + dy;
+  CellXY c = a;
+  for (;;) {
+    out.push_back(c);
+    if (c == b) break;
+    const int e2 = 2 * err;
+    if (e2 >= dy) {
+      err += dy;
+      c.x += sx;
+    }
+    if (e2 <= dx) {
+      err += dx;
+      c.y += sy;
+    }
+  }
+  return out;
+}
+
+static std::string cell_str(CellXY c) { return "(" + std::to_string(c.x) + ", " + std::to_string(c.y) + ")"; }
+
+static CellXY read_cell(const YamlReader& r, const std::string& key, const std::string& what) {
+  const auto v = r.get_doubles(key, 2);
+  for (double d : v)
+    if (d != std::floor(d)) r.fail(key, what + " cells must be whole numbers");
+  return {static_cast<int>(v[0]), static_cast<int>(v[1])};
+}
+
+// A pose key: {cell: [x, y]} or {xy: [x, y]} (metres), with yaw when allowed.
+static CellXY read_place(const YamlReader& parent, const std::string& key, const GridMap& m, double* yaw) {
+  const YamlReader r = parent.child(key);
+  const bool has_cell = r.has("cell"), has_xy = r.has("xy");
+  if (has_cell == has_xy) parent.fail(key, "give exactly one of 'cell' or 'xy'");
+  CellXY c;
+  if (has_cell) {
+    c = read_cell(r, "cell", key);
+  } else {
+    const auto xy = r.get_doubles("xy", 2);
+    c = m.cell_at(xy[0], xy[1]);
+  }
+  if (yaw) *yaw = r.get_double("yaw", 0.0);
+  r.finish();
+  if (!m.in_bounds(c)) parent.fail(key, cell_str(c) + " is outside the " + std::to_string(m.width) + "x" +
+                                            std::to_string(m.height) + " map");
+  if (!m.free(c)) parent.fail(key, cell_str(c) + " is not a free cell");
+  return c;
+}
+
+std::shared_ptr<const World> load_world(const std::string& file) {
+  YamlReader y(load_yaml_file(file), file);
+  auto w = std::make_shared<World>();
+  w->file = file;
+  const fs::path dir = fs::path(file).parent_path();
+  auto resolve = [&](const std::string& p) { return fs::path(p).is_relative() ? (dir / p).string() : p; };
+
+  w->map_file = resolve(y.get_string("map"));
+  w->map = load_map(w->map_file);
+  const bool ascii = fs::path(w->map_file).extension() == ".txt";
+  if (ascii) {
+    if (!y.has("cell_size")) y.fail("cell_size", "missing (required for ASCII maps: metres per cell)");
+    w->map.resolution = y.get_double("cell_size");
+    if (w->map.resolution <= 0) y.fail("cell_size", "must be positive");
+  } else if (y.has("cell_size")) {
+    y.fail("cell_size", "only for ASCII maps; a map_server map carries its own resolution");
+  }
+  const GridMap& m = w->map;
+  w->wall_height = y.get_double("wall_height", 0.5);
+  if (w->wall_height <= 0) y.fail("wall_height", "must be positive");
+
+  if (y.has("start")) {
+    w->start = read_place(y, "start", m, &w->start_yaw);
+  } else if (m.start) {
+    w->start = *m.start;
+  } else {
+    y.fail("start", "missing: set 'start' or put an 'S' in the map");
+  }
+  if (y.has("goal")) {
+    w->goal = read_place(y, "goal", m, nullptr);
+  } else if (m.goal) {
+    w->goal = *m.goal;
+  } else {
+    y.fail("goal", "missing: set 'goal' or put a 'G' in the map");
+  }
+  if (w->start == w->goal) y.fail("goal", "equals the start");
+  w->goal_radius = y.get_double("goal_radius", 0.2);
+  if (w->goal_radius <= 0) y.fail("goal_radius", "must be positive");
+  const long long ms = y.get_int("max_steps", 400);
+  if (ms <= 0 || ms > 100000000) y.fail("max_steps", "must be in 1..100000000");
+  w->max_steps = static_cast<int>(ms);
+  if (y.has("robot")) {
+    w->robot = resolve(y.get_string("robot"));
+    if (!fs::exists(w->robot)) y.fail("robot", "file not found: " + w->robot);
+  }
+  if (y.has("dynamic_obstacles")) {
+    for (const YamlReader& o : y.children("dynamic_obstacles")) {
+      DynamicObstacleSpec d;
+      d.radius = o.get_double("radius", 0.1);
+      if (d.radius <= 0) o.fail("radius", "must be positive");
+      d.speed_ratio = o.get_double("speed_ratio");
+      if (d.speed_ratio <= 0 || d.speed_ratio > 1)
+        o.fail("speed_ratio", "must be in (0, 1]: the obstacle is slower than the planning robot");
+      d.loop = o.get_bool("loop", true);
+      const YAML::Node wps = o.raw("waypoints");
+      if (!wps.IsSequence() || wps.size() == 0) o.fail("waypoints", "expected a non-empty list of [x, y] cells");
+      for (std::size_t i = 0; i < wps.size(); ++i) {
+        const std::string wh = o.where("waypoints", i);
+        if (!wps[i].IsSequence() || wps[i].size() != 2) throw InputError(wh + ": expected [x, y]");
+        const double fx = YamlReader::as_double(wps[i][0], wh), fy = YamlReader::as_double(wps[i][1], wh);
+        if (fx != std::floor(fx) || fy != std::floor(fy)) throw InputError(wh + ": cells must be whole numbers");
+        const CellXY c{static_cast<int>(fx), static_cast<int>(fy)};
+        if (!m.free(c)) throw InputError(wh + ": " + cell_str(c) + " is outside the map or not free");
+        if (!d.waypoints.empty())
+          for (CellXY p : line_cells(d.waypoints.back(), c))
+            if (!m.free(p)) throw InputError(wh + ": the segment to " + cell_str(c) + " crosses a blocked cell " + cell_str(p));
+        d.waypoints.push_back(c);
+      }
+      if (d.loop && d.waypoints.size() > 1)
+        for (CellXY p : line_cells(d.waypoints.back(), d.waypoints.front()))
+          if (!m.free(p))
+            o.fail("loop", "the closing segment back to the first waypoint crosses a blocked cell " + cell_str(p));
+      o.finish();
+      w->dynamic_obstacles.push_back(std::move(d));
+    }
+  }
+  y.finish();
+  return w;
+}
+
+}  // namespace rlnav

@@ -1,0 +1,38 @@
+#pragma once
+// The immutable description of a world (README, "World files"): loaded and validated once,
+// then shared read-only by every environment built on it.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sim/world/grid_map.hpp"
+
+namespace rlnav {
+
+struct DynamicObstacleSpec {
+  double radius = 0.1;             // metres (physics tier)
+  double speed_ratio = 0.5;        // fraction of the planning robot's top speed; grid: cells per step
+  std::vector<CellXY> waypoints;   // cells
+  bool loop = true;                // true: back to the first waypoint after the last; false: stop at the last
+};
+
+struct World {
+  std::string file;                // the world file
+  std::string map_file;            // resolved map path
+  GridMap map;
+  double wall_height = 0.5;        // metres
+  CellXY start;
+  double start_yaw = 0.0;          // rad, CCW from +x
+  CellXY goal;
+  double goal_radius = 0.2;        // metres
+  int max_steps = 400;             // episode limit -> truncated
+  std::string robot;               // resolved URDF path, empty when none
+  std::vector<DynamicObstacleSpec> dynamic_obstacles;
+};
+
+std::shared_ptr<const World> load_world(const std::string& file);
+
+// Cells of the 8-connected straight line from a to b, both included (Bresenham).
+std::vector<CellXY> line_cells(CellXY a, CellXY b);
+
+}  // namespace rlnav

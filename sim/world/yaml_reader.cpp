@@ -1,0 +1,151 @@
+#include "sim/world/yaml_reader.hpp"
+
+#include <cmath>
+
+#include "core/error.hpp"
+#include "core/fs.hpp"
+
+namespace rlnav {
+
+YAML::Node load_yaml_file(const std::string& file) {
+  const std::string text = read_text_file(file);
+  try {
+    YAML::Node n = YAML::Load(text);
+    if (!n.IsDefined() || n.IsNull()) throw InputError(file + ": empty YAML document");
+    return n;
+  } catch (const YAML::Exception& e) {
+    throw InputError(file + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
+  }
+}
+
+static std::string line_of(const YAML::Node& n) {
+  const auto m = n.Mark();
+  if (m.line < 0) return "";
+  return ":" + std::to_string(m.line + 1);
+}
+
+YamlReader::YamlReader(YAML::Node node, std::string file, std::string prefix)
+    : node_(std::move(node)), file_(std::move(file)), prefix_(std::move(prefix)) {
+  if (!node_.IsMap())
+    throw InputError(file_ + line_of(node_) + ": " + (prefix_.empty() ? "document" : "key '" + prefix_ + "'") +
+                     ": expected a mapping of keys");
+}
+
+std::string YamlReader::where(const std::string& key) const {
+  const std::string full = prefix_.empty() ? key : prefix_ + "." + key;
+  const YAML::Node n = node_[key];
+  return file_ + (n.IsDefined() ? line_of(n) : line_of(node_)) + ": key '" + full + "'";
+}
+
+std::string YamlReader::where(const std::string& key, std::size_t index) const {
+  const std::string full = (prefix_.empty() ? key : prefix_ + "." + key) + "[" + std::to_string(index) + "]";
+  const YAML::Node n = node_[key];
+  const YAML::Node e = n.IsDefined() && n.IsSequence() && index < n.size() ? n[index] : n;
+  return file_ + (e.IsDefined() ? line_of(e) : line_of(node_)) + ": key '" + full + "'";
+}
+
+void YamlReader::fail(const std::string& key, const std::string& what) const {
+  throw InputError(where(key) + ": " + what);
+}
+
+bool YamlReader::has(const std::string& key) const {
+  used_.insert(key);
+  const YAML::Node n = node_[key];
+  return n.IsDefined() && !n.IsNull();
+}
+
+YAML::Node YamlReader::need(const std::string& key) const {
+  used_.insert(key);
+  const YAML::Node n = node_[key];
+  if (!n.IsDefined() || n.IsNull()) fail(key, "missing (required)");
+  return n;
+}
+
+double YamlReader::as_double(const YAML::Node& n, const std::string& w) {
+  if (!n.IsScalar()) throw InputError(w + ": expected a number");
+  double v;
+  try {
+    v = n.as<double>();
+  } catch (const YAML::Exception&) {
+    throw InputError(w + ": expected a number, got '" + n.Scalar() + "'");
+  }
+  if (!std::isfinite(v)) throw InputError(w + ": must be a finite number, got '" + n.Scalar() + "'");
+  return v;
+}
+
+long long YamlReader::as_int(const YAML::Node& n, const std::string& w) {
+  if (!n.IsScalar()) throw InputError(w + ": expected an integer");
+  try {
+    return n.as<long long>();
+  } catch (const YAML::Exception&) {
+    throw InputError(w + ": expected an integer, got '" + n.Scalar() + "'");
+  }
+}
+
+bool YamlReader::as_bool(const YAML::Node& n, const std::string& w) {
+  if (!n.IsScalar()) throw InputError(w + ": expected true or false");
+  try {
+    return n.as<bool>();
+  } catch (const YAML::Exception&) {
+    throw InputError(w + ": expected true or false, got '" + n.Scalar() + "'");
+  }
+}
+
+double YamlReader::get_double(const std::string& key) const { return as_double(need(key), where(key)); }
+double YamlReader::get_double(const std::string& key, double fallback) const {
+  return has(key) ? get_double(key) : fallback;
+}
+long long YamlReader::get_int(const std::string& key) const { return as_int(need(key), where(key)); }
+long long YamlReader::get_int(const std::string& key, long long fallback) const {
+  return has(key) ? get_int(key) : fallback;
+}
+bool YamlReader::get_bool(const std::string& key) const { return as_bool(need(key), where(key)); }
+bool YamlReader::get_bool(const std::string& key, bool fallback) const {
+  return has(key) ? get_bool(key) : fallback;
+}
+std::string YamlReader::get_string(const std::string& key) const {
+  const YAML::Node n = need(key);
+  if (!n.IsScalar()) fail(key, "expected a string");
+  return n.Scalar();
+}
+std::string YamlReader::get_string(const std::string& key, const std::string& fallback) const {
+  return has(key) ? get_string(key) : fallback;
+}
+
+std::vector<double> YamlReader::get_doubles(const std::string& key, std::size_t expect_len) const {
+  const YAML::Node n = need(key);
+  if (!n.IsSequence()) fail(key, "expected a list of numbers");
+  if (expect_len && n.size() != expect_len)
+    fail(key, "expected " + std::to_string(expect_len) + " numbers, got " + std::to_string(n.size()));
+  std::vector<double> out;
+  for (std::size_t i = 0; i < n.size(); ++i)
+    out.push_back(as_double(n[i], where(key, i)));
+  return out;
+}
+
+YamlReader YamlReader::child(const std::string& key) const {
+  return YamlReader(need(key), file_, prefix_.empty() ? key : prefix_ + "." + key);
+}
+
+std::vector<YamlReader> YamlReader::children(const std::string& key) const {
+  const YAML::Node n = need(key);
+  if (!n.IsSequence()) fail(key, "expected a list");
+  std::vector<YamlReader> out;
+  const std::string base = prefix_.empty() ? key : prefix_ + "." + key;
+  for (std::size_t i = 0; i < n.size(); ++i) out.emplace_back(n[i], file_, base + "[" + std::to_string(i) + "]");
+  return out;
+}
+
+YAML::Node YamlReader::raw(const std::string& key) const { return need(key); }
+
+void YamlReader::finish() const {
+  for (auto it = node_.begin(); it != node_.end(); ++it) {
+    const std::string k = it->first.Scalar();
+    if (!used_.count(k)) {
+      const std::string full = prefix_.empty() ? k : prefix_ + "." + k;
+      throw InputError(file_ + line_of(it->first) + ": unknown key '" + full + "'");
+    }
+  }
+}
+
+}  // namespace rlnav

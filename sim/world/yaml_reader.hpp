@@ -1,0 +1,58 @@
+#pragma once
+// Strict YAML reading for user files: every value is type-checked, numbers must be finite, and
+// keys that nobody read are an error. Messages name the file, the line and the dotted key.
+#include <yaml-cpp/yaml.h>
+
+#include <array>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace rlnav {
+
+// Parses a YAML document from a file; InputError with the file and line on a syntax error.
+YAML::Node load_yaml_file(const std::string& file);
+
+class YamlReader {
+ public:
+  // `prefix` is the dotted key of `node` within the file ("" for the root).
+  YamlReader(YAML::Node node, std::string file, std::string prefix = "");
+
+  bool has(const std::string& key) const;
+  double get_double(const std::string& key) const;
+  double get_double(const std::string& key, double fallback) const;
+  long long get_int(const std::string& key) const;
+  long long get_int(const std::string& key, long long fallback) const;
+  bool get_bool(const std::string& key) const;
+  bool get_bool(const std::string& key, bool fallback) const;
+  std::string get_string(const std::string& key) const;
+  std::string get_string(const std::string& key, const std::string& fallback) const;
+  std::vector<double> get_doubles(const std::string& key, std::size_t expect_len = 0) const;
+  YamlReader child(const std::string& key) const;  // a required map
+  std::vector<YamlReader> children(const std::string& key) const;  // a required sequence of maps
+  YAML::Node raw(const std::string& key) const;
+
+  // Throws on keys that were never asked for. Call once all keys are read.
+  void finish() const;
+
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const;
+  std::string where(const std::string& key) const;
+  std::string where(const std::string& key, std::size_t index) const;  // key[index]
+  const std::string& file() const { return file_; }
+  const std::string& prefix() const { return prefix_; }
+
+  // Value-level helpers, usable on any node.
+  static double as_double(const YAML::Node& n, const std::string& where);
+  static long long as_int(const YAML::Node& n, const std::string& where);
+  static bool as_bool(const YAML::Node& n, const std::string& where);
+
+ private:
+  YAML::Node node_;
+  std::string file_;
+  std::string prefix_;
+  mutable std::set<std::string> used_;
+  YAML::Node need(const std::string& key) const;
+};
+
+}  // namespace rlnav

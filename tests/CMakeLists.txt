@@ -1,0 +1,33 @@
+include(GoogleTest)
+
+# One test binary per source file, mirroring the tree (tests/sim/world/grid_map_test.cpp tests
+# sim/world/grid_map.cpp).
+function(rlnav_test path)
+  string(REPLACE "/" "_" name ${path})
+  add_executable(${name} ${path}.cpp)
+  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE RLNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             RLNAV_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+rlnav_test(core/rng_test rlnav::core)
+rlnav_test(core/fs_test rlnav::core)
+rlnav_test(sim/world/yaml_reader_test rlnav::sim)
+rlnav_test(sim/world/grid_map_test rlnav::sim)
+rlnav_test(sim/world/world_test rlnav::sim)
+rlnav_test(sim/plan/astar_test rlnav::sim)
+rlnav_test(sim/env/obstacle_track_test rlnav::sim)
+rlnav_test(sim/env/grid_env_test rlnav::sim)
+rlnav_test(agent/explore_test rlnav::agent)
+rlnav_test(agent/tabular_test rlnav::agent)
+rlnav_test(agent/nn_test rlnav::agent)
+rlnav_test(agent/replay_test rlnav::agent)
+rlnav_test(agent/ddpg_test rlnav::agent)
+rlnav_test(experiments/config_test rlnav::experiments)
+rlnav_test(experiments/metrics_test rlnav::experiments)
+rlnav_test(experiments/run_test rlnav::experiments)
+rlnav_test(experiments/reproduce_test rlnav::experiments)
+rlnav_test(tools/cli_test rlnav::core)
+add_dependencies(tools_cli_test rlnav)

@@ -1,0 +1,114 @@
+#include "sim/world/world.hpp"
+
+#include <gtest/gtest.h>
+
+#include "core/error.hpp"
+#include "test_util.hpp"
+
+namespace rlnav {
+
+class WorldFile : public ::testing::Test {
+ protected:
+  std::filesystem::path d;
+  void SetUp() override {
+    d = test::temp_dir();
+    test::write(d / "m.txt", "S....\n.###.\n....G\n");
+  }
+  std::string world(const std::string& body) { return test::write(d / "w.yaml", body); }
+  std::string error_of(const std::string& body) {
+    try {
+      load_world(world(body));
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  }
+};
+
+TEST_F(WorldFile, DefaultsFromMapLetters) {
+  const auto w = load_world(world("map: m.txt\ncell_size: 0.5\n"));
+  EXPECT_EQ(w->start, (CellXY{0, 2}));
+  EXPECT_EQ(w->goal, (CellXY{4, 0}));
+  EXPECT_DOUBLE_EQ(w->map.resolution, 0.5);
+  EXPECT_EQ(w->max_steps, 400);
+}
+
+TEST_F(WorldFile, ExplicitPlacesCellAndXy) {
+  const auto w = load_world(world("map: m.txt\ncell_size: 0.5\nstart: {cell: [0, 0], yaw: 1.5}\n"
+                                  "goal: {xy: [2.2, 1.3]}\nmax_steps: 50\n"
+                                  "dynamic_obstacles:\n  - {speed_ratio: 0.5, waypoints: [[1, 2], [4, 2]], loop: false}\n"));
+  EXPECT_EQ(w->start, (CellXY{0, 0}));
+  EXPECT_DOUBLE_EQ(w->start_yaw, 1.5);
+  EXPECT_EQ(w->goal, (CellXY{4, 2}));
+  ASSERT_EQ(w->dynamic_obstacles.size(), 1u);
+  EXPECT_FALSE(w->dynamic_obstacles[0].loop);
+}
+
+TEST_F(WorldFile, ValidationErrors) {
+  EXPECT_NE(error_of("map: m.txt\n").find("cell_size"), std::string::npos);
+  EXPECT_NE(error_of("map: m.txt\ncell_size: 0\n").find("positive"), std::string::npos);
+  EXPECT_NE(error_of("map: m.txt\ncell_size: .nan\n").find("finite"), std::string::npos);
+  EXPECT_NE(error_of("map: m.txt\ncell_size: 1\nstart: {cell: [9, 9]}\n").find("outside"), std::string::npos);
+  EXPECT_NE(error_of("map: m.txt\ncell_size: 1\ngoal: {cell: [1, 1]}\n").find("not a free cell"), std::string::npos);
+  EXPECT_NE(error_of("map: m.txt\ncell_size: 1\ncolour: red\n").find("unknown key 'colour'"), std::string::npos);
+  EXPECT_NE(error_of("map: m.txt\ncell_size: [1]\n").find("cell_size"), std::string::npos);
+  EXPECT_NE(error_of("map: nope.txt\ncell_size: 1\n").find("nope.txt"), std::string::npos);
+  EXPECT_NE(error_of("map: m.txt\ncell_size: 1\ndynamic_obstacles:\n  - {speed_ratio: 0.5, waypoints: [[2, 1]]}\n")
+                .find("waypoints[0]"),
+            std::string::npos);
+  EXPECT_NE(error_of("map: m.txt\ncell_size: 1\ndynamic_obstacles:\n  - {speed_ratio: 1.5, waypoints: [[0, 1]]}\n")
+                .find("speed_ratio"),
+            std::string::npos);
+  EXPECT_NE(error_of("map: m.txt\ncell_size: 1\ndynamic_obstacles:\n  - {speed_ratio: 0.5, waypoints: [[0, 2], [4, 2]], wobble: 1}\n")
+                .find("wobble"),
+            std::string::npos);
+  EXPECT_NE(error_of("map: m.txt\ncell_size: 1\nstart: {cell: [0, 0], xy: [0, 0]}\n").find("exactly one"),
+            std::string::npos);
+}
+
+TEST_F(WorldFile, ClosingLoopSegmentThroughWallIsRejected) {
+  test::write(d / "m3.txt", "S...\n.#..\n...G\n");
+  // (0, 2) -> (2, 2) -> (2, 0) is clear, but closing back (2, 0) -> (0, 2) passes (1, 1).
+  const std::string body = "map: m3.txt\ncell_size: 1\ngoal: {cell: [3, 0]}\ndynamic_obstacles:\n"
+                           "  - {speed_ratio: 0.5, waypoints: [[0, 2], [2, 2], [2, 0]], loop: true}\n";
+  EXPECT_NE(error_of(body).find("closing segment"), std::string::npos) << error_of(body);
+  std::string open = body;
+  open.replace(open.find("loop: true"), 10, "loop: false");
+  EXPECT_EQ(error_of(open), "");
+}
+
+TEST_F(WorldFile, WaypointSegmentThroughWallIsRejected) {
+  test::write(d / "m2.txt", "S...\n.##.\n...G\n");
+  const std::string e = [&] {
+    try {
+      load_world(world("map: m2.txt\ncell_size: 1\ndynamic_obstacles:\n  - {speed_ratio: 0.5, waypoints: [[0, 1], [3, 1]]}\n"));
+    } catch (const InputError& ex) {
+      return std::string(ex.what());
+    }
+    return std::string();
+  }();
+  EXPECT_NE(e.find("crosses a blocked cell"), std::string::npos) << e;
+}
+
+TEST(World, PaperWorldLoads) {
+  const auto w = load_world(test::source_dir() + "/worlds/paper30.yaml");
+  EXPECT_EQ(w->map.width, 30);
+  EXPECT_EQ(w->map.height, 30);
+  EXPECT_EQ(w->start, (CellXY{2, 2}));
+  EXPECT_EQ(w->goal, (CellXY{26, 2}));
+  ASSERT_EQ(w->dynamic_obstacles.size(), 1u);
+  EXPECT_LT(w->dynamic_obstacles[0].speed_ratio, 1.0);
+}
+
+TEST(LineCells, EightConnectedAndInclusive) {
+  const auto c = line_cells({0, 0}, {3, 1});
+  ASSERT_EQ(c.size(), 4u);
+  EXPECT_EQ(c.front(), (CellXY{0, 0}));
+  EXPECT_EQ(c.back(), (CellXY{3, 1}));
+  for (std::size_t i = 1; i < c.size(); ++i) {
+    EXPECT_LE(std::abs(c[i].x - c[i - 1].x), 1);
+    EXPECT_LE(std::abs(c[i].y - c[i - 1].y), 1);
+  }
+}
+
+}  // namespace rlnav

@@ -1,0 +1,137 @@
+// rlnav_bench: speed of the hot paths (README, "Benchmarks"). Timings live here, never in tests.
+#include <benchmark/benchmark.h>
+
+#include "agent/ddpg_learner.hpp"
+#include "agent/replay.hpp"
+#include "agent/tabular.hpp"
+#include "experiments/config.hpp"
+#include "experiments/run.hpp"
+#include "sim/env/grid_env.hpp"
+#include "sim/plan/astar.hpp"
+#include "sim/world/world.hpp"
+
+namespace {
+
+using namespace rlnav;
+
+std::string src(const std::string& rel) { return std::string(RLNAV_SOURCE_DIR) + "/" + rel; }
+
+void BM_GridStep(benchmark::State& st) {
+  const auto world = load_world(src("worlds/paper30.yaml"));
+  GridEnv env(world);
+  Rng rng(1);
+  env.reset(0);
+  for (auto _ : st) {
+    int m = static_cast<int>(rng.below(8));
+    if (!env.legal(m)) m = 0;
+    if (env.done() || !env.legal(m)) {
+      env.reset(0);
+      continue;
+    }
+    auto r = env.step(m);
+    benchmark::DoNotOptimize(r);
+  }
+  st.SetItemsProcessed(st.iterations());
+}
+BENCHMARK(BM_GridStep);
+
+void BM_AStar(benchmark::State& st) {
+  GridMap map;
+  CellXY s, g;
+  if (st.range(0) == 30) {
+    const auto w = load_world(src("worlds/paper30.yaml"));
+    map = w->map;
+    s = w->start;
+    g = w->goal;
+  } else {
+    const std::string f = src("../shared/testdata/turtlebot3/map/map.yaml");
+    try {
+      map = load_map(f);
+    } catch (const std::exception& e) {
+      st.SkipWithError("shared testdata absent");
+      return;
+    }
+    // The two free cells farthest apart along the map's diagonal band.
+    s = {0, 0};
+    g = {0, 0};
+    for (int i = 0; i < map.width && !map.free(s); ++i)
+      for (int j = 0; j <= i && !map.free(s); ++j) s = {map.width / 4 + j, map.height / 4 + i - j};
+    for (int i = 0; i < map.width && !map.free(g); ++i)
+      for (int j = 0; j <= i && !map.free(g); ++j) g = {3 * map.width / 4 - j, 3 * map.height / 4 - i + j};
+  }
+  for (auto _ : st) benchmark::DoNotOptimize(astar(map, s, g));
+}
+BENCHMARK(BM_AStar)->Arg(30)->Arg(384)->Unit(benchmark::kMicrosecond);
+
+void BM_TabularEpisode(benchmark::State& st) {
+  const auto cfg = exp::load_run_config(src("experiments/paper/grid_q_learning.yaml"));
+  const auto world = load_world(cfg.world);
+  GridEnv env(world, cfg.reward);
+  auto learner = exp::make_learner(cfg, env);
+  std::uint64_t ep = 0;
+  long long steps = 0;
+  for (auto _ : st) steps += exp::run_episode(env, *learner, true, false, ++ep).steps;
+  st.counters["steps/episode"] = static_cast<double>(steps) / static_cast<double>(st.iterations());
+}
+BENCHMARK(BM_TabularEpisode)->Unit(benchmark::kMicrosecond);
+
+agent::DdpgConfig bench_cfg(int h, int b) {
+  agent::DdpgConfig c;
+  c.hidden = h;
+  c.batch = b;
+  c.tau = 0.005;
+  c.buffer = 4096;
+  return c;
+}
+
+void BM_DdpgUpdate(benchmark::State& st) {
+  const int h = static_cast<int>(st.range(0)), b = static_cast<int>(st.range(1));
+  agent::DdpgLearner l(30, 2, bench_cfg(h, b), 1);
+  Rng rng(2);
+  agent::Vec s(30), a(2), s2(30);
+  for (int i = 0; i < 4096; ++i) {
+    for (int k = 0; k < 30; ++k) s[k] = static_cast<float>(rng.uniform(-1, 1)), s2[k] = static_cast<float>(rng.uniform(-1, 1));
+    a << static_cast<float>(rng.uniform(-1, 1)), static_cast<float>(rng.uniform(-1, 1));
+    l.replay().add(s, a, static_cast<float>(rng.normal()), s2, i % 50 == 0, false);
+  }
+  agent::Batch batch;
+  l.replay().sample(b, rng, batch);
+  for (auto _ : st) l.update_on(batch);
+  st.SetItemsProcessed(st.iterations());
+}
+BENCHMARK(BM_DdpgUpdate)->Args({64, 64})->Args({64, 256})->Args({256, 64})->Args({256, 256})->Unit(benchmark::kMicrosecond);
+
+void BM_ActorForward(benchmark::State& st) {
+  const int h = static_cast<int>(st.range(0));
+  agent::DdpgLearner l(30, 2, bench_cfg(h, 64), 1);
+  agent::Vec x = agent::Vec::Random(30), y(2);
+  for (auto _ : st) {
+    l.actor().forward_one(x, y);
+    benchmark::DoNotOptimize(y.data());
+  }
+}
+BENCHMARK(BM_ActorForward)->Arg(64)->Arg(256)->Unit(benchmark::kMicrosecond);
+
+void BM_PerSample(benchmark::State& st) {
+  const int n = 1 << 20;  // 1M entries
+  agent::PrioritizedReplay r(n, 1, 1, {});
+  Rng rng(3);
+  agent::Vec v(1);
+  v[0] = 0;
+  for (int i = 0; i < n; ++i) r.add(v, v, 0, v, false, false);
+  std::vector<int> idx(1);
+  agent::Vec td(1);
+  for (int i = 0; i < n; i += 7) {  // spread priorities
+    idx[0] = i;
+    td[0] = static_cast<float>(rng.uniform(0, 5));
+    r.update_priorities(idx, td);
+  }
+  agent::Batch b;
+  const int batch = static_cast<int>(st.range(0));
+  for (auto _ : st) r.sample(batch, rng, b);
+}
+BENCHMARK(BM_PerSample)->Arg(64)->Arg(256)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

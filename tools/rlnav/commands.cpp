@@ -1,0 +1,150 @@
+#include "tools/rlnav/commands.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "core/error.hpp"
+#include "experiments/config.hpp"
+#include "experiments/reproduce.hpp"
+#include "experiments/run.hpp"
+#include "sim/plan/astar.hpp"
+#include "sim/world/world.hpp"
+#include "sim/world/yaml_reader.hpp"
+
+namespace rlnav::cli {
+
+namespace fs = std::filesystem;
+
+static std::string cell_str(CellXY c) { return "(" + std::to_string(c.x) + ", " + std::to_string(c.y) + ")"; }
+
+static void print_map_summary(const GridMap& m) {
+  std::printf("  size %dx%d cells, resolution %g m, origin (%g, %g) m\n", m.width, m.height, m.resolution, m.origin_x,
+              m.origin_y);
+  std::printf("  cells: %zu free, %zu occupied, %zu unknown\n", m.count(Cell::Free), m.count(Cell::Occupied),
+              m.count(Cell::Unknown));
+}
+
+int check(const std::vector<std::string>& files) {
+  for (const auto& f : files) {
+    const std::string ext = fs::path(f).extension().string();
+    if (ext == ".txt") {
+      const GridMap m = load_ascii_map(f);
+      std::printf("%s: ASCII map\n", f.c_str());
+      print_map_summary(m);
+      if (m.start) std::printf("  start %s\n", cell_str(*m.start).c_str());
+      if (m.goal) std::printf("  goal %s\n", cell_str(*m.goal).c_str());
+      continue;
+    }
+    if (ext != ".yaml" && ext != ".yml")
+      throw InputError(f + ": unknown file type '" + ext + "' (expected .txt map, .yaml map/world/run config)");
+    const YAML::Node n = load_yaml_file(f);
+    if (!n.IsMap()) throw InputError(f + ": expected a mapping of keys");
+    if (n["image"]) {
+      const GridMap m = load_ros_map(f);
+      std::printf("%s: map_server map\n", f.c_str());
+      print_map_summary(m);
+    } else if (n["map"]) {
+      const auto w = load_world(f);
+      std::printf("%s: world (map %s)\n", f.c_str(), w->map_file.c_str());
+      print_map_summary(w->map);
+      std::printf("  start %s yaw %g, goal %s, max_steps %d\n", cell_str(w->start).c_str(), w->start_yaw,
+                  cell_str(w->goal).c_str(), w->max_steps);
+      const auto p = astar(w->map, w->start, w->goal);
+      if (p) std::printf("  shortest path %.4f cells (%.3f m)\n", p->length, p->length * w->map.resolution);
+      else std::printf("  WARNING: the goal is not reachable from the start\n");
+      std::printf("  dynamic obstacles: %zu\n", w->dynamic_obstacles.size());
+    } else if (n["agent"]) {
+      const auto c = exp::load_run_config(f);
+      const auto w = load_world(c.world);
+      std::printf("%s: run config\n  agent %s, world %s, seed %llu, %d training episodes\n", f.c_str(),
+                  c.agent.type.c_str(), c.world.c_str(), static_cast<unsigned long long>(c.seed), c.train.episodes);
+    } else {
+      throw InputError(f + ": not a map_server map (no 'image'), world (no 'map') or run config (no 'agent')");
+    }
+  }
+  return 0;
+}
+
+std::pair<int, int> parse_int_pair(const std::string& s, const std::string& option) {
+  const auto [a, b] = parse_double_pair(s, option);
+  if (a != std::floor(a) || b != std::floor(b) || std::abs(a) > 1e9 || std::abs(b) > 1e9)
+    throw InputError(option + " '" + s + "': expected two whole numbers X,Y");
+  return {static_cast<int>(a), static_cast<int>(b)};
+}
+
+std::pair<double, double> parse_double_pair(const std::string& s, const std::string& option) {
+  const auto comma = s.find(',');
+  if (comma == std::string::npos) throw InputError(option + " '" + s + "': expected X,Y");
+  auto num = [&](const std::string& t) {
+    std::size_t used = 0;
+    double v;
+    try {
+      v = std::stod(t, &used);
+    } catch (const std::exception&) {
+      throw InputError(option + " '" + s + "': '" + t + "' is not a number");
+    }
+    if (used != t.size() || !std::isfinite(v)) throw InputError(option + " '" + s + "': '" + t + "' is not a finite number");
+    return v;
+  };
+  return {num(s.substr(0, comma)), num(s.substr(comma + 1))};
+}
+
+int plan(const PlanArgs& a) {
+  GridMap m;
+  const std::string ext = fs::path(a.map).extension().string();
+  if ((ext == ".yaml" || ext == ".yml") && !load_yaml_file(a.map)["image"]) m = load_world(a.map)->map;
+  else m = load_map(a.map);
+  const auto [sx, sy] = parse_int_pair(a.start, "--start");
+  const auto [gx, gy] = parse_int_pair(a.goal, "--goal");
+  const CellXY s{sx, sy}, g{gx, gy};
+  for (auto [c, name] : {std::pair{s, "--start"}, std::pair{g, "--goal"}}) {
+    if (!m.in_bounds(c))
+      throw InputError(std::string(name) + " " + cell_str(c) + ": outside the " + std::to_string(m.width) + "x" +
+                       std::to_string(m.height) + " map " + a.map);
+    if (!m.free(c)) throw InputError(std::string(name) + " " + cell_str(c) + ": not a free cell in " + a.map);
+  }
+  const auto p = astar(m, s, g);
+  if (!p) throw NoAnswer("no path from " + cell_str(s) + " to " + cell_str(g) + " in " + a.map);
+  if (a.json) {
+    nlohmann::json j;
+    j["length_cells"] = p->length;
+    j["length_m"] = p->length * m.resolution;
+    j["path"] = nlohmann::json::array();
+    for (CellXY c : p->cells) j["path"].push_back({c.x, c.y});
+    std::printf("%s\n", j.dump().c_str());
+  } else {
+    std::printf("length %.6f cells (%.6f m), %zu cells\n", p->length, p->length * m.resolution, p->cells.size());
+    for (CellXY c : p->cells) std::printf("%d,%d\n", c.x, c.y);
+  }
+  return 0;
+}
+
+int run(const RunArgs& a) {
+  std::vector<std::string> sets = a.sets;
+  if (a.seed >= 0) sets.push_back("seed=" + std::to_string(a.seed));
+  const auto cfg = exp::load_run_config(a.config, sets);
+  exp::RunOptions opt;
+  opt.out_dir = a.out;
+  opt.quiet = a.quiet;
+  const auto r = exp::run_training(cfg, opt);
+  const auto& m = r.metrics;
+  std::printf("run folder: %s\n", r.dir.c_str());
+  std::printf("final_success %.3f  converged %s at episode %d  path_ratio %.4f  cpu %.3fs\n", m.final_success,
+              m.converged ? "yes" : "no", m.episodes_to_converge, m.path_ratio, r.rows.back().cpu_time_s);
+  return 0;
+}
+
+int reproduce(const ReproduceArgs& a, const std::string& self_exe) {
+  exp::ReproduceOptions o;
+  o.out = a.out;
+  o.seeds = a.seeds;
+  o.jobs = a.jobs;
+  o.episodes = a.episodes;
+  o.only = a.only;
+  o.rlnav_exe = self_exe;
+  return exp::reproduce_paper(o);
+}
+
+}  // namespace rlnav::cli

@@ -1,0 +1,32 @@
+#pragma once
+// The rlnav subcommands; each returns the process exit status and throws InputError (2) or NoAnswer (3).
+#include <string>
+#include <vector>
+
+namespace rlnav::cli {
+
+int check(const std::vector<std::string>& files);
+struct PlanArgs {
+  std::string map, start, goal;
+  bool json = false;
+};
+int plan(const PlanArgs& a);
+struct RunArgs {
+  std::string config, out;
+  long long seed = -1;
+  std::vector<std::string> sets;
+  bool quiet = false;
+};
+int run(const RunArgs& a);
+struct ReproduceArgs {
+  std::string what = "paper", out = "reproduce/paper";
+  int seeds = 10, jobs = 0, episodes = 0;
+  std::vector<std::string> only;
+};
+int reproduce(const ReproduceArgs& a, const std::string& self_exe);
+
+// "X,Y" as two integers; InputError naming the option otherwise.
+std::pair<int, int> parse_int_pair(const std::string& s, const std::string& option);
+std::pair<double, double> parse_double_pair(const std::string& s, const std::string& option);
+
+}  // namespace rlnav::cli

@@ -1,0 +1,74 @@
+// rlnav: the command line (README, "CLI"). Exit status: 0 ok, 1 failure, 2 bad input, 3 no answer.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+
+#include "core/error.hpp"
+#include "tools/rlnav/commands.hpp"
+
+int main(int argc, char** argv) {
+  using namespace rlnav;
+  CLI::App app{"rlnav: reinforcement-learning path planning testbed for mobile robots"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("rlnav 0.1.0"));
+  int status = 0;
+
+  std::vector<std::string> check_files;
+  auto* check = app.add_subcommand("check", "Validate maps, worlds and run configs and print a summary of each");
+  check->add_option("files", check_files, "Files: ASCII maps (.txt), map_server maps, world files, run configs")
+      ->required();
+
+  cli::PlanArgs pa;
+  auto* plan = app.add_subcommand("plan", "Shortest 8-connected path (A*, no corner cutting) between two cells");
+  plan->add_option("--map", pa.map, "Map file (.txt or map_server .yaml) or world file")->required();
+  plan->add_option("--start", pa.start, "Start cell X,Y (x column from the left, y row from the bottom)")->required();
+  plan->add_option("--goal", pa.goal, "Goal cell X,Y")->required();
+  plan->add_flag("--json", pa.json, "Print {length_cells, length_m, path} as JSON");
+
+  cli::RunArgs ra;
+  auto* run = app.add_subcommand("run", "Train one agent on one world and write a run folder");
+  run->add_option("config", ra.config, "Run config (YAML)")->required();
+  run->add_option("--out", ra.out, "Run folder (default runs/<config>__seed<N>__<time>)");
+  run->add_option("--seed", ra.seed, "Seed (overrides the config's seed)")->check(CLI::NonNegativeNumber);
+  run->add_option("--set", ra.sets, "Override a config key: key.path=value (repeatable)");
+  run->add_flag("--quiet", ra.quiet, "No progress on stderr");
+
+  cli::ReproduceArgs rp;
+  auto* repro = app.add_subcommand("reproduce", "Regenerate a published comparison (report, table, plots)");
+  repro->add_option("what", rp.what, "Which comparison: paper")->check(CLI::IsMember({"paper"}));
+  repro->add_option("--out", rp.out, "Report folder (default reproduce/paper)");
+  repro->add_option("--seeds", rp.seeds, "Seeds per algorithm (default 10)")->check(CLI::Range(1, 1000));
+  repro->add_option("--jobs", rp.jobs, "Parallel processes (default: the core count)")->check(CLI::Range(1, 1024));
+  repro->add_option("--episodes", rp.episodes, "Override every config's train.episodes (quick looks)")
+      ->check(CLI::Range(1, 100000000));
+  repro->add_option("--only", rp.only, "Run only these algorithms (repeatable)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  }
+  try {
+    if (*check) status = cli::check(check_files);
+    else if (*plan) status = cli::plan(pa);
+    else if (*run) status = cli::run(ra);
+    else if (*repro) status = cli::reproduce(rp, argv[0]);
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "rlnav: error: %s\n", e.what());
+    return 2;
+  } catch (const NoAnswer& e) {
+    std::fprintf(stderr, "rlnav: %s\n", e.what());
+    return 3;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "rlnav: failed: %s\n", e.what());
+    return 1;
+  }
+  return status;
+}

@@ -1,0 +1,14 @@
+#!/bin/sh
+# The whole test suite: install what is missing, build with warnings as errors and run every test,
+# then build again under AddressSanitizer + UndefinedBehaviorSanitizer and run the unit tests
+# there; any sanitizer report fails the run.
+set -eu
+cd "$(dirname "$0")/.."
+sh tools/install-deps.sh
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DRLNAV_WERROR=ON
+cmake --build build -j2
+ctest --test-dir build -j2 --output-on-failure
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRLNAV_WERROR=ON -DRLNAV_SANITIZE=ON -DRLNAV_BUILD_BENCH=OFF
+cmake --build build-asan -j2
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  ctest --test-dir build-asan -j2 --output-on-failure -LE slow
