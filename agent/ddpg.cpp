@@ -85,9 +85,8 @@ void DdpgLearner::critic_step(Mlp& critic, Adam& opt, const Batch& b) {
   opt.step(critic.params(), critic.grads());
 }
 
-void DdpgLearner::update_on(const Batch& b) {
+const Vec& DdpgLearner::targets(const Batch& b) {
   const int B = static_cast<int>(b.r.size());
-  // TD target: r + gamma * (1 - terminated) * Q'(s', mu'(s')); truncated transitions bootstrap.
   sa_.resize(obs_ + act_, B);
   sa_.topRows(obs_) = b.s2;
   sa_.bottomRows(act_) = actor_t_.forward(b.s2);
@@ -102,7 +101,12 @@ void DdpgLearner::update_on(const Batch& b) {
   y_ = critic_t_.forward(sa_).row(0).transpose();
   if (c_.td3) y_ = y_.cwiseMin(critic2_t_.forward(sa_).row(0).transpose());
   y_ = b.r + static_cast<float>(c_.gamma) * b.not_terminated.cwiseProduct(y_);
+  return y_;
+}
 
+void DdpgLearner::update_on(const Batch& b) {
+  const int B = static_cast<int>(b.r.size());
+  targets(b);
   sa_.topRows(obs_) = b.s;
   sa_.bottomRows(act_) = b.a;
   critic_step(critic_, critic_opt_, b);

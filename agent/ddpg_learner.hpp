@@ -22,6 +22,9 @@ class DdpgLearner final : public Learner {
 
   void update();                     // sample a batch, then update_on it
   void update_on(const Batch& b);    // one critic step (two for TD3), maybe an actor step, soft updates
+  // TD targets r + gamma * (1 - terminated) * Q'(s', mu'(s')) (TD3: min of both target critics,
+  // smoothed target action). Leaves the state-action buffer holding (s', a').
+  const Vec& targets(const Batch& b);
   const Mlp& actor() const { return actor_; }
   const Mlp& critic() const { return critic_; }
   Mlp& actor() { return actor_; }

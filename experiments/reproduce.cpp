@@ -221,10 +221,8 @@ int reproduce_paper(const ReproduceOptions& o) {
   if (ec) throw InputError(o.out + ": cannot create (" + ec.message() + ")");
   write_file_atomic(out / ".rlnav-reproduce", "written by rlnav reproduce paper\n");
 
-  std::string exe = o.rlnav_exe;
-  std::error_code e2;
-  const auto self = fs::read_symlink("/proc/self/exe", e2);
-  if (!e2) exe = self.string();
+  const std::string exe = o.rlnav_exe;
+  if (exe.empty() || !fs::exists(exe)) throw std::runtime_error("the rlnav executable to run was not found: '" + exe + "'");
   std::vector<Job> jobs;
   for (const auto& a : algos)
     for (int s = 0; s < o.seeds; ++s) {

@@ -12,7 +12,7 @@ struct ReproduceOptions {
   int jobs = 0;        // 0: the core count
   int episodes = 0;    // 0: each config's own budget
   std::vector<std::string> only;
-  std::string rlnav_exe;
+  std::string rlnav_exe;    // the rlnav binary that runs each `rlnav run` (absolute path)
   std::string configs_dir;  // default: the source tree's experiments/paper
 };
 

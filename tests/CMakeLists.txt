@@ -3,13 +3,18 @@ include(GoogleTest)
 # One test binary per source file, mirroring the tree (tests/sim/world/grid_map_test.cpp tests
 # sim/world/grid_map.cpp).
 function(rlnav_test path)
+  cmake_parse_arguments(T "" "LABEL" "" ${ARGN})
   string(REPLACE "/" "_" name ${path})
   add_executable(${name} ${path}.cpp)
-  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE ${T_UNPARSED_ARGUMENTS} GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE RLNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              RLNAV_BINARY_DIR="${CMAKE_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  if(T_LABEL)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS ${T_LABEL})
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  endif()
 endfunction()
 
 rlnav_test(core/rng_test rlnav::core)
@@ -29,5 +34,8 @@ rlnav_test(experiments/config_test rlnav::experiments)
 rlnav_test(experiments/metrics_test rlnav::experiments)
 rlnav_test(experiments/run_test rlnav::experiments)
 rlnav_test(experiments/reproduce_test rlnav::experiments)
-rlnav_test(tools/cli_test rlnav::core)
+# Learning on the paper's world with the shipped configs: seconds in Release, far longer under
+# the sanitizers, which skip the label "slow".
+rlnav_test(experiments/paper/paper_configs_test rlnav::experiments LABEL slow)
+rlnav_test(tools/cli_test rlnav::core nlohmann_json::nlohmann_json)
 add_dependencies(tools_cli_test rlnav)

@@ -1,1 +1,127 @@
+#include "agent/ddpg_learner.hpp"
+
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <sstream>
+
+namespace rlnav::agent {
+
+// Contextual bandit: state x in [-1, 1], best action 0.5 x, reward -(a - 0.5 x)^2, one step.
+static double bandit_error(DdpgLearner& l, int steps, std::uint64_t seed) {
+  Rng rng(seed);
+  float s[2] = {0, 0}, s2[2] = {0, 0};
+  for (int t = 0; t < steps; ++t) {
+    s[0] = static_cast<float>(rng.uniform(-1, 1));
+    const Observation o{-1, s, 2}, o2{-1, s2, 2};
+    l.begin_episode();
+    const Action a = l.act(o, true);
+    const double d = a.value[0] - 0.5 * s[0];
+    l.observe(o, a, -d * d, o2, true, false);
+    l.end_episode({false, -d * d, 1});
+  }
+  double err = 0;
+  for (int k = -4; k <= 4; ++k) {
+    s[0] = static_cast<float>(k) / 4.0f;
+    const Observation o{-1, s, 2};
+    err += std::abs(l.act(o, false).value[0] - 0.5 * s[0]);
+  }
+  return err / 9;
+}
+
+static DdpgConfig small() {
+  DdpgConfig c;
+  c.hidden = 32;
+  c.batch = 32;
+  c.warmup = 64;
+  c.noise_sigma = 0.3;
+  c.gamma = 0.9;
+  c.tau = 0.01;
+  c.buffer = 10000;
+  return c;
+}
+
+TEST(Ddpg, LearnsAContextualBandit) {
+  DdpgLearner l(2, 1, small(), 1);
+  EXPECT_LT(bandit_error(l, 2500, 5), 0.06);
+}
+
+TEST(Ddpg, Td3AndPrioritizedOuEpsilonVariantsLearnToo) {
+  DdpgConfig c = small();
+  c.td3 = true;
+  DdpgLearner td3(2, 1, c, 2);
+  EXPECT_LT(bandit_error(td3, 2500, 5), 0.06);
+  DdpgConfig p = small();
+  p.prioritized = true;
+  p.ou_noise = true;
+  p.ou.sigma = 0.3;
+  p.epsilon = {EpsilonConfig::Kind::Adaptive, 0, 0, 1, 0.0, 0.2, 0.1};
+  DdpgLearner imp(2, 1, p, 3);
+  EXPECT_LT(bandit_error(imp, 2500, 5), 0.08);
+}
+
+TEST(Ddpg, TargetsBootstrapThroughTruncationNotTermination) {
+  DdpgConfig c = small();
+  c.gamma = 0.5;
+  DdpgLearner l(2, 1, c, 4);
+  Batch b;
+  b.s = Mat::Random(2, 3);
+  b.s2 = Mat::Random(2, 3);
+  b.a = Mat::Random(1, 3);
+  b.r = (Vec(3) << 1, 2, 3).finished();
+  b.not_terminated = (Vec(3) << 0, 1, 1).finished();  // terminated, truncated, ordinary
+  b.weight = Vec::Ones(3);
+  b.idx = {0, 1, 2};
+  const Vec y = l.targets(b);
+  Mlp actor_t = l.actor(), critic_t = l.critic_target();  // targets equal the nets at start
+  const Mat a2 = actor_t.forward(b.s2);
+  Mat sa(3, 3);
+  sa << b.s2, a2;
+  const Mat q2 = critic_t.forward(sa);
+  EXPECT_FLOAT_EQ(y[0], 1.0f);
+  EXPECT_NEAR(y[1], 2.0f + 0.5f * q2(0, 1), 1e-6);
+  EXPECT_NEAR(y[2], 3.0f + 0.5f * q2(0, 2), 1e-6);
+}
+
+TEST(Ddpg, SaveLoadRestoresThePolicy) {
+  DdpgLearner a(2, 1, small(), 6), b(2, 1, small(), 7);
+  bandit_error(a, 300, 1);
+  std::stringstream ss;
+  a.save(ss);
+  b.load(ss);
+  float s[2] = {0.3f, 0};
+  const Observation o{-1, s, 2};
+  EXPECT_EQ(a.act(o, false).value[0], b.act(o, false).value[0]);
+  DdpgConfig t = small();
+  t.td3 = true;
+  DdpgLearner c(2, 1, t, 8);
+  std::stringstream s2;
+  a.save(s2);
+  EXPECT_THROW(c.load(s2), std::runtime_error);
+}
+
+TEST(Ddpg, SameSeedIsBitIdentical) {
+  DdpgLearner a(2, 1, small(), 9), b(2, 1, small(), 9);
+  bandit_error(a, 400, 2);
+  bandit_error(b, 400, 2);
+  EXPECT_EQ(a.actor().params(), b.actor().params());
+  EXPECT_EQ(a.critic().params(), b.critic().params());
+}
+
+TEST(Ddpg, GreedyActionsStayInBounds) {
+  DdpgLearner l(2, 2, small(), 10);
+  Rng rng(1);
+  float s[2];
+  for (int i = 0; i < 100; ++i) {
+    s[0] = static_cast<float>(rng.uniform(-5, 5));
+    s[1] = static_cast<float>(rng.uniform(-5, 5));
+    const Observation o{-1, s, 2};
+    for (bool explore : {false, true}) {
+      const Action a = l.act(o, explore);
+      ASSERT_EQ(a.value.size(), 2);
+      EXPECT_LE(a.value.cwiseAbs().maxCoeff(), 1.0f);
+    }
+  }
+}
+
+}  // namespace rlnav::agent

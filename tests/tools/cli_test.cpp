@@ -1,1 +1,99 @@
+// The rlnav binary end to end: exit codes and outputs (README, "Exit status").
 #include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <sys/wait.h>
+
+#include "test_util.hpp"
+
+namespace {
+
+struct Result {
+  int status;
+  std::string out;
+};
+
+Result rlnav(const std::string& args) {
+  const std::string cmd = std::string(RLNAV_BINARY_DIR) + "/bin/rlnav " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf;
+  while (std::size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
+  const int st = pclose(p);
+  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
+}
+
+const std::string src = RLNAV_SOURCE_DIR;
+
+TEST(Cli, HelpForEveryCommand) {
+  EXPECT_EQ(rlnav("--help").status, 0);
+  for (const char* c : {"check", "plan", "run", "reproduce"}) {
+    const auto r = rlnav(std::string(c) + " --help");
+    EXPECT_EQ(r.status, 0) << c;
+    EXPECT_NE(r.out.find("Usage"), std::string::npos) << c;
+  }
+}
+
+TEST(Cli, BadArgumentsExitTwo) {
+  EXPECT_EQ(rlnav("").status, 2);
+  EXPECT_EQ(rlnav("frobnicate").status, 2);
+  EXPECT_EQ(rlnav("plan --map " + src + "/worlds/paper30.txt --start 2,2").status, 2);
+  EXPECT_EQ(rlnav("plan --map " + src + "/worlds/paper30.txt --start a,2 --goal 26,2").status, 2);
+  const auto r = rlnav("plan --map " + src + "/worlds/paper30.txt --start 13,5 --goal 26,2");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.out.find("not a free cell"), std::string::npos);
+  EXPECT_EQ(rlnav("plan --map " + src + "/worlds/paper30.txt --start 99,2 --goal 26,2").status, 2);
+  EXPECT_EQ(rlnav("run " + src + "/experiments/paper/grid_q_learning.yaml --set agent.alpha=x --quiet").status, 2);
+  EXPECT_EQ(rlnav("run /nonexistent.yaml").status, 2);
+  EXPECT_EQ(rlnav("check /nonexistent.txt").status, 2);
+  EXPECT_EQ(rlnav("reproduce paper --seeds 0").status, 2);
+}
+
+TEST(Cli, CheckSummarisesAndRejects) {
+  const auto r = rlnav("check " + src + "/worlds/paper30.yaml " + src + "/worlds/paper30.txt " + src +
+                       "/experiments/paper/grid_improved_ddpg.yaml");
+  EXPECT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("30x30"), std::string::npos);
+  EXPECT_NE(r.out.find("start (2, 2)"), std::string::npos);
+  const auto d = rlnav::test::temp_dir();
+  rlnav::test::write(d / "bad.txt", "..\n...\n");
+  const auto b = rlnav("check " + (d / "bad.txt").string());
+  EXPECT_EQ(b.status, 2);
+  EXPECT_NE(b.out.find("bad.txt:2"), std::string::npos) << b.out;
+}
+
+TEST(Cli, PlanJsonAndNoPath) {
+  const auto r = rlnav("plan --map " + src + "/worlds/paper30.yaml --start 2,2 --goal 26,2 --json");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["length_cells"].get<double>(), 47.6985, 1e-4);
+  EXPECT_NEAR(j["length_m"].get<double>(), 47.6985 * 0.25, 1e-4);
+  EXPECT_EQ(j["path"][0], nlohmann::json::array({2, 2}));
+  const auto d = rlnav::test::temp_dir();
+  rlnav::test::write(d / "split.txt", "..#..\n..#..\n");
+  const auto n = rlnav("plan --map " + (d / "split.txt").string() + " --start 0,0 --goal 4,0");
+  EXPECT_EQ(n.status, 3);
+  EXPECT_NE(n.out.find("no path"), std::string::npos);
+}
+
+TEST(Cli, PlanOnTheRosMap) {
+  const std::string f = rlnav::test::testdata_dir() + "/turtlebot3/map/map.yaml";
+  if (!std::filesystem::exists(f)) GTEST_SKIP() << "shared testdata absent";
+  // Two free cells of the TurtleBot3 world, far apart.
+  const auto r = rlnav("plan --map " + f + " --start 160,200 --goal 210,170 --json");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NEAR(nlohmann::json::parse(r.out)["length_cells"].get<double>(), 62.426407, 1e-5);
+}
+
+TEST(Cli, RunPrintsTheFolder) {
+  const auto d = rlnav::test::temp_dir();
+  const auto r = rlnav("run " + src + "/experiments/paper/grid_q_learning.yaml --quiet --set train.episodes=5 --seed 4 --out " +
+                       (d / "r").string());
+  EXPECT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("run folder"), std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(d / "r" / "summary.json"));
+}
+
+}  // namespace

@@ -143,7 +143,9 @@ int reproduce(const ReproduceArgs& a, const std::string& self_exe) {
   o.jobs = a.jobs;
   o.episodes = a.episodes;
   o.only = a.only;
-  o.rlnav_exe = self_exe;
+  std::error_code ec;
+  const auto self = fs::read_symlink("/proc/self/exe", ec);
+  o.rlnav_exe = ec ? fs::absolute(self_exe).string() : self.string();
   return exp::reproduce_paper(o);
 }
 
