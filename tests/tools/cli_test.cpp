@@ -87,6 +87,32 @@ TEST(Cli, PlanOnTheRosMap) {
   EXPECT_NEAR(nlohmann::json::parse(r.out)["length_cells"].get<double>(), 62.426407, 1e-5);
 }
 
+TEST(Cli, RobotInfo) {
+  const auto r = rlnav("robot-info " + src + "/robots/turtlebot3_burger/turtlebot3_burger.urdf --json");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_DOUBLE_EQ(j["wheel_radius"].get<double>(), 0.033);
+  EXPECT_NEAR(j["wheel_separation"].get<double>(), 0.16, 1e-9);
+  EXPECT_NEAR(j["mass"].get<double>(), 1.0, 0.01);
+  EXPECT_TRUE(j["links"].is_array());
+  EXPECT_TRUE(j["joints"].is_array());
+  EXPECT_TRUE(j["sensor_frames"].contains("base_scan"));
+  EXPECT_EQ(rlnav("check " + src + "/robots/turtlebot3_burger/turtlebot3_burger.urdf").status, 0);
+  const auto d = rlnav::test::temp_dir();
+  rlnav::test::write(d / "bad.urdf", "<robot name=\"r\"><link name=\"a\"><inertial><mass value=\"-1\"/>"
+                                     "<inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/></inertial></link></robot>");
+  const auto b = rlnav("robot-info " + (d / "bad.urdf").string());
+  EXPECT_EQ(b.status, 2);
+  EXPECT_NE(b.out.find("bad.urdf"), std::string::npos);
+  const std::string tb3 = rlnav::test::testdata_dir() + "/turtlebot3";
+  if (std::filesystem::exists(tb3)) {
+    const auto ok = rlnav("robot-info " + tb3 + "/turtlebot3_description/urdf/turtlebot3_burger.urdf --package-path " + tb3);
+    EXPECT_EQ(ok.status, 0) << ok.out;
+    EXPECT_NE(ok.out.find("warning"), std::string::npos);  // the absent base mesh
+    EXPECT_EQ(rlnav("robot-info " + tb3 + "/turtlebot3_description/urdf/turtlebot3_burger.urdf").status, 2);
+  }
+}
+
 TEST(Cli, RunPrintsTheFolder) {
   const auto d = rlnav::test::temp_dir();
   const auto r = rlnav("run " + src + "/experiments/paper/grid_q_learning.yaml --quiet --set train.episodes=5 --seed 4 --out " +

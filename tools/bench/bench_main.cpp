@@ -1,6 +1,8 @@
 // rlnav_bench: speed of the hot paths (README, "Benchmarks"). Timings live here, never in tests.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
+
 #include "agent/ddpg_learner.hpp"
 #include "agent/replay.hpp"
 #include "agent/tabular.hpp"
@@ -47,17 +49,20 @@ void BM_AStar(benchmark::State& st) {
     const std::string f = src("../shared/testdata/turtlebot3/map/map.yaml");
     try {
       map = load_map(f);
-    } catch (const std::exception& e) {
+    } catch (const std::exception&) {
       st.SkipWithError("shared testdata absent");
       return;
     }
-    // The two free cells farthest apart along the map's diagonal band.
-    s = {0, 0};
-    g = {0, 0};
-    for (int i = 0; i < map.width && !map.free(s); ++i)
-      for (int j = 0; j <= i && !map.free(s); ++j) s = {map.width / 4 + j, map.height / 4 + i - j};
-    for (int i = 0; i < map.width && !map.free(g); ++i)
-      for (int j = 0; j <= i && !map.free(g); ++j) g = {3 * map.width / 4 - j, 3 * map.height / 4 - i + j};
+    // A long query: from the first free cell to the free cell farthest from it by geodesic distance.
+    int first = 0;
+    while (map.cells[static_cast<std::size_t>(first)] != Cell::Free) ++first;
+    s = map.cell_of(first);
+    const auto d = distance_field(map, s);
+    int far = first;
+    for (int i = 0; i < static_cast<int>(d.size()); ++i)
+      if (std::isfinite(d[i]) && d[i] > d[far]) far = i;
+    g = map.cell_of(far);
+    st.counters["path_cells"] = d[far];
   }
   for (auto _ : st) benchmark::DoNotOptimize(astar(map, s, g));
 }

@@ -10,6 +10,7 @@
 #include "experiments/reproduce.hpp"
 #include "experiments/run.hpp"
 #include "sim/plan/astar.hpp"
+#include "sim/robot/robot_model.hpp"
 #include "sim/world/world.hpp"
 #include "sim/world/yaml_reader.hpp"
 
@@ -26,9 +27,80 @@ static void print_map_summary(const GridMap& m) {
               m.count(Cell::Unknown));
 }
 
-int check(const std::vector<std::string>& files) {
+static const char* joint_type(RobotJoint::Type t) {
+  switch (t) {
+    case RobotJoint::Type::Fixed: return "fixed";
+    case RobotJoint::Type::Continuous: return "continuous";
+    case RobotJoint::Type::Revolute: return "revolute";
+    case RobotJoint::Type::Prismatic: return "prismatic";
+    case RobotJoint::Type::Other: return "other";
+  }
+  return "?";
+}
+
+int robot_info(const RobotInfoArgs& a) {
+  RobotLoadOptions opt;
+  opt.package_path = a.package_path;
+  const RobotModel r = load_robot(a.urdf, opt);
+  for (const auto& w : r.warnings) std::fprintf(stderr, "rlnav: warning: %s: %s\n", a.urdf.c_str(), w.c_str());
+  if (a.json) {
+    nlohmann::json j;
+    j["name"] = r.name;
+    j["file"] = r.file;
+    j["root"] = r.root;
+    j["mass"] = r.total_mass();
+    j["links"] = nlohmann::json::array();
+    for (const auto& l : r.links) {
+      const auto& p = r.X_RL.at(l.name).translation();
+      j["links"].push_back({{"name", l.name}, {"mass", l.mass}, {"visuals", l.visual.size()},
+                            {"collisions", l.collision.size()}, {"origin", {p.x(), p.y(), p.z()}}});
+    }
+    j["joints"] = nlohmann::json::array();
+    for (const auto& jt : r.joints)
+      j["joints"].push_back({{"name", jt.name}, {"type", joint_type(jt.type)}, {"parent", jt.parent}, {"child", jt.child},
+                             {"axis", {jt.axis.x(), jt.axis.y(), jt.axis.z()}}});
+    j["wheel_radius"] = r.wheels ? nlohmann::json(r.wheels->radius) : nlohmann::json(nullptr);
+    j["wheel_separation"] = r.wheels ? nlohmann::json(r.wheels->separation) : nlohmann::json(nullptr);
+    j["wheel_joints"] = r.wheels ? nlohmann::json({r.wheels->left_joint, r.wheels->right_joint}) : nlohmann::json(nullptr);
+    j["sensor_frames"] = nlohmann::json::object();
+    for (const auto& f : r.sensor_frames()) {
+      const auto& X = r.X_RL.at(f);
+      const double yaw = std::atan2(X.linear()(1, 0), X.linear()(0, 0));
+      j["sensor_frames"][f] = {{"xyz", {X.translation().x(), X.translation().y(), X.translation().z()}}, {"yaw", yaw}};
+    }
+    j["warnings"] = r.warnings;
+    std::printf("%s\n", j.dump(2).c_str());
+    return 0;
+  }
+  std::printf("%s: robot '%s', root '%s', %zu links, %zu joints, mass %.4f kg\n", a.urdf.c_str(), r.name.c_str(),
+              r.root.c_str(), r.links.size(), r.joints.size(), r.total_mass());
+  for (const auto& l : r.links)
+    std::printf("  link %-22s mass %.5f kg  %zu visual, %zu collision\n", l.name.c_str(), l.mass, l.visual.size(),
+                l.collision.size());
+  for (const auto& jt : r.joints)
+    std::printf("  joint %-21s %-10s %s -> %s\n", jt.name.c_str(), joint_type(jt.type), jt.parent.c_str(), jt.child.c_str());
+  if (r.wheels)
+    std::printf("  drive wheels: %s / %s, radius %.4f m, separation %.4f m\n", r.wheels->left_joint.c_str(),
+                r.wheels->right_joint.c_str(), r.wheels->radius, r.wheels->separation);
+  else
+    std::printf("  drive wheels: none found\n");
+  for (const auto& f : r.sensor_frames()) {
+    const auto& p = r.X_RL.at(f).translation();
+    std::printf("  sensor frame %s at (%.3f, %.3f, %.3f) m\n", f.c_str(), p.x(), p.y(), p.z());
+  }
+  return 0;
+}
+
+int check(const std::vector<std::string>& files, const std::vector<std::string>& package_path) {
   for (const auto& f : files) {
     const std::string ext = fs::path(f).extension().string();
+    if (ext == ".urdf") {
+      RobotInfoArgs ra;
+      ra.urdf = f;
+      ra.package_path = package_path;
+      robot_info(ra);
+      continue;
+    }
     if (ext == ".txt") {
       const GridMap m = load_ascii_map(f);
       std::printf("%s: ASCII map\n", f.c_str());
@@ -38,7 +110,7 @@ int check(const std::vector<std::string>& files) {
       continue;
     }
     if (ext != ".yaml" && ext != ".yml")
-      throw InputError(f + ": unknown file type '" + ext + "' (expected .txt map, .yaml map/world/run config)");
+      throw InputError(f + ": unknown file type '" + ext + "' (expected .txt map, .yaml map/world/run config, .urdf robot)");
     const YAML::Node n = load_yaml_file(f);
     if (!n.IsMap()) throw InputError(f + ": expected a mapping of keys");
     if (n["image"]) {

@@ -5,7 +5,13 @@
 
 namespace rlnav::cli {
 
-int check(const std::vector<std::string>& files);
+int check(const std::vector<std::string>& files, const std::vector<std::string>& package_path = {});
+struct RobotInfoArgs {
+  std::string urdf;
+  std::vector<std::string> package_path;
+  bool json = false;
+};
+int robot_info(const RobotInfoArgs& a);
 struct PlanArgs {
   std::string map, start, goal;
   bool json = false;

@@ -13,10 +13,18 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("rlnav 0.1.0"));
   int status = 0;
 
-  std::vector<std::string> check_files;
-  auto* check = app.add_subcommand("check", "Validate maps, worlds and run configs and print a summary of each");
-  check->add_option("files", check_files, "Files: ASCII maps (.txt), map_server maps, world files, run configs")
+  std::vector<std::string> check_files, check_pkg;
+  auto* check = app.add_subcommand("check", "Validate maps, worlds, run configs and robots and print a summary of each");
+  check->add_option("files", check_files, "Files: ASCII maps (.txt), map_server maps, world files, run configs, URDFs")
       ->required();
+  check->add_option("--package-path", check_pkg, "Folder containing ROS packages for package:// URIs (repeatable)");
+
+  cli::RobotInfoArgs ri;
+  auto* rinfo = app.add_subcommand("robot-info", "Links, joints, mass, drive wheels and sensor frames of a URDF");
+  rinfo->add_option("urdf", ri.urdf, "URDF file")->required();
+  rinfo->add_option("--package-path", ri.package_path,
+                    "Folder containing ROS packages for package:// URIs (repeatable; also RLNAV_PACKAGE_PATH)");
+  rinfo->add_flag("--json", ri.json, "Print JSON (keys wheel_radius, wheel_separation, mass, links, joints, ...)");
 
   cli::PlanArgs pa;
   auto* plan = app.add_subcommand("plan", "Shortest 8-connected path (A*, no corner cutting) between two cells");
@@ -56,7 +64,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    if (*check) status = cli::check(check_files);
+    if (*check) status = cli::check(check_files, check_pkg);
+    else if (*rinfo) status = cli::robot_info(ri);
     else if (*plan) status = cli::plan(pa);
     else if (*run) status = cli::run(ra);
     else if (*repro) status = cli::reproduce(rp, argv[0]);

@@ -1,0 +1,125 @@
+#include "sim/robot/robot_model.hpp"
+
+#include <gtest/gtest.h>
+
+#include "core/error.hpp"
+#include "test_util.hpp"
+
+namespace rlnav {
+
+static std::string ours() { return test::source_dir() + "/robots/turtlebot3_burger/turtlebot3_burger.urdf"; }
+
+TEST(RobotModel, OurBurgerMatchesItsSpecification) {
+  const RobotModel r = load_robot(ours());
+  EXPECT_NEAR(r.total_mass(), 1.0, 0.01);
+  ASSERT_TRUE(r.wheels);
+  EXPECT_DOUBLE_EQ(r.wheels->radius, 0.033);
+  EXPECT_NEAR(r.wheels->separation, 0.160, 1e-9);
+  EXPECT_EQ(r.wheels->left_joint, "wheel_left_joint");
+  EXPECT_EQ(r.root, "base_footprint");
+  EXPECT_NEAR(r.X_RL.at("base_scan").translation().z(), 0.172, 1e-9);
+  // Wheels touch the ground: centre height equals the radius.
+  EXPECT_NEAR(r.X_RL.at("wheel_left_link").translation().z(), 0.033, 1e-9);
+  const auto frames = r.sensor_frames();
+  for (const char* f : {"base_scan", "imu_link", "sonar_front", "sonar_front_left", "sonar_front_right"})
+    EXPECT_NE(std::find(frames.begin(), frames.end(), f), frames.end()) << f;
+  EXPECT_TRUE(r.warnings.empty());
+  const RobotLink* wheel = r.link("wheel_left_link");
+  ASSERT_TRUE(wheel && wheel->visual.size() == 1 && wheel->visual[0].geometry.mesh);
+  EXPECT_NEAR(wheel->visual[0].geometry.mesh->max().x(), 0.033, 1e-6);
+}
+
+TEST(RobotModel, RobotisBurgerLoadsFromThePackagePath) {
+  const std::string root = test::testdata_dir() + "/turtlebot3";
+  const std::string f = root + "/turtlebot3_description/urdf/turtlebot3_burger.urdf";
+  if (!std::filesystem::exists(f)) GTEST_SKIP() << "shared testdata absent";
+  RobotLoadOptions o;
+  o.package_path = {root};
+  const RobotModel r = load_robot(f, o);
+  ASSERT_TRUE(r.wheels);
+  EXPECT_DOUBLE_EQ(r.wheels->radius, 0.033);
+  EXPECT_NEAR(r.wheels->separation, 0.160, 1e-9);
+  EXPECT_EQ(r.link("base_scan") != nullptr, true);  // ${namespace} resolved to ""
+  ASSERT_EQ(r.warnings.size(), 1u);                  // the absent base mesh
+  EXPECT_NE(r.warnings[0].find("burger_base.stl"), std::string::npos);
+  const RobotLink* lds = r.link("base_scan");
+  ASSERT_TRUE(lds->visual[0].geometry.mesh);  // real STL, millimetres scaled to metres
+  EXPECT_LT(lds->visual[0].geometry.mesh->max().cwiseAbs().maxCoeff(), 0.1f);
+  EXPECT_THROW(load_robot(f), InputError);  // no package path: package not found
+}
+
+class BadUrdf : public ::testing::Test {
+ protected:
+  std::filesystem::path d;
+  void SetUp() override { d = test::temp_dir(); }
+  std::string error_of(const std::string& body) {
+    const std::string f = test::write(d / "r.urdf", "<?xml version=\"1.0\"?>\n<robot name=\"r\">\n" + body + "</robot>\n");
+    try {
+      load_robot(f);
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  }
+  static std::string link(const std::string& name, const std::string& mass = "1", const std::string& inertia =
+                              "ixx=\"0.1\" ixy=\"0\" ixz=\"0\" iyy=\"0.1\" iyz=\"0\" izz=\"0.1\"",
+                          const std::string& extra = "") {
+    return "<link name=\"" + name + "\"><inertial><mass value=\"" + mass + "\"/><inertia " + inertia +
+           "/></inertial>" + extra + "</link>\n";
+  }
+};
+
+TEST_F(BadUrdf, ValidOneLinkRobotLoads) { EXPECT_EQ(error_of(link("a")), ""); }
+
+TEST_F(BadUrdf, ErrorsNameTheProblem) {
+  EXPECT_NE(error_of(link("a") + "<joint name=\"j\" type=\"fixed\"><parent link=\"nope\"/><child link=\"a\"/></joint>")
+                .find("invalid URDF"),
+            std::string::npos);
+  EXPECT_NE(error_of(link("a", "-1")).find("mass must be positive"), std::string::npos);
+  EXPECT_NE(error_of(link("a", "1", "ixx=\"-0.1\" ixy=\"0\" ixz=\"0\" iyy=\"0.1\" iyz=\"0\" izz=\"0.1\"")).find("positive definite"),
+            std::string::npos);
+  EXPECT_NE(error_of(link("a", "1", "ixx=\"0.1\" ixy=\"0\" ixz=\"0\" iyy=\"0.1\" iyz=\"0\" izz=\"0.5\"")).find("triangle"),
+            std::string::npos);
+  EXPECT_NE(error_of(link("a", "nan")).find("mass"), std::string::npos);
+  EXPECT_NE(error_of(link("a", "1", "ixx=\"0.1\" ixy=\"0\" ixz=\"0\" iyy=\"0.1\" iyz=\"0\" izz=\"0.1\"",
+                          "<collision><geometry><mesh filename=\"missing.stl\"/></geometry></collision>"))
+                .find("collision mesh"),
+            std::string::npos);
+  EXPECT_NE(error_of(link("a", "1", "ixx=\"0.1\" ixy=\"0\" ixz=\"0\" iyy=\"0.1\" iyz=\"0\" izz=\"0.1\"",
+                          "<visual><geometry><mesh filename=\"package://no_such_pkg/m.stl\"/></geometry></visual>"))
+                .find("no_such_pkg"),
+            std::string::npos);
+  EXPECT_NE(error_of(link("a", "1", "ixx=\"0.1\" ixy=\"0\" ixz=\"0\" iyy=\"0.1\" iyz=\"0\" izz=\"0.1\"",
+                          "<collision><geometry><box size=\"0.1 0 0.1\"/></geometry></collision>"))
+                .find("box size"),
+            std::string::npos);
+  EXPECT_NE(error_of(link("a") + link("b") +
+                     "<joint name=\"j\" type=\"continuous\"><parent link=\"a\"/><child link=\"b\"/><axis xyz=\"0 0 0\"/></joint>")
+                .find("axis"),
+            std::string::npos);
+  EXPECT_NE(error_of(link("a") + "<link name=\"b\"/>" +
+                     "<joint name=\"j\" type=\"continuous\"><parent link=\"a\"/><child link=\"b\"/><axis xyz=\"0 0 1\"/></joint>")
+                .find("no <inertial>"),
+            std::string::npos);
+  EXPECT_NE(error_of("<link name=\"${unknown}a\"/>").find("${unknown}"), std::string::npos);
+  EXPECT_NE(error_of("<link name=\"a\"/>").find("no link with mass"), std::string::npos);
+}
+
+TEST_F(BadUrdf, MissingVisualMeshIsAWarning) {
+  const std::string f = test::write(d / "v.urdf", "<?xml version=\"1.0\"?><robot name=\"r\">" +
+                                                       link("a", "1", "ixx=\"0.1\" ixy=\"0\" ixz=\"0\" iyy=\"0.1\" iyz=\"0\" izz=\"0.1\"",
+                                                            "<visual><geometry><mesh filename=\"gone.obj\"/></geometry></visual>") +
+                                                       "</robot>");
+  const RobotModel r = load_robot(f);
+  ASSERT_EQ(r.warnings.size(), 1u);
+  EXPECT_NE(r.warnings[0].find("gone.obj"), std::string::npos);
+}
+
+TEST(PackagePath, FromEnvironment) {
+  setenv("RLNAV_PACKAGE_PATH", "/a:/b::/c", 1);
+  const auto p = package_path({"/x"});
+  unsetenv("RLNAV_PACKAGE_PATH");
+  EXPECT_EQ(p, (std::vector<std::string>{"/x", "/a", "/b", "/c"}));
+}
+
+}  // namespace rlnav
