@@ -8,7 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <mutex>
-#include <regex>
+#include <optional>
 
 #include "core/error.hpp"
 #include "core/fs.hpp"
@@ -30,23 +30,49 @@ class CaptureLog : public console_bridge::OutputHandler {
 
 std::mutex parse_mutex;  // console_bridge's handler is global
 
+// The value of attribute `name` inside one XML tag, or nullopt.
+std::optional<std::string> attribute(const std::string& tag, const std::string& name) {
+  const std::string key = name + "=\"";
+  for (std::size_t p = tag.find(key); p != std::string::npos; p = tag.find(key, p + 1)) {
+    if (p > 0 && !std::isspace(static_cast<unsigned char>(tag[p - 1]))) continue;
+    const auto b = p + key.size(), e = tag.find('"', b);
+    if (e == std::string::npos) return std::nullopt;
+    return tag.substr(b, e - b);
+  }
+  return std::nullopt;
+}
+
+// Every <prefix ...> tag of the document.
+std::vector<std::string> tags(const std::string& xml, const std::string& prefix) {
+  std::vector<std::string> out;
+  for (std::size_t p = xml.find(prefix); p != std::string::npos; p = xml.find(prefix, p + 1)) {
+    const auto e = xml.find('>', p);
+    if (e == std::string::npos) break;
+    out.push_back(xml.substr(p, e - p));
+  }
+  return out;
+}
+
 // Resolves the xacro leftovers that published URDFs carry: <xacro:arg name default>,
 // <xacro:property name value> with literal values or $(arg X), and ${name} uses of them.
+// (Hand-parsed: std::regex trips GCC 12's -Wmaybe-uninitialized under the sanitizers.)
 std::string expand_xacro_leftovers(std::string xml, const std::string& file) {
   std::map<std::string, std::string> args, props;
-  const std::regex arg_re(R"re(<xacro:arg\s+name="([^"]*)"\s+default="([^"]*)"\s*/>)re");
-  for (std::sregex_iterator it(xml.begin(), xml.end(), arg_re), end; it != end; ++it) args[(*it)[1]] = (*it)[2];
-  const std::regex prop_re(R"re(<xacro:property\s+name="([^"]*)"\s+value="([^"]*)"\s*/>)re");
-  for (std::sregex_iterator it(xml.begin(), xml.end(), prop_re), end; it != end; ++it) {
-    std::string v = (*it)[2];
-    const std::smatch* m = nullptr;
-    (void)m;
-    std::smatch am;
-    if (std::regex_match(v, am, std::regex(R"re(\$\(arg\s+([^)\s]+)\))re"))) {
-      if (!args.count(am[1])) throw InputError(file + ": xacro property '" + std::string((*it)[1]) + "' uses unknown arg '" + std::string(am[1]) + "'");
-      v = args[am[1]];
+  for (const auto& t : tags(xml, "<xacro:arg ")) {
+    const auto n = attribute(t, "name"), d = attribute(t, "default");
+    if (n && d) args[*n] = *d;
+  }
+  for (const auto& t : tags(xml, "<xacro:property ")) {
+    const auto n = attribute(t, "name");
+    auto v = attribute(t, "value");
+    if (!n || !v) continue;
+    if (v->rfind("$(arg ", 0) == 0 && v->back() == ')') {
+      std::string a = v->substr(6, v->size() - 7);
+      while (!a.empty() && std::isspace(static_cast<unsigned char>(a.back()))) a.pop_back();
+      if (!args.count(a)) throw InputError(file + ": xacro property '" + *n + "' uses unknown arg '" + a + "'");
+      v = args[a];
     }
-    props[(*it)[1]] = v;
+    props[*n] = *v;
   }
   std::string out;
   std::size_t pos = 0;
