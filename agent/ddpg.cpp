@@ -110,7 +110,10 @@ void DdpgLearner::update_on(const Batch& b) {
   sa_.topRows(obs_) = b.s;
   sa_.bottomRows(act_) = b.a;
   critic_step(critic_, critic_opt_, b);
-  if (per_) per_->update_priorities(b.idx, td_.cwiseAbs());
+  if (per_) {
+    td_abs_ = td_.cwiseAbs();
+    per_->update_priorities(b.idx, td_abs_);
+  }
   if (c_.td3) critic_step(critic2_, critic2_opt_, b);
   ++updates_;
 

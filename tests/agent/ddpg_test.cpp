@@ -108,6 +108,33 @@ TEST(Ddpg, SameSeedIsBitIdentical) {
   EXPECT_EQ(a.critic().params(), b.critic().params());
 }
 
+TEST(Ddpg, UpdatesDoNotAllocate) {
+#ifdef NDEBUG
+  GTEST_SKIP() << "Eigen's allocation check needs eigen_assert (a build without NDEBUG)";
+#else
+  for (bool td3 : {false, true})
+    for (bool per : {false, true}) {
+      DdpgConfig c = small();
+      c.hidden = 64;
+      c.batch = 64;
+      c.td3 = td3;
+      c.prioritized = per;
+      c.action_l2 = 0.1;
+      DdpgLearner l(30, 2, c, 11);
+      Rng rng(3);
+      Vec s = Vec::Random(30), a = Vec::Random(2);
+      for (int i = 0; i < 200; ++i) l.replay().add(s, a, 1.0f, s, i % 7 == 0, i % 11 == 0);
+      Batch b;
+      l.replay().sample(64, rng, b);
+      for (int k = 0; k < c.policy_delay; ++k) l.update_on(b);  // size every buffer (TD3: the actor's too)
+      Eigen::internal::set_is_malloc_allowed(false);
+      for (int k = 0; k < 4; ++k) l.update_on(b);  // eigen_assert aborts on any heap allocation
+      Eigen::internal::set_is_malloc_allowed(true);
+      SUCCEED();
+    }
+#endif
+}
+
 TEST(Ddpg, GreedyActionsStayInBounds) {
   DdpgLearner l(2, 2, small(), 10);
   Rng rng(1);
