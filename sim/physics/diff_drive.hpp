@@ -1,0 +1,44 @@
+#pragma once
+// The differential-drive controller: (v, omega) commands to wheel speeds, with the Burger's
+// limits. Pure kinematics, shared by the physics tier and its tests.
+namespace rlnav {
+
+struct DiffDriveLimits {
+  // TurtleBot3 Burger (ROBOTIS e-manual, "Specifications"): 0.22 m/s, 2.84 rad/s.
+  double v_max = 0.22;      // m/s
+  double omega_max = 2.84;  // rad/s
+  // Acceleration limits are not published; these let the Burger reach top speed in 0.2 s.
+  double a_max = 1.1;       // m/s^2
+  double alpha_max = 14.2;  // rad/s^2
+};
+
+struct WheelSpeeds {
+  double left = 0.0, right = 0.0;  // rad/s, positive drives forward
+};
+
+class DiffDrive {
+ public:
+  DiffDrive(double wheel_radius, double wheel_separation, DiffDriveLimits limits = {});
+
+  // Sets the target; values beyond the limits are clamped.
+  void command(double v, double omega);
+  // Moves the current (v, omega) towards the target within the acceleration limits over dt
+  // and returns the wheel speeds for it.
+  WheelSpeeds step(double dt);
+  void reset();
+
+  double v() const { return v_; }
+  double omega() const { return omega_; }
+  double target_v() const { return tv_; }
+  double target_omega() const { return tw_; }
+  WheelSpeeds wheels_for(double v, double omega) const;
+  // Body twist from wheel speeds (the inverse of wheels_for).
+  void twist_from(WheelSpeeds w, double& v, double& omega) const;
+
+ private:
+  double r_, sep_;
+  DiffDriveLimits lim_;
+  double v_ = 0, omega_ = 0, tv_ = 0, tw_ = 0;
+};
+
+}  // namespace rlnav
