@@ -19,7 +19,7 @@ DdpgLearner::DdpgLearner(int obs_dim, int act_dim, const DdpgConfig& c, std::uin
       actor_opt_(actor_.num_params(), static_cast<float>(c.actor_lr)),
       critic_opt_(critic_.num_params(), static_cast<float>(c.critic_lr)),
       critic2_opt_(c.td3 ? critic_.num_params() : 0, static_cast<float>(c.critic_lr)),
-      ou_(act_dim, c.ou), gauss_(act_dim, c.noise_sigma), mu_(act_dim) {
+      ou_(act_dim, c.ou), gauss_(act_dim, c.noise_sigma) {
   RLNAV_CHECK(obs_dim > 0 && act_dim > 0 && c.batch > 0 && c.buffer > 0);
   Rng init(seed, "ddpg_init");
   actor_.init(init);

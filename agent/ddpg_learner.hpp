@@ -48,7 +48,7 @@ class DdpgLearner final : public Learner {
   PrioritizedReplay* per_ = nullptr;  // replay_ when prioritized
   Batch batch_;
   Mat sa_, dq_, dmu_;
-  Vec y_, td_, td_abs_, mu_;
+  Vec y_, td_, td_abs_;
   long long updates_ = 0;
 };
 

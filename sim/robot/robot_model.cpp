@@ -262,12 +262,11 @@ RobotModel load_robot(const std::string& file, const RobotLoadOptions& opt) {
       L.inertia = X.linear() * I * X.linear().transpose();
       const Eigen::Vector3d p = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I).eigenvalues();
       const double tol = 1e-12 + 1e-9 * p.cwiseAbs().maxCoeff();
-      if (p.minCoeff() <= 0)
-        throw InputError(file + ": " + lw + ": inertia is not positive definite (principal moments " +
-                         std::to_string(p[0]) + ", " + std::to_string(p[1]) + ", " + std::to_string(p[2]) + ")");
+      const std::string moments = " (principal moments " + std::to_string(p[0]) + ", " + std::to_string(p[1]) +
+                                  ", " + std::to_string(p[2]) + ")";
+      if (p.minCoeff() <= 0) throw InputError(file + ": " + lw + ": inertia is not positive definite" + moments);
       if (p[0] + p[1] < p[2] - tol || p[0] + p[2] < p[1] - tol || p[1] + p[2] < p[0] - tol)
-        throw InputError(file + ": " + lw + ": inertia violates the triangle inequality (principal moments " +
-                         std::to_string(p[0]) + ", " + std::to_string(p[1]) + ", " + std::to_string(p[2]) + ")");
+        throw InputError(file + ": " + lw + ": inertia violates the triangle inequality" + moments);
     }
     for (std::size_t i = 0; i < l->visual_array.size(); ++i) {
       const auto& v = l->visual_array[i];

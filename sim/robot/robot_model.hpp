@@ -14,7 +14,7 @@ namespace rlnav {
 
 struct Geometry {
   enum class Type { Box, Cylinder, Sphere, Mesh } type = Type::Box;
-  Eigen::Vector3d size = Eigen::Vector3d::Zero();  // box edge lengths
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();  // box edge lengths, or a mesh's scale
   double radius = 0.0;                             // cylinder (along z), sphere
   double length = 0.0;                             // cylinder
   std::string mesh_file;                           // resolved path
