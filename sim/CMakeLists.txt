@@ -3,8 +3,21 @@ add_library(rlnav_sim STATIC
   plan/astar.cpp
   env/obstacle_track.cpp env/grid_env.cpp
   robot/mesh.cpp robot/robot_model.cpp
-  physics/wall_boxes.cpp physics/diff_drive.cpp)
+  physics/wall_boxes.cpp physics/diff_drive.cpp physics/robot_bodies.cpp physics/obstacle_path.cpp
+  physics/physics_sim.cpp)
 add_library(rlnav::sim ALIAS rlnav_sim)
 find_package(urdfdom REQUIRED)
 find_package(assimp REQUIRED)
-target_link_libraries(rlnav_sim PUBLIC rlnav::core yaml-cpp Eigen3::Eigen PRIVATE urdfdom::urdfdom_model assimp::assimp)
+
+# Bullet's double-precision build (Debian ships both): sensor geometry to well under a millimetre
+# across a map of hundreds of metres. Only physics_sim.cpp includes Bullet.
+find_path(BULLET_INCLUDE_DIR btBulletDynamicsCommon.h PATH_SUFFIXES bullet REQUIRED)
+foreach(_lib BulletDynamics BulletCollision LinearMath)
+  find_library(RLNAV_${_lib}_LIB ${_lib}-float64 REQUIRED)
+  list(APPEND RLNAV_BULLET_LIBS ${RLNAV_${_lib}_LIB})
+endforeach()
+target_include_directories(rlnav_sim SYSTEM PRIVATE ${BULLET_INCLUDE_DIR})
+target_compile_definitions(rlnav_sim PRIVATE BT_USE_DOUBLE_PRECISION)
+
+target_link_libraries(rlnav_sim PUBLIC rlnav::core yaml-cpp Eigen3::Eigen
+  PRIVATE urdfdom::urdfdom_model assimp::assimp ${RLNAV_BULLET_LIBS})

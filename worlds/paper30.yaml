@@ -6,6 +6,7 @@ wall_height: 0.5
 start: {cell: [2, 2], yaw: 0.0}
 goal: {cell: [26, 2]}
 goal_radius: 0.2
+robot: ../robots/turtlebot3_burger/turtlebot3_burger.urdf
 max_steps: 200                # about 4x the 47.7-cell optimum
 dynamic_obstacles:
   # Patrols the only gap over the barrier, across the optimal route, at half the robot's speed.

@@ -107,6 +107,20 @@ std::shared_ptr<const World> load_world(const std::string& file) {
     w->robot = resolve(y.get_string("robot"));
     if (!fs::exists(w->robot)) y.fail("robot", "file not found: " + w->robot);
   }
+  if (y.has("physics")) {
+    const YamlReader p = y.child("physics");
+    const double rate = p.get_double("rate_hz", 240.0);
+    if (!(rate >= 1 && rate <= 100000)) p.fail("rate_hz", "must be in 1..100000 (physics steps per second)");
+    w->physics_dt = 1.0 / rate;
+    w->control_dt = p.get_double("control_dt", 0.1);
+    if (!(w->control_dt > 0 && w->control_dt <= 10)) p.fail("control_dt", "must be in (0, 10] seconds");
+    const double n = w->control_dt * rate;
+    if (std::abs(n - std::round(n)) > 1e-6 * n || std::round(n) < 1)
+      p.fail("control_dt", "must be a whole multiple of the physics step 1/rate_hz (here " +
+                               std::to_string(n) + " physics steps)");
+    w->substeps = static_cast<int>(std::round(n));
+    p.finish();
+  }
   if (y.has("dynamic_obstacles")) {
     for (const YamlReader& o : y.children("dynamic_obstacles")) {
       DynamicObstacleSpec d;
@@ -116,6 +130,8 @@ std::shared_ptr<const World> load_world(const std::string& file) {
       if (d.speed_ratio <= 0 || d.speed_ratio > 1)
         o.fail("speed_ratio", "must be in (0, 1]: the obstacle is slower than the planning robot");
       d.loop = o.get_bool("loop", true);
+      d.height = o.get_double("height", 0.2);
+      if (d.height <= 0) o.fail("height", "must be positive");
       const YAML::Node wps = o.raw("waypoints");
       if (!wps.IsSequence() || wps.size() == 0) o.fail("waypoints", "expected a non-empty list of [x, y] cells");
       for (std::size_t i = 0; i < wps.size(); ++i) {

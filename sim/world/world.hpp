@@ -12,6 +12,7 @@ namespace rlnav {
 struct DynamicObstacleSpec {
   double radius = 0.1;             // metres (physics tier)
   double speed_ratio = 0.5;        // fraction of the planning robot's top speed; grid: cells per step
+  double height = 0.2;             // metres (physics tier): about a Burger's height, so a lidar sees it
   std::vector<CellXY> waypoints;   // cells
   bool loop = true;                // true: back to the first waypoint after the last; false: stop at the last
 };
@@ -27,6 +28,10 @@ struct World {
   double goal_radius = 0.2;        // metres
   int max_steps = 400;             // episode limit -> truncated
   std::string robot;               // resolved URDF path, empty when none
+  // Physics tier: fixed physics step and control step, the latter a whole number of the former.
+  double physics_dt = 1.0 / 240.0;  // seconds
+  double control_dt = 0.1;          // seconds
+  int substeps = 24;                // control_dt / physics_dt
   std::vector<DynamicObstacleSpec> dynamic_obstacles;
 };
 

@@ -29,7 +29,7 @@ const std::string src = RLNAV_SOURCE_DIR;
 
 TEST(Cli, HelpForEveryCommand) {
   EXPECT_EQ(rlnav("--help").status, 0);
-  for (const char* c : {"check", "plan", "run", "reproduce"}) {
+  for (const char* c : {"check", "plan", "run", "reproduce", "drive", "robot-info"}) {
     const auto r = rlnav(std::string(c) + " --help");
     EXPECT_EQ(r.status, 0) << c;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << c;
@@ -49,6 +49,37 @@ TEST(Cli, BadArgumentsExitTwo) {
   EXPECT_EQ(rlnav("run /nonexistent.yaml").status, 2);
   EXPECT_EQ(rlnav("check /nonexistent.txt").status, 2);
   EXPECT_EQ(rlnav("reproduce paper --seeds 0").status, 2);
+}
+
+TEST(Cli, DriveJson) {
+  const auto r = rlnav("drive --world " + src + "/worlds/paper30.yaml --cmd 0.2,0 --seconds 2 --json");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* k : {"x", "y", "yaw", "contact"}) EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_NEAR(j["x"].get<double>(), 0.625 + 0.38, 0.02);  // 2 s at 0.2 m/s less the 0.09 s ramp
+  EXPECT_TRUE(j["contact"].is_null());
+  // Into the south wall: a wall contact.
+  const auto w = rlnav("drive --world " + src + "/worlds/paper30.yaml --cmd 0,1.5708 --seconds 1 --json");
+  ASSERT_EQ(w.status, 0);
+  const double yaw = nlohmann::json::parse(w.out)["yaw"].get<double>();
+  EXPECT_NEAR(yaw, 1.5708 - 0.5 * 1.5708 * 1.5708 / 14.2, 0.05);
+  EXPECT_EQ(rlnav("drive --world " + src + "/worlds/paper30.yaml --cmd 0.2 --seconds 1").status, 2);
+  EXPECT_EQ(rlnav("drive --world " + src + "/worlds/paper30.yaml --cmd 0.2,x --seconds 1").status, 2);
+  EXPECT_EQ(rlnav("drive --world " + src + "/worlds/paper30.yaml --cmd 0.2,0 --seconds -1").status, 2);
+  const auto d = rlnav::test::temp_dir();
+  rlnav::test::write(d / "w.yaml", "map: " + src + "/worlds/paper30.txt\ncell_size: 0.25\nstart: {cell: [2, 2]}\n"
+                                   "goal: {cell: [26, 2]}\n");
+  const auto nr = rlnav("drive --world " + (d / "w.yaml").string() + " --cmd 0.2,0 --seconds 1");
+  EXPECT_EQ(nr.status, 2);
+  EXPECT_NE(nr.out.find("robot"), std::string::npos) << nr.out;
+}
+
+TEST(Cli, DriveIntoAWall) {
+  const auto r = rlnav("drive --world " + src + "/worlds/paper30.yaml --cmd -0.2,0 --seconds 4 --json");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["contact"], "wall");
+  EXPECT_GT(j["x"].get<double>(), 0.25);  // the west wall's face at x = 0.25 m
 }
 
 TEST(Cli, CheckSummarisesAndRejects) {

@@ -9,6 +9,7 @@
 #include "experiments/config.hpp"
 #include "experiments/run.hpp"
 #include "sim/env/grid_env.hpp"
+#include "sim/physics/physics_sim.hpp"
 #include "sim/plan/astar.hpp"
 #include "sim/world/world.hpp"
 
@@ -138,5 +139,45 @@ void BM_PerSample(benchmark::State& st) {
 BENCHMARK(BM_PerSample)->Arg(64)->Arg(256)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
+
+// One control step (24 physics substeps at 240 Hz) of the Burger in paper30 with its moving
+// obstacle, driving arcs in the open; the world is rebuilt (untimed) every 100 steps.
+void BM_PhysicsStep(benchmark::State& st) {
+  const auto w = load_world(src("worlds/paper30.yaml"));
+  PhysicsSim sim(w, std::make_shared<const RobotModel>(load_robot(w->robot)));
+  int i = 0;
+  for (auto _ : st) {
+    sim.step(0.2, 0.3);
+    if (++i % 100 == 0) {
+      st.PauseTiming();
+      sim.reset();
+      st.ResumeTiming();
+    }
+  }
+  st.counters["substeps"] = w->substeps;
+}
+BENCHMARK(BM_PhysicsStep)->Unit(benchmark::kMicrosecond);
+
+// Building the Bullet world (merged wall boxes, robot) for the 384x384 TurtleBot3 map.
+void BM_PhysicsBuildRosMap(benchmark::State& st) {
+  auto w = std::make_shared<World>();
+  try {
+    w->map = load_map(src("../shared/testdata/turtlebot3/map/map.yaml"));
+  } catch (const std::exception&) {
+    st.SkipWithError("shared testdata absent");
+    return;
+  }
+  int first = 0;
+  while (w->map.cells[static_cast<std::size_t>(first)] != Cell::Free) ++first;
+  w->start = w->map.cell_of(first);
+  auto robot = std::make_shared<const RobotModel>(load_robot(src("robots/turtlebot3_burger/turtlebot3_burger.urdf")));
+  int boxes = 0;
+  for (auto _ : st) {
+    PhysicsSim sim(w, robot);
+    boxes = sim.num_wall_boxes();
+  }
+  st.counters["wall_boxes"] = boxes;
+}
+BENCHMARK(BM_PhysicsBuildRosMap)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

@@ -9,6 +9,7 @@
 #include "experiments/config.hpp"
 #include "experiments/reproduce.hpp"
 #include "experiments/run.hpp"
+#include "sim/physics/physics_sim.hpp"
 #include "sim/plan/astar.hpp"
 #include "sim/robot/robot_model.hpp"
 #include "sim/world/world.hpp"
@@ -189,6 +190,48 @@ int plan(const PlanArgs& a) {
   } else {
     std::printf("length %.6f cells (%.6f m), %zu cells\n", p->length, p->length * m.resolution, p->cells.size());
     for (CellXY c : p->cells) std::printf("%d,%d\n", c.x, c.y);
+  }
+  return 0;
+}
+
+int drive(const DriveArgs& a) {
+  const auto world = load_world(a.world);
+  std::string urdf = a.robot.empty() ? world->robot : a.robot;
+  if (urdf.empty()) throw InputError(a.world + ": robot: missing (the URDF the physics tier drives); or pass --robot");
+  RobotLoadOptions ro;
+  ro.package_path = package_path(a.package_path);
+  auto robot = std::make_shared<const RobotModel>(load_robot(urdf, ro));
+  const auto [v, omega] = parse_double_pair(a.cmd, "--cmd");
+  if (!std::isfinite(a.seconds) || a.seconds < 0 || a.seconds > 1e6) throw InputError("--seconds: must be in [0, 1e6]");
+  PhysicsSim sim(world, robot);
+  const long long n = std::llround(a.seconds / world->control_dt);
+  Contacts seen;
+  for (long long i = 0; i < n; ++i) {
+    sim.step(v, omega);
+    seen.wall = seen.wall || sim.contacts().wall;
+    seen.obstacle = seen.obstacle || sim.contacts().obstacle;
+  }
+  const PlanarPose p = sim.pose();
+  const ContactKind last = sim.contacts().kind();
+  if (a.json) {
+    nlohmann::json j;
+    j["x"] = p.x;
+    j["y"] = p.y;
+    j["yaw"] = p.yaw;
+    j["contact"] = last == ContactKind::None ? nlohmann::json(nullptr) : nlohmann::json(contact_name(last));
+    j["touched_wall"] = seen.wall;
+    j["touched_obstacle"] = seen.obstacle;
+    j["time"] = sim.time();
+    j["steps"] = n;
+    j["v"] = sim.drive().v();
+    j["omega"] = sim.drive().omega();
+    j["wheel_angles"] = {sim.wheel_angle_left(), sim.wheel_angle_right()};
+    std::printf("%s\n", j.dump().c_str());
+  } else {
+    std::printf("after %.3f s (%lld control steps): x %.4f m, y %.4f m, yaw %.4f rad; contact %s "
+                "(touched a wall: %s, an obstacle: %s)\n",
+                sim.time(), n, p.x, p.y, p.yaw, contact_name(last), seen.wall ? "yes" : "no",
+                seen.obstacle ? "yes" : "no");
   }
   return 0;
 }

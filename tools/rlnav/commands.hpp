@@ -31,6 +31,14 @@ struct ReproduceArgs {
 };
 int reproduce(const ReproduceArgs& a, const std::string& self_exe);
 
+struct DriveArgs {
+  std::string world, cmd, robot;
+  std::vector<std::string> package_path;
+  double seconds = 0;
+  bool json = false;
+};
+int drive(const DriveArgs& a);
+
 // "X,Y" as two integers; InputError naming the option otherwise.
 std::pair<int, int> parse_int_pair(const std::string& s, const std::string& option);
 std::pair<double, double> parse_double_pair(const std::string& s, const std::string& option);

@@ -33,6 +33,15 @@ int main(int argc, char** argv) {
   plan->add_option("--goal", pa.goal, "Goal cell X,Y")->required();
   plan->add_flag("--json", pa.json, "Print {length_cells, length_m, path} as JSON");
 
+  cli::DriveArgs da;
+  auto* drv = app.add_subcommand("drive", "Drive the physics robot with a constant command from the world's start");
+  drv->add_option("--world", da.world, "World file (its robot: key names the URDF)")->required();
+  drv->add_option("--cmd", da.cmd, "Command V,OMEGA (m/s, rad/s; clamped to the robot's limits)")->required();
+  drv->add_option("--seconds", da.seconds, "Duration (rounded to whole control steps)")->required();
+  drv->add_option("--robot", da.robot, "URDF instead of the world's robot");
+  drv->add_option("--package-path", da.package_path, "Folder containing ROS packages for package:// URIs (repeatable)");
+  drv->add_flag("--json", da.json, "Print JSON: x, y, yaw, contact (\"wall\", \"obstacle\" or null), ...");
+
   cli::RunArgs ra;
   auto* run = app.add_subcommand("run", "Train one agent on one world and write a run folder");
   run->add_option("config", ra.config, "Run config (YAML)")->required();
@@ -67,6 +76,7 @@ int main(int argc, char** argv) {
     if (*check) status = cli::check(check_files, check_pkg);
     else if (*rinfo) status = cli::robot_info(ri);
     else if (*plan) status = cli::plan(pa);
+    else if (*drv) status = cli::drive(da);
     else if (*run) status = cli::run(ra);
     else if (*repro) status = cli::reproduce(rp, argv[0]);
   } catch (const InputError& e) {

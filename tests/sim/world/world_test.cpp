@@ -44,6 +44,21 @@ TEST_F(WorldFile, ExplicitPlacesCellAndXy) {
   EXPECT_FALSE(w->dynamic_obstacles[0].loop);
 }
 
+TEST_F(WorldFile, PhysicsSteps) {
+  const auto def = load_world(world("map: m.txt\ncell_size: 0.5\n"));
+  EXPECT_DOUBLE_EQ(def->physics_dt, 1.0 / 240);
+  EXPECT_DOUBLE_EQ(def->control_dt, 0.1);
+  EXPECT_EQ(def->substeps, 24);
+  const auto w = load_world(world("map: m.txt\ncell_size: 0.5\nphysics: {rate_hz: 500, control_dt: 0.05}\n"));
+  EXPECT_EQ(w->substeps, 25);
+  EXPECT_NE(error_of("map: m.txt\ncell_size: 1\nphysics: {rate_hz: 240, control_dt: 0.01}\n").find("whole multiple"),
+            std::string::npos);
+  EXPECT_NE(error_of("map: m.txt\ncell_size: 1\nphysics: {rate_hz: 0}\n").find("rate_hz"), std::string::npos);
+  EXPECT_NE(error_of("map: m.txt\ncell_size: 1\nphysics: {control_dt: -1}\n").find("control_dt"), std::string::npos);
+  EXPECT_NE(error_of("map: m.txt\ncell_size: 1\nphysics: {dt: 0.1}\n").find("unknown key 'physics.dt'"), std::string::npos);
+  EXPECT_NE(error_of("map: m.txt\ncell_size: 1\nrobot: none.urdf\n").find("none.urdf"), std::string::npos);
+}
+
 TEST_F(WorldFile, ValidationErrors) {
   EXPECT_NE(error_of("map: m.txt\n").find("cell_size"), std::string::npos);
   EXPECT_NE(error_of("map: m.txt\ncell_size: 0\n").find("positive"), std::string::npos);

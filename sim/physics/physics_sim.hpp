@@ -1,0 +1,100 @@
+#pragma once
+// The physics tier's mutable state (README, "Physics tier"): a Bullet world built from an
+// immutable World and RobotModel, rebuilt at every reset so that the same inputs give the same
+// trajectory bit for bit. Bullet stays behind this header (double-precision build).
+#include <Eigen/Geometry>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sim/physics/diff_drive.hpp"
+#include "sim/physics/obstacle_path.hpp"
+#include "sim/robot/robot_model.hpp"
+#include "sim/world/world.hpp"
+
+namespace rlnav {
+
+enum class ContactKind { None, Wall, Obstacle };
+const char* contact_name(ContactKind k);  // "wall", "obstacle", "none"
+
+struct Contacts {
+  bool wall = false, obstacle = false;
+  // One kind for reports: an obstacle (the other robot) outranks a wall.
+  ContactKind kind() const { return obstacle ? ContactKind::Obstacle : wall ? ContactKind::Wall : ContactKind::None; }
+};
+
+struct PhysicsOptions {
+  DiffDriveLimits limits;
+  // ROBOTIS XL430-W250-T, the Burger's wheel servo: stall torque 1.4 N m at 11.1 V (e-manual).
+  double wheel_torque_max = 1.4;  // N m
+  double wheel_friction = 1.0;
+  // Chassis and ball caster: a ball caster rolls, so it drags little.
+  double body_friction = 0.02;
+  int solver_iterations = 6;  // with servo_ki, 6 track the wheel speeds to 0.1% (README, "Physics tier")
+  // The servo's velocity loop: an integral term on the wheel-speed error removes the steady lag
+  // of Bullet's iterative motor constraint, as the XL430's velocity PI controller does.
+  double servo_ki = 20.0;  // 1/s
+  // Drive wheels touch the ground as spheres of the wheel radius (one exact contact point) rather
+  // than as their URDF cylinders, whose line contact Bullet approximates by jittering points.
+  bool sphere_wheels = true;
+};
+
+class PhysicsSim {
+ public:
+  PhysicsSim(std::shared_ptr<const World> world, std::shared_ptr<const RobotModel> robot, PhysicsOptions opt = {});
+  ~PhysicsSim();
+  PhysicsSim(const PhysicsSim&) = delete;
+  PhysicsSim& operator=(const PhysicsSim&) = delete;
+
+  // Rebuilds the Bullet world with the robot at rest at the world's start, or at `pose`.
+  void reset();
+  void reset(PlanarPose pose);
+  // One control step: the command (clamped to the limits) through the diff-drive controller for
+  // world.substeps physics steps. contacts() then holds what touched the robot during it.
+  void step(double v, double omega);
+  // Called after every physics substep with its index in the control step (sensors sampling
+  // faster than the control rate).
+  std::function<void(int)> on_substep;
+
+  const World& world() const { return *world_; }
+  const RobotModel& robot() const { return *robot_; }
+  const PhysicsOptions& options() const { return opt_; }
+  const DiffDrive& drive() const { return drive_; }
+  double time() const { return time_; }
+  long long steps() const { return steps_; }
+  const Contacts& contacts() const { return contacts_; }
+
+  // Ground truth: the root link's planar pose, any link's pose, velocities in the world frame.
+  PlanarPose pose() const;
+  Eigen::Isometry3d link_pose(const std::string& link) const;
+  // Velocities of links on the base body (where sensors mount): of the link frame's origin.
+  bool on_base(const std::string& link) const;
+  Eigen::Vector3d point_velocity(const std::string& link) const;
+  Eigen::Vector3d angular_velocity(const std::string& link) const;
+  // Accumulated drive-wheel angles (rad), positive forward; 0 at reset.
+  double wheel_angle_left() const;
+  double wheel_angle_right() const;
+  std::vector<PlanarPose> obstacle_poses() const;
+  const std::vector<ObstaclePath>& obstacle_paths() const { return paths_; }
+
+  // Bullet's ray cast against walls, ground and obstacles (never the robot): the hit fraction
+  // along from -> to, or nothing. The reference the sensors' fast paths are tested against.
+  std::optional<double> ray_cast(const Eigen::Vector3d& from, const Eigen::Vector3d& to) const;
+  int num_wall_boxes() const;
+
+ private:
+  struct Impl;
+  std::shared_ptr<const World> world_;
+  std::shared_ptr<const RobotModel> robot_;
+  PhysicsOptions opt_;
+  DiffDrive drive_;
+  std::vector<ObstaclePath> paths_;
+  std::unique_ptr<Impl> impl_;
+  double time_ = 0;
+  long long steps_ = 0;
+  Contacts contacts_;
+};
+
+}  // namespace rlnav

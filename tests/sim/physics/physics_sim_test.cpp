@@ -1,0 +1,258 @@
+#include "sim/physics/physics_sim.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <numbers>
+
+#include "core/error.hpp"
+#include "sim/physics/wall_boxes.hpp"
+#include "test_util.hpp"
+
+namespace rlnav {
+
+namespace {
+
+const std::string kBurger = test::source_dir() + "/robots/turtlebot3_burger/turtlebot3_burger.urdf";
+
+std::shared_ptr<const RobotModel> burger() {
+  static auto r = std::make_shared<const RobotModel>(load_robot(kBurger));
+  return r;
+}
+
+// A 40 x 12 room of 0.25 m cells (10 m x 3 m inside the border), start at cell (2, 6).
+std::shared_ptr<const World> room(const std::string& extra = "", const std::string& rows_override = "") {
+  const auto d = test::temp_dir();
+  std::string map;
+  for (int y = 0; y < 12; ++y) {
+    std::string row(40, '.');
+    if (y == 0 || y == 11) row = std::string(40, '#');
+    row[0] = row[39] = '#';
+    map += row + "\n";
+  }
+  if (!rows_override.empty()) map = rows_override;
+  test::write(d / "room.txt", map);
+  return load_world(test::write(d / "room.yaml", "map: room.txt\ncell_size: 0.25\nstart: {cell: [2, 6], yaw: 0}\n"
+                                                  "goal: {cell: [30, 6]}\nrobot: " + kBurger + "\n" + extra));
+}
+
+double unwrap_add(double& total, double& prev, double yaw) {
+  total += std::remainder(yaw - prev, 2 * std::numbers::pi);
+  prev = yaw;
+  return total;
+}
+
+}  // namespace
+
+TEST(PhysicsSim, StraightLineCoversTheCommandedDistance) {
+  PhysicsSim sim(room(), burger());
+  const PlanarPose p0 = sim.pose();
+  EXPECT_NEAR(p0.x, 0.625, 1e-12);
+  for (int i = 0; i < 50; ++i) sim.step(0.2, 0.0);  // 5 s
+  const PlanarPose p = sim.pose();
+  EXPECT_NEAR(std::hypot(p.x - p0.x, p.y - p0.y), 1.0, 0.03);
+  EXPECT_NEAR(p.y, p0.y, 0.01);
+  EXPECT_NEAR(p.yaw, 0.0, 0.01);
+  // Encoders agree with the distance: no slip on a straight line.
+  EXPECT_NEAR(0.033 * (sim.wheel_angle_left() + sim.wheel_angle_right()) / 2, p.x - p0.x, 0.005);
+  EXPECT_FALSE(sim.contacts().wall);
+}
+
+TEST(PhysicsSim, TurnsPiInPiSeconds) {
+  // 3 substeps per control step so that pi seconds is close to whole steps.
+  PhysicsSim sim(room("physics: {rate_hz: 240, control_dt: 0.0125}\n"), burger());
+  double total = 0, prev = sim.pose().yaw;
+  const int n = static_cast<int>(std::lround(std::numbers::pi / 0.0125));
+  for (int i = 0; i < n; ++i) {
+    sim.step(0.0, 1.0);
+    unwrap_add(total, prev, sim.pose().yaw);
+  }
+  EXPECT_NEAR(total, std::numbers::pi, 0.03 * std::numbers::pi);
+  EXPECT_LT(std::hypot(sim.pose().x - 0.625, sim.pose().y - 1.625), 0.01);  // turned in place
+}
+
+TEST(PhysicsSim, ArcsFollowTheUnicycleModel) {
+  for (auto [v, w] : {std::pair{0.15, 0.5}, std::pair{0.2, -1.0}, std::pair{0.1, 2.0}}) {
+    PhysicsSim sim(room(), burger());
+    const PlanarPose p0 = sim.pose();
+    // The unicycle model driven by the same limited (v, omega) profile.
+    DiffDrive ref(0.033, 0.160);
+    ref.command(v, w);
+    double x = p0.x, y = p0.y, th = p0.yaw, path = 0;
+    for (int i = 0; i < 40; ++i) {
+      sim.step(v, w);
+      for (int s = 0; s < 24; ++s) {
+        ref.step(1.0 / 240);
+        x += ref.v() * std::cos(th) / 240;
+        y += ref.v() * std::sin(th) / 240;
+        th += ref.omega() / 240;
+        path += std::abs(ref.v()) / 240;
+      }
+    }
+    const PlanarPose p = sim.pose();
+    EXPECT_LT(std::hypot(p.x - x, p.y - y), 0.05 * path) << v << "," << w;
+    EXPECT_LT(std::abs(std::remainder(p.yaw - th, 2 * std::numbers::pi)), 0.05 * std::abs(w) * 4.0) << v << "," << w;
+  }
+}
+
+TEST(PhysicsSim, CommandsAboveTheLimitsAreClamped) {
+  PhysicsSim sim(room(), burger());
+  for (int i = 0; i < 10; ++i) sim.step(1.0, 0.0);
+  EXPECT_DOUBLE_EQ(sim.drive().v(), 0.22);
+  const double x0 = sim.pose().x;
+  for (int i = 0; i < 10; ++i) sim.step(1.0, 0.0);  // 1 s at top speed
+  EXPECT_NEAR(sim.pose().x - x0, 0.22, 0.22 * 0.03);
+  sim.reset();
+  double total = 0, prev = sim.pose().yaw;
+  for (int i = 0; i < 10; ++i) sim.step(0.0, -10.0);
+  EXPECT_DOUBLE_EQ(sim.drive().omega(), -2.84);
+  const double t0 = unwrap_add(total, prev, sim.pose().yaw);
+  for (int i = 0; i < 5; ++i) sim.step(0.0, -10.0);
+  EXPECT_NEAR(unwrap_add(total, prev, sim.pose().yaw) - t0, -2.84 * 0.5, 2.84 * 0.5 * 0.03);
+}
+
+TEST(PhysicsSim, DrivingIntoAWallReportsItAndStops) {
+  // A wall 4 cells ahead: its face at x = 1.5 m.
+  std::string rows;
+  for (int y = 0; y < 12; ++y) {
+    std::string row(40, '.');
+    if (y == 0 || y == 11) row = std::string(40, '#');
+    row[0] = row[39] = '#';
+    row[6] = '#';
+    rows += row + "\n";
+  }
+  PhysicsSim sim(room("", rows), burger());
+  EXPECT_FALSE(sim.contacts().wall);
+  bool touched = false;
+  for (int i = 0; i < 80; ++i) {
+    sim.step(0.2, 0.0);
+    touched = touched || sim.contacts().wall;
+    EXPECT_FALSE(sim.contacts().obstacle);
+  }
+  EXPECT_TRUE(touched);
+  EXPECT_TRUE(sim.contacts().wall);  // still pushing against it
+  EXPECT_EQ(sim.contacts().kind(), ContactKind::Wall);
+  // The chassis front is 0.038 m ahead of base_footprint.
+  EXPECT_LT(sim.pose().x, 1.5 - 0.038 + 0.005);
+  EXPECT_GT(sim.pose().x, 1.5 - 0.038 - 0.02);
+}
+
+TEST(PhysicsSim, MovingObstacleIsKinematicAndReported) {
+  // The obstacle sweeps across the robot's start along x = 1.125 m; the robot drives into its path.
+  PhysicsSim sim(room("dynamic_obstacles:\n  - {radius: 0.1, speed_ratio: 0.5, waypoints: [[4, 2], [4, 9]], loop: true}\n"),
+                 burger());
+  ASSERT_EQ(sim.obstacle_poses().size(), 1u);
+  EXPECT_NEAR(sim.obstacle_paths()[0].speed(), 0.11, 1e-12);
+  const PlanarPose o0 = sim.obstacle_poses()[0];
+  EXPECT_NEAR(o0.x, 1.125, 1e-12);
+  EXPECT_NEAR(o0.y, 0.625, 1e-12);
+  bool hit = false;
+  for (int i = 0; i < 120 && !hit; ++i) {
+    sim.step(i < 25 ? 0.2 : 0.0, 0.0);
+    hit = sim.contacts().obstacle;
+    EXPECT_FALSE(sim.contacts().wall);
+  }
+  EXPECT_TRUE(hit);
+  EXPECT_EQ(sim.contacts().kind(), ContactKind::Obstacle);
+  // Kinematic: the robot does not slow it.
+  const PlanarPose o = sim.obstacle_poses()[0];
+  EXPECT_NEAR(o.y, 0.625 + 0.11 * sim.time(), 1e-9);
+}
+
+TEST(PhysicsSim, IdenticalRunsAreBitIdentical) {
+  auto world = room("dynamic_obstacles:\n  - {radius: 0.1, speed_ratio: 0.5, waypoints: [[8, 2], [8, 9]]}\n");
+  auto trace = [&](PhysicsSim& sim) {
+    std::vector<double> out;
+    for (int i = 0; i < 60; ++i) {
+      sim.step(0.05 + 0.003 * i, std::sin(0.3 * i));
+      const PlanarPose p = sim.pose();
+      out.insert(out.end(), {p.x, p.y, p.yaw, sim.wheel_angle_left(), sim.wheel_angle_right(),
+                             static_cast<double>(sim.contacts().kind())});
+    }
+    return out;
+  };
+  PhysicsSim a(world, burger());
+  const auto ta = trace(a);
+  PhysicsSim b(world, burger());
+  const auto tb = trace(b);
+  a.reset();
+  const auto ta2 = trace(a);
+  ASSERT_EQ(ta.size(), tb.size());
+  EXPECT_EQ(std::memcmp(ta.data(), tb.data(), ta.size() * sizeof(double)), 0);
+  EXPECT_EQ(std::memcmp(ta.data(), ta2.data(), ta.size() * sizeof(double)), 0);
+}
+
+TEST(PhysicsSim, ResetPlacesTheRobotAtRest) {
+  PhysicsSim sim(room(), burger());
+  for (int i = 0; i < 10; ++i) sim.step(0.2, 0.5);
+  sim.reset({2.0, 1.5, 1.0});
+  EXPECT_DOUBLE_EQ(sim.time(), 0.0);
+  EXPECT_EQ(sim.drive().v(), 0.0);
+  EXPECT_NEAR(sim.pose().x, 2.0, 1e-12);
+  EXPECT_NEAR(sim.pose().yaw, 1.0, 1e-12);
+  EXPECT_EQ(sim.wheel_angle_left(), 0.0);
+  // Sensor frames from the URDF: the lidar 0.172 m above the ground.
+  EXPECT_NEAR(sim.link_pose("base_scan").translation().z(), 0.172, 1e-9);
+  sim.step(0, 0);
+  EXPECT_NEAR(sim.point_velocity("imu_link").norm(), 0.0, 1e-3);
+}
+
+TEST(PhysicsSim, RayCastsSeeWallsNotTheRobot) {
+  PhysicsSim sim(room(), burger());
+  // From inside the robot's lidar towards +x: the east wall's face at x = 39 * 0.25 = 9.75 m.
+  const Eigen::Vector3d from = sim.link_pose("base_scan").translation();
+  const auto f = sim.ray_cast(from, from + Eigen::Vector3d(20, 0, 0));
+  ASSERT_TRUE(f);
+  EXPECT_NEAR(*f * 20, 9.75 - from.x(), 1e-3);
+  EXPECT_FALSE(sim.ray_cast(from, from + Eigen::Vector3d(1, 0, 0)));
+}
+
+TEST(PhysicsSim, PaperWorldHasItsRobotAndFewWallBodies) {
+  auto w = load_world(test::source_dir() + "/worlds/paper30.yaml");
+  ASSERT_FALSE(w->robot.empty());
+  PhysicsSim sim(w, std::make_shared<const RobotModel>(load_robot(w->robot)));
+  EXPECT_EQ(sim.num_wall_boxes(), static_cast<int>(merge_blocked_cells(w->map).size()));
+  EXPECT_EQ(w->substeps, 24);
+}
+
+TEST(PhysicsSim, RosMapAndRobotisBurgerDrive) {
+  const std::string root = test::testdata_dir() + "/turtlebot3";
+  if (!std::filesystem::exists(root + "/map/map.yaml")) GTEST_SKIP() << "shared testdata absent";
+  // A start with free space around it and 0.5 m ahead (+x).
+  const GridMap m = load_map(root + "/map/map.yaml");
+  auto clear = [&](int cx, int cy) {
+    for (int y = cy - 6; y <= cy + 6; ++y)
+      for (int x = cx - 6; x <= cx + 16; ++x)
+        if (!m.free(x, y)) return false;
+    return true;
+  };
+  CellXY start{-1, -1};
+  for (int y = 0; y < m.height && start.x < 0; ++y)
+    for (int x = 0; x < m.width && start.x < 0; ++x)
+      if (clear(x, y)) start = {x, y};
+  ASSERT_GE(start.x, 0);
+  const auto d = test::temp_dir();
+  auto w = load_world(test::write(d / "w.yaml", "map: " + root + "/map/map.yaml\nstart: {cell: [" +
+                                                std::to_string(start.x) + ", " + std::to_string(start.y) +
+                                                "]}\ngoal: {cell: [" + std::to_string(start.x + 10) + ", " +
+                                                std::to_string(start.y) + "]}\n"));
+  RobotLoadOptions o;
+  o.package_path = {root};
+  auto r = std::make_shared<const RobotModel>(load_robot(root + "/turtlebot3_description/urdf/turtlebot3_burger.urdf", o));
+  PhysicsSim sim(w, r);
+  EXPECT_EQ(sim.num_wall_boxes(), static_cast<int>(merge_blocked_cells(w->map).size()));
+  const PlanarPose p0 = sim.pose();
+  for (int i = 0; i < 10; ++i) sim.step(0.1, 0.0);
+  EXPECT_GT(sim.pose().x - p0.x, 0.08);
+}
+
+TEST(PhysicsSim, RobotWithoutDriveWheelsIsAnInputError) {
+  const auto d = test::temp_dir();
+  const std::string urdf = test::write(d / "box.urdf", R"(<robot name="b"><link name="a"><inertial><mass value="1"/>
+    <inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>
+    <collision><geometry><box size="0.1 0.1 0.1"/></geometry></collision></link></robot>)");
+  EXPECT_THROW(PhysicsSim(room(), std::make_shared<const RobotModel>(load_robot(urdf))), InputError);
+}
+
+}  // namespace rlnav
