@@ -4,7 +4,9 @@ add_library(rlnav_sim STATIC
   env/obstacle_track.cpp env/grid_env.cpp
   robot/mesh.cpp robot/robot_model.cpp
   physics/wall_boxes.cpp physics/diff_drive.cpp physics/robot_bodies.cpp physics/obstacle_path.cpp
-  physics/physics_sim.cpp)
+  physics/physics_sim.cpp
+  sensors/raycast.cpp sensors/sensors.cpp
+  fusion/ekf.cpp fusion/state_vector.cpp fusion/pipeline.cpp)
 add_library(rlnav::sim ALIAS rlnav_sim)
 find_package(urdfdom REQUIRED)
 find_package(assimp REQUIRED)

@@ -5,6 +5,7 @@
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+#include <BulletCollision/NarrowPhaseCollision/btRaycastCallback.h>
 #include <btBulletDynamicsCommon.h>
 
 #include <algorithm>
@@ -389,6 +390,8 @@ std::vector<PlanarPose> PhysicsSim::obstacle_poses() const {
 
 std::optional<double> PhysicsSim::ray_cast(const Eigen::Vector3d& from, const Eigen::Vector3d& to) const {
   NotRobotRay cb(bt(from), bt(to));
+  // GJK convex cast: the default sub-simplex cast is centimetres off at box corners.
+  cb.m_flags = btTriangleRaycastCallback::kF_UseGjkConvexCastRaytest;
   impl_->dyn->rayTest(bt(from), bt(to), cb);
   if (!cb.hasHit()) return std::nullopt;
   return cb.m_closestHitFraction;

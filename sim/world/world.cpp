@@ -107,6 +107,7 @@ std::shared_ptr<const World> load_world(const std::string& file) {
     w->robot = resolve(y.get_string("robot"));
     if (!fs::exists(w->robot)) y.fail("robot", "file not found: " + w->robot);
   }
+  if (y.has("sensors")) (void)y.raw("sensors");  // read by load_sensor_config (sim/sensors)
   if (y.has("physics")) {
     const YamlReader p = y.child("physics");
     const double rate = p.get_double("rate_hz", 240.0);

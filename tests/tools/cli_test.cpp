@@ -29,7 +29,7 @@ const std::string src = RLNAV_SOURCE_DIR;
 
 TEST(Cli, HelpForEveryCommand) {
   EXPECT_EQ(rlnav("--help").status, 0);
-  for (const char* c : {"check", "plan", "run", "reproduce", "drive", "robot-info"}) {
+  for (const char* c : {"check", "plan", "run", "reproduce", "drive", "sense", "robot-info"}) {
     const auto r = rlnav(std::string(c) + " --help");
     EXPECT_EQ(r.status, 0) << c;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << c;
@@ -72,6 +72,31 @@ TEST(Cli, DriveJson) {
   const auto nr = rlnav("drive --world " + (d / "w.yaml").string() + " --cmd 0.2,0 --seconds 1");
   EXPECT_EQ(nr.status, 2);
   EXPECT_NE(nr.out.find("robot"), std::string::npos) << nr.out;
+}
+
+TEST(Cli, SenseJson) {
+  const auto r = rlnav("sense --world " + src + "/worlds/paper30.yaml --noise off --json");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* k : {"lidar", "ultrasonic", "imu", "encoders", "state"}) EXPECT_TRUE(j.contains(k)) << k;
+  for (const char* k : {"angle_min", "angle_increment", "range_min", "range_max", "ranges", "origin"})
+    EXPECT_TRUE(j["lidar"].contains(k)) << k;
+  EXPECT_EQ(j["lidar"]["ranges"].size(), 360u);
+  EXPECT_NEAR(j["lidar"]["origin"]["z"].get<double>(), 0.172, 1e-9);
+  // Looking north from the start the room is 6.6 m deep: beyond 3.5 m, printed as null.
+  EXPECT_TRUE(j["lidar"]["ranges"][90].is_null());
+  EXPECT_NEAR(j["imu"]["linear_acceleration"][2].get<double>(), 9.80665, 1e-9);
+  EXPECT_EQ(j["ultrasonic"].size(), 3u);
+  EXPECT_EQ(j["state"]["names"].size(), j["state"]["values"].size());
+  // Noise on: seeded, repeatable, and different from noise off.
+  const auto a = rlnav("sense --world " + src + "/worlds/paper30.yaml --pose 2.0,1.0,0.5 --seed 3 --json");
+  const auto b = rlnav("sense --world " + src + "/worlds/paper30.yaml --pose 2.0,1.0,0.5 --seed 3 --json");
+  ASSERT_EQ(a.status, 0) << a.out;
+  EXPECT_EQ(a.out, b.out);
+  EXPECT_NEAR(nlohmann::json::parse(a.out)["pose"]["yaw"].get<double>(), 0.5, 1e-9);
+  EXPECT_EQ(rlnav("sense --world " + src + "/worlds/paper30.yaml --pose 0.1,0.1,0 --json").status, 2);
+  EXPECT_EQ(rlnav("sense --world " + src + "/worlds/paper30.yaml --pose 1,2 --json").status, 2);
+  EXPECT_EQ(rlnav("sense --world " + src + "/worlds/paper30.yaml --noise maybe --json").status, 2);
 }
 
 TEST(Cli, DriveIntoAWall) {

@@ -9,6 +9,7 @@
 #include "experiments/config.hpp"
 #include "experiments/run.hpp"
 #include "sim/env/grid_env.hpp"
+#include "sim/fusion/pipeline.hpp"
 #include "sim/physics/physics_sim.hpp"
 #include "sim/plan/astar.hpp"
 #include "sim/world/world.hpp"
@@ -179,5 +180,42 @@ void BM_PhysicsBuildRosMap(benchmark::State& st) {
   st.counters["wall_boxes"] = boxes;
 }
 BENCHMARK(BM_PhysicsBuildRosMap)->Unit(benchmark::kMillisecond);
+
+// One 360-beam LDS-01 scan in paper30 (exact grid traversal plus the moving obstacle), noise on.
+void BM_LidarScan(benchmark::State& st) {
+  const auto w = load_world(src("worlds/paper30.yaml"));
+  PhysicsSim sim(w, std::make_shared<const RobotModel>(load_robot(w->robot)));
+  for (int i = 0; i < 20; ++i) sim.step(0.2, 0.2);
+  const Raycaster2D rc(w->map);
+  LidarConfig c;
+  c.beams = static_cast<int>(st.range(0));
+  const Eigen::Isometry3d X = sim.link_pose("base_scan");
+  std::vector<Circle> circles;
+  for (const auto& p : sim.obstacle_poses()) circles.push_back({p.x, p.y, w->dynamic_obstacles[0].radius});
+  Rng rng(1);
+  for (auto _ : st) benchmark::DoNotOptimize(scan_lidar(rc, c, X, circles, &rng));
+}
+BENCHMARK(BM_LidarScan)->Arg(360)->Unit(benchmark::kMicrosecond);
+
+// All sensors (lidar, three sonars, encoders, the IMU's step mean), odometry, the EKF and the
+// state vector for one control step. Untimed: the physics step, with the IMU's 24 samples that
+// the substep hook takes inside it.
+void BM_SenseAll(benchmark::State& st) {
+  const auto w = load_world(src("worlds/paper30.yaml"));
+  PhysicsSim sim(w, std::make_shared<const RobotModel>(load_robot(w->robot)));
+  SensorSuite sensors(sim, SensorConfig{}, 1);
+  Perception per(sensors, sim);
+  int i = 0;
+  for (auto _ : st) {
+    st.PauseTiming();
+    sim.step(0.2, 0.3);
+    if (++i % 100 == 0) sim.reset();
+    st.ResumeTiming();
+    sensors.sense();
+    per.update(0.2, 0.3);
+    benchmark::DoNotOptimize(per.state().data());
+  }
+}
+BENCHMARK(BM_SenseAll)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();

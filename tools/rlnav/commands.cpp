@@ -9,6 +9,7 @@
 #include "experiments/config.hpp"
 #include "experiments/reproduce.hpp"
 #include "experiments/run.hpp"
+#include "sim/fusion/pipeline.hpp"
 #include "sim/physics/physics_sim.hpp"
 #include "sim/plan/astar.hpp"
 #include "sim/robot/robot_model.hpp"
@@ -147,6 +148,29 @@ std::pair<int, int> parse_int_pair(const std::string& s, const std::string& opti
   return {static_cast<int>(a), static_cast<int>(b)};
 }
 
+std::vector<double> parse_doubles(const std::string& s, const std::string& option, std::size_t n) {
+  std::vector<double> out;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = s.find(',', start);
+    const std::string t = s.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    std::size_t used = 0;
+    double v = 0;
+    try {
+      v = std::stod(t, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (t.empty() || used != t.size() || !std::isfinite(v))
+      throw InputError(option + " '" + s + "': '" + t + "' is not a finite number");
+    out.push_back(v);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  if (out.size() != n) throw InputError(option + " '" + s + "': expected " + std::to_string(n) + " comma-separated numbers");
+  return out;
+}
+
 std::pair<double, double> parse_double_pair(const std::string& s, const std::string& option) {
   const auto comma = s.find(',');
   if (comma == std::string::npos) throw InputError(option + " '" + s + "': expected X,Y");
@@ -194,13 +218,65 @@ int plan(const PlanArgs& a) {
   return 0;
 }
 
+static std::shared_ptr<const RobotModel> world_robot(const World& world, const std::string& override_urdf,
+                                                     const std::vector<std::string>& pkg) {
+  const std::string urdf = override_urdf.empty() ? world.robot : override_urdf;
+  if (urdf.empty()) throw InputError(world.file + ": robot: missing (the URDF the physics tier drives); or pass --robot");
+  RobotLoadOptions ro;
+  ro.package_path = package_path(pkg);
+  return std::make_shared<const RobotModel>(load_robot(urdf, ro));
+}
+
+static nlohmann::json finite_or_null(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+
+int sense(const SenseArgs& a) {
+  const auto world = load_world(a.world);
+  auto robot = world_robot(*world, a.robot, a.package_path);
+  SensorConfig sc = load_sensor_config(a.world);
+  if (a.noise != "on" && a.noise != "off") throw InputError("--noise '" + a.noise + "': expected on or off");
+  if (a.noise == "off") sc.noise = false;
+  PhysicsSim sim(world, robot);
+  if (!a.pose.empty()) {
+    const auto xyz = parse_doubles(a.pose, "--pose", 3);
+    const CellXY c = world->map.cell_at(xyz[0], xyz[1]);
+    if (!world->map.free(c)) throw InputError("--pose " + a.pose + ": not in a free cell of " + a.world);
+    sim.reset({xyz[0], xyz[1], xyz[2]});
+  }
+  SensorSuite sensors(sim, sc, static_cast<std::uint64_t>(a.seed));
+  Perception perception(sensors, sim);
+  nlohmann::json j;
+  const LaserScan& s = sensors.lidar();
+  j["lidar"] = {{"angle_min", s.angle_min}, {"angle_max", s.angle_max}, {"angle_increment", s.angle_increment},
+                {"range_min", s.range_min}, {"range_max", s.range_max},
+                {"origin", {{"x", s.x}, {"y", s.y}, {"z", s.z}, {"yaw", s.yaw}}}};
+  j["lidar"]["ranges"] = nlohmann::json::array();
+  for (double r : s.ranges) j["lidar"]["ranges"].push_back(finite_or_null(r));
+  j["ultrasonic"] = nlohmann::json::array();
+  for (const RangeReading& r : sensors.ultrasonic())
+    j["ultrasonic"].push_back({{"frame", r.frame}, {"field_of_view", r.field_of_view}, {"min_range", r.min_range},
+                               {"max_range", r.max_range}, {"range", finite_or_null(r.range)},
+                               {"too_close", std::isinf(r.range) && r.range < 0}});
+  const ImuReading& m = sensors.imu();
+  j["imu"] = {{"angular_velocity", {m.angular_velocity.x(), m.angular_velocity.y(), m.angular_velocity.z()}},
+              {"linear_acceleration", {m.linear_acceleration.x(), m.linear_acceleration.y(), m.linear_acceleration.z()}}};
+  j["encoders"] = {{"left", sensors.encoders().left}, {"right", sensors.encoders().right},
+                   {"ticks_per_rev", sensors.encoders().ticks_per_rev}};
+  const PlanarPose p = sim.pose();
+  j["pose"] = {{"x", p.x}, {"y", p.y}, {"yaw", p.yaw}};
+  j["state"] = {{"names", perception.names()}, {"values", perception.state()}};
+  if (a.json) {
+    std::printf("%s\n", j.dump().c_str());
+  } else {
+    std::printf("%s\n", j.dump(2).c_str());
+  }
+  return 0;
+}
+
 int drive(const DriveArgs& a) {
   const auto world = load_world(a.world);
-  std::string urdf = a.robot.empty() ? world->robot : a.robot;
-  if (urdf.empty()) throw InputError(a.world + ": robot: missing (the URDF the physics tier drives); or pass --robot");
-  RobotLoadOptions ro;
-  ro.package_path = package_path(a.package_path);
-  auto robot = std::make_shared<const RobotModel>(load_robot(urdf, ro));
+  auto robot = world_robot(*world, a.robot, a.package_path);
   const auto [v, omega] = parse_double_pair(a.cmd, "--cmd");
   if (!std::isfinite(a.seconds) || a.seconds < 0 || a.seconds > 1e6) throw InputError("--seconds: must be in [0, 1e6]");
   PhysicsSim sim(world, robot);

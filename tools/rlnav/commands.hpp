@@ -39,8 +39,17 @@ struct DriveArgs {
 };
 int drive(const DriveArgs& a);
 
+struct SenseArgs {
+  std::string world, pose, noise = "on", robot;
+  std::vector<std::string> package_path;
+  long long seed = 0;
+  bool json = false;
+};
+int sense(const SenseArgs& a);
+
 // "X,Y" as two integers; InputError naming the option otherwise.
 std::pair<int, int> parse_int_pair(const std::string& s, const std::string& option);
 std::pair<double, double> parse_double_pair(const std::string& s, const std::string& option);
+std::vector<double> parse_doubles(const std::string& s, const std::string& option, std::size_t n);
 
 }  // namespace rlnav::cli

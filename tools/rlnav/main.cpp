@@ -42,6 +42,16 @@ int main(int argc, char** argv) {
   drv->add_option("--package-path", da.package_path, "Folder containing ROS packages for package:// URIs (repeatable)");
   drv->add_flag("--json", da.json, "Print JSON: x, y, yaw, contact (\"wall\", \"obstacle\" or null), ...");
 
+  cli::SenseArgs sa;
+  auto* sns = app.add_subcommand("sense", "One reading of every sensor and the state vector at a pose");
+  sns->add_option("--world", sa.world, "World file (its robot: and sensors: keys)")->required();
+  sns->add_option("--pose", sa.pose, "Robot pose X,Y,YAW (m, m, rad; default: the world's start)");
+  sns->add_option("--noise", sa.noise, "Sensor noise: on or off")->check(CLI::IsMember({"on", "off"}));
+  sns->add_option("--seed", sa.seed, "Seed of the noise streams")->check(CLI::NonNegativeNumber);
+  sns->add_option("--robot", sa.robot, "URDF instead of the world's robot");
+  sns->add_option("--package-path", sa.package_path, "Folder containing ROS packages for package:// URIs (repeatable)");
+  sns->add_flag("--json", sa.json, "One line of JSON: lidar, ultrasonic, imu, encoders, pose, state");
+
   cli::RunArgs ra;
   auto* run = app.add_subcommand("run", "Train one agent on one world and write a run folder");
   run->add_option("config", ra.config, "Run config (YAML)")->required();
@@ -77,6 +87,7 @@ int main(int argc, char** argv) {
     else if (*rinfo) status = cli::robot_info(ri);
     else if (*plan) status = cli::plan(pa);
     else if (*drv) status = cli::drive(da);
+    else if (*sns) status = cli::sense(sa);
     else if (*run) status = cli::run(ra);
     else if (*repro) status = cli::reproduce(rp, argv[0]);
   } catch (const InputError& e) {

@@ -1,0 +1,67 @@
+#include "sim/fusion/pipeline.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include "core/error.hpp"
+
+namespace rlnav {
+
+EkfNoise ekf_noise_for(const SensorConfig& c, const PhysicsSim& sim) {
+  EkfNoise n;
+  const double r = sim.robot().wheels->radius, dt = sim.world().control_dt;
+  // Tick quantisation: uniform over one tick per wheel, sigma = tick / sqrt(12), per interval.
+  const double q = r * 2 * std::numbers::pi / c.encoders.ticks_per_rev / std::sqrt(12.0) / dt;
+  const double slip = c.noise ? c.encoders.slip_sigma : 0.0;
+  n.enc_v_sigma = q + 1e-4;
+  n.enc_v_rel = slip + 0.005;  // physics: 0.1-1% slip even with noise off
+  n.enc_omega_sigma = 2 * q / sim.robot().wheels->separation + 1e-3;
+  n.enc_omega_rel = slip + 0.02;
+  // The mean of the step's samples: sigma / sqrt(samples per step).
+  const double per_step = c.imu.rate_hz > 0 ? c.imu.rate_hz * dt : sim.world().substeps;
+  n.gyro_sigma = c.noise ? std::max(c.imu.gyro_sigma / std::sqrt(per_step), 1e-6) : 1e-6;
+  return n;
+}
+
+Perception::Perception(const SensorSuite& sensors, const PhysicsSim& sim, StateVectorConfig sc)
+    : sensors_(sensors),
+      sim_(sim),
+      sc_(sc),
+      odom_(sim.robot().wheels->radius, sim.robot().wheels->separation, sensors.config().encoders.ticks_per_rev),
+      ekf_(ekf_noise_for(sensors.config(), sim)) {
+  std::vector<std::string> frames;
+  for (const auto& s : sensors.ultrasonic()) frames.push_back(s.frame);
+  names_ = state_names(sc_, frames);
+  reset(sim.pose());
+}
+
+void Perception::reset(PlanarPose start) {
+  odom_.reset(start, sensors_.encoders().left, sensors_.encoders().right);
+  ekf_.reset(start);
+  update(0, 0);
+}
+
+void Perception::update(double prev_v, double prev_omega) {
+  const double dt = sim_.world().control_dt;
+  if (sim_.steps() > 0) {
+    odom_.update(sensors_.encoders().left, sensors_.encoders().right, dt);
+    ekf_.step(dt, odom_.v(), odom_.omega(), sensors_.imu_mean().angular_velocity.z());
+  }
+  StateInputs in;
+  in.scan = &sensors_.lidar();
+  in.sonar = &sensors_.ultrasonic();
+  in.pose = ekf_.pose();
+  const World& w = sim_.world();
+  in.goal_x = w.map.center_x(w.goal.x);
+  in.goal_y = w.map.center_y(w.goal.y);
+  in.v = ekf_.v();
+  in.omega = ekf_.omega();
+  in.prev_v = prev_v;
+  in.prev_omega = prev_omega;
+  in.v_max = sim_.options().limits.v_max;
+  in.omega_max = sim_.options().limits.omega_max;
+  build_state(sc_, in, state_);
+  RLNAV_CHECK(state_.size() == names_.size());
+}
+
+}  // namespace rlnav

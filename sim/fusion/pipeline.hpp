@@ -1,0 +1,36 @@
+#pragma once
+// Sensors to state vector for one control step: wheel odometry, the EKF, then the named state.
+#include <string>
+#include <vector>
+
+#include "sim/fusion/ekf.hpp"
+#include "sim/fusion/state_vector.hpp"
+#include "sim/sensors/sensors.hpp"
+
+namespace rlnav {
+
+class Perception {
+ public:
+  Perception(const SensorSuite& sensors, const PhysicsSim& sim, StateVectorConfig sc = {});
+  // After SensorSuite::reset: the odom frame is the world frame at the start pose.
+  void reset(PlanarPose start);
+  // After SensorSuite::sense for a control step; prev_v/prev_omega is the command just applied.
+  void update(double prev_v, double prev_omega);
+  const std::vector<double>& state() const { return state_; }
+  const std::vector<std::string>& names() const { return names_; }
+  const PoseEkf& ekf() const { return ekf_; }
+  const WheelOdometry& odometry() const { return odom_; }
+
+ private:
+  const SensorSuite& sensors_;
+  const PhysicsSim& sim_;
+  StateVectorConfig sc_;
+  WheelOdometry odom_;
+  PoseEkf ekf_;
+  std::vector<std::string> names_;
+  std::vector<double> state_;
+};
+
+EkfNoise ekf_noise_for(const SensorConfig& c, const PhysicsSim& sim);
+
+}  // namespace rlnav

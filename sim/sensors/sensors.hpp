@@ -1,0 +1,141 @@
+#pragma once
+// The robot's senses (README, "Sensors"): 2D lidar, IMU, ultrasonic rangers and wheel encoders,
+// mounted at URDF frames, each with configurable noise drawn from its own seeded stream.
+#include <Eigen/Geometry>
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "core/rng.hpp"
+#include "sim/physics/physics_sim.hpp"
+#include "sim/sensors/raycast.hpp"
+
+namespace rlnav {
+
+struct LidarConfig {
+  // ROBOTIS LDS-01 (HLS-LFCD2): 360 beams, 360 degrees, 0.12-3.5 m.
+  std::string frame = "base_scan";
+  int beams = 360;
+  double angle_min = 0.0;                    // rad, CCW from the sensor's +x
+  double fov = 2 * std::numbers::pi;         // rad; increment = fov / beams
+  double range_min = 0.12, range_max = 3.5;  // m
+  bool no_return_zero = false;               // false: +inf (REP-117); true: 0 as the LDS driver
+  double sigma = 0.01;                       // m, Gaussian range noise
+  double sigma_proportional = 0.0;           // fraction of the range
+  double bias = 0.0;                         // m
+  double dropout = 0.0;                      // probability a beam returns nothing
+  double angular_jitter = 0.0;               // rad, Gaussian on each beam's direction
+};
+
+struct ImuConfig {
+  // Noise as in the Burger's Gazebo model (turtlebot3_description, turtlebot3_burger.gazebo.xacro).
+  std::string frame = "imu_link";
+  double rate_hz = 0;            // 0: every physics step; else must divide the physics rate
+  double gyro_sigma = 2e-4;      // rad/s per sample
+  double accel_sigma = 1.7e-2;   // m/s^2 per sample
+  double gyro_bias_walk = 8e-7;  // rad/s per sqrt(s)
+  double accel_bias_walk = 1e-3; // m/s^2 per sqrt(s)
+};
+
+struct UltrasonicConfig {
+  // HC-SR04 (datasheet: 2 cm - 4 m, 15 degree measuring angle, 3 mm resolution).
+  std::vector<std::string> frames{"sonar_front", "sonar_front_left", "sonar_front_right"};
+  double range_min = 0.02, range_max = 4.0;
+  double fov = 15.0 * std::numbers::pi / 180;  // full cone angle
+  int rays = 5;                                 // across the cone, in the horizontal plane
+  double sigma = 0.003;                         // m
+};
+
+struct EncoderConfig {
+  int ticks_per_rev = 4096;  // XL430-W250 position resolution
+  double slip_sigma = 0.01;  // relative error of each wheel-angle increment
+};
+
+struct SensorConfig {
+  bool noise = true;  // false: every sensor exact (quantisation of encoders stays)
+  LidarConfig lidar;
+  ImuConfig imu;
+  UltrasonicConfig ultrasonic;
+  EncoderConfig encoders;
+};
+
+// The world file's optional `sensors:` section (strict keys; InputError with file:line).
+SensorConfig load_sensor_config(const std::string& world_file);
+
+struct LaserScan {  // sensor_msgs/LaserScan
+  double angle_min = 0, angle_max = 0, angle_increment = 0, range_min = 0, range_max = 0;
+  std::vector<double> ranges;
+  double x = 0, y = 0, z = 0, yaw = 0;  // the sensor's world pose (origin)
+};
+
+struct ImuReading {  // sensor_msgs/Imu, in the IMU frame
+  Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();
+  Eigen::Vector3d linear_acceleration = Eigen::Vector3d::Zero();  // specific force: +g up at rest
+};
+
+struct RangeReading {  // sensor_msgs/Range, ULTRASOUND
+  std::string frame;
+  double field_of_view = 0, min_range = 0, max_range = 0;
+  double range = std::numeric_limits<double>::infinity();  // +inf: nothing in the cone
+  double yaw_in_base = 0;                                   // mounting direction in the robot frame
+};
+
+struct EncoderReading {
+  std::int64_t left = 0, right = 0;  // ticks, positive forward
+  int ticks_per_rev = 0;
+};
+
+// One lidar scan from a world pose: exact geometry, then noise when rng is given.
+LaserScan scan_lidar(const Raycaster2D& rc, const LidarConfig& c, const Eigen::Isometry3d& X_WS,
+                     const std::vector<Circle>& circles, Rng* rng);
+// One ultrasonic reading: the nearest echo of `rays` rays fanned across the cone.
+double range_ultrasonic(const Raycaster2D& rc, const UltrasonicConfig& c, const Eigen::Isometry3d& X_WS,
+                        const std::vector<Circle>& circles, Rng* rng);
+
+class SensorSuite {
+ public:
+  // Registers with sim.on_substep for the IMU; the sim must outlive the suite.
+  SensorSuite(PhysicsSim& sim, SensorConfig cfg, std::uint64_t seed);
+  ~SensorSuite();
+  SensorSuite(const SensorSuite&) = delete;
+  SensorSuite& operator=(const SensorSuite&) = delete;
+
+  // After sim.reset(): fresh noise streams and biases, encoders zeroed, the IMU at rest.
+  void reset(std::uint64_t seed);
+  // After sim.step() (or a reset): reads every sensor.
+  void sense();
+
+  const SensorConfig& config() const { return cfg_; }
+  const LaserScan& lidar() const { return scan_; }
+  const ImuReading& imu() const { return imu_; }                  // the latest sample
+  const ImuReading& imu_mean() const { return imu_mean_; }        // mean over the control step
+  const std::vector<ImuReading>& imu_samples() const { return imu_samples_; }  // this control step
+  const std::vector<RangeReading>& ultrasonic() const { return sonar_; }
+  const EncoderReading& encoders() const { return enc_; }
+  double encoder_dt() const { return sim_.world().control_dt; }
+  std::vector<Circle> obstacle_circles() const;
+  const Raycaster2D& raycaster() const { return rc_; }
+
+ private:
+  void sample_imu(double dt);
+  void add_imu_noise(ImuReading& m, double dt);
+
+  PhysicsSim& sim_;
+  SensorConfig cfg_;
+  Raycaster2D rc_;
+  int imu_every_ = 1;  // substeps per IMU sample
+  Rng lidar_rng_, imu_rng_, sonar_rng_, enc_rng_;
+  Eigen::Vector3d gyro_bias_ = Eigen::Vector3d::Zero(), accel_bias_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d imu_v_prev_ = Eigen::Vector3d::Zero();
+  double wheel_prev_[2] = {0, 0}, wheel_meas_[2] = {0, 0};
+  LaserScan scan_;
+  ImuReading imu_, imu_mean_;
+  std::vector<ImuReading> imu_samples_;
+  std::vector<RangeReading> sonar_;
+  EncoderReading enc_;
+};
+
+}  // namespace rlnav
