@@ -99,6 +99,18 @@ TEST(Cli, SenseJson) {
   EXPECT_EQ(rlnav("sense --world " + src + "/worlds/paper30.yaml --noise maybe --json").status, 2);
 }
 
+TEST(Cli, CheckValidatesTheSensorsSection) {
+  const auto d = rlnav::test::temp_dir();
+  const std::string w = rlnav::test::write(d / "w.yaml", "map: " + src + "/worlds/paper30.txt\ncell_size: 0.25\n"
+                                           "start: {cell: [2, 2]}\ngoal: {cell: [26, 2]}\nsensors: {lidar: {beams: -3}}\n");
+  const auto r = rlnav("check " + w);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.out.find("sensors.lidar.beams"), std::string::npos) << r.out;
+  const auto ok = rlnav("check " + src + "/worlds/paper30.yaml");
+  EXPECT_EQ(ok.status, 0);
+  EXPECT_NE(ok.out.find("robot turtlebot3_burger"), std::string::npos) << ok.out;
+}
+
 TEST(Cli, DriveIntoAWall) {
   const auto r = rlnav("drive --world " + src + "/worlds/paper30.yaml --cmd -0.2,0 --seconds 4 --json");
   ASSERT_EQ(r.status, 0) << r.out;

@@ -129,6 +129,15 @@ int check(const std::vector<std::string>& files, const std::vector<std::string>&
       if (p) std::printf("  shortest path %.4f cells (%.3f m)\n", p->length, p->length * w->map.resolution);
       else std::printf("  WARNING: the goal is not reachable from the start\n");
       std::printf("  dynamic obstacles: %zu\n", w->dynamic_obstacles.size());
+      const SensorConfig sc = load_sensor_config(f);  // validates the sensors: section
+      std::printf("  physics %g Hz, control step %g s; sensor noise %s\n", 1.0 / w->physics_dt, w->control_dt,
+                  sc.noise ? "on" : "off");
+      if (!w->robot.empty()) {
+        RobotLoadOptions ro;
+        ro.package_path = rlnav::package_path(package_path);
+        const RobotModel r = load_robot(w->robot, ro);
+        std::printf("  robot %s (%s)\n", r.name.c_str(), w->robot.c_str());
+      }
     } else if (n["agent"]) {
       const auto c = exp::load_run_config(f);
       const auto w = load_world(c.world);

@@ -8,7 +8,7 @@
 #include <numbers>
 
 #include "sim/fusion/pipeline.hpp"
-#include "test_util.hpp"
+#include "sim/sim_test_util.hpp"
 
 namespace rlnav {
 
@@ -17,17 +17,9 @@ namespace {
 // An open 15 m x 15 m room (0.25 m cells), start in the west half facing east.
 std::shared_ptr<const World> big_room() {
   const auto d = test::temp_dir();
-  std::string t;
-  for (int y = 0; y < 60; ++y) {
-    std::string row(60, '.');
-    if (y == 0 || y == 59) row = std::string(60, '#');
-    row[0] = row[59] = '#';
-    t += row + "\n";
-  }
-  test::write(d / "big.txt", t);
+  test::write(d / "big.txt", test::room_text(60, 60));
   return load_world(test::write(d / "big.yaml", "map: big.txt\ncell_size: 0.25\nstart: {cell: [10, 30], yaw: 0}\n"
-                                                "goal: {cell: [50, 30]}\nrobot: " + test::source_dir() +
-                                                "/robots/turtlebot3_burger/turtlebot3_burger.urdf\n"));
+                                                "goal: {cell: [50, 30]}\nrobot: " + test::burger_urdf() + "\n"));
 }
 
 struct RouteResult {

@@ -8,33 +8,21 @@
 
 #include "core/error.hpp"
 #include "sim/physics/wall_boxes.hpp"
-#include "test_util.hpp"
+#include "sim/sim_test_util.hpp"
 
 namespace rlnav {
 
 namespace {
 
-const std::string kBurger = test::source_dir() + "/robots/turtlebot3_burger/turtlebot3_burger.urdf";
-
-std::shared_ptr<const RobotModel> burger() {
-  static auto r = std::make_shared<const RobotModel>(load_robot(kBurger));
-  return r;
-}
+using test::burger;
 
 // A 40 x 12 room of 0.25 m cells (10 m x 3 m inside the border), start at cell (2, 6).
 std::shared_ptr<const World> room(const std::string& extra = "", const std::string& rows_override = "") {
   const auto d = test::temp_dir();
-  std::string map;
-  for (int y = 0; y < 12; ++y) {
-    std::string row(40, '.');
-    if (y == 0 || y == 11) row = std::string(40, '#');
-    row[0] = row[39] = '#';
-    map += row + "\n";
-  }
-  if (!rows_override.empty()) map = rows_override;
+  const std::string map = rows_override.empty() ? test::room_text(40, 12) : rows_override;
   test::write(d / "room.txt", map);
   return load_world(test::write(d / "room.yaml", "map: room.txt\ncell_size: 0.25\nstart: {cell: [2, 6], yaw: 0}\n"
-                                                  "goal: {cell: [30, 6]}\nrobot: " + kBurger + "\n" + extra));
+                                                  "goal: {cell: [30, 6]}\nrobot: " + test::burger_urdf() + "\n" + extra));
 }
 
 double unwrap_add(double& total, double& prev, double yaw) {
@@ -114,14 +102,8 @@ TEST(PhysicsSim, CommandsAboveTheLimitsAreClamped) {
 
 TEST(PhysicsSim, DrivingIntoAWallReportsItAndStops) {
   // A wall 4 cells ahead: its face at x = 1.5 m.
-  std::string rows;
-  for (int y = 0; y < 12; ++y) {
-    std::string row(40, '.');
-    if (y == 0 || y == 11) row = std::string(40, '#');
-    row[0] = row[39] = '#';
-    row[6] = '#';
-    rows += row + "\n";
-  }
+  std::string rows = test::room_text(40, 12);
+  for (int line = 1; line < 11; ++line) rows[static_cast<std::size_t>(line * 41 + 6)] = '#';
   PhysicsSim sim(room("", rows), burger());
   EXPECT_FALSE(sim.contacts().wall);
   bool touched = false;

@@ -6,32 +6,15 @@
 #include <numbers>
 
 #include "sim/physics/physics_sim.hpp"
-#include "test_util.hpp"
+#include "sim/sim_test_util.hpp"
 
 namespace rlnav {
 
 // A 20 x 20 room of 0.25 m cells: free inside [0.25, 4.75]^2.
 static GridMap room() {
-  std::string t;
-  for (int y = 0; y < 20; ++y) {
-    std::string row(20, '.');
-    if (y == 0 || y == 19) row = std::string(20, '#');
-    row[0] = row[19] = '#';
-    t += row + "\n";
-  }
-  GridMap m = parse_ascii_map(t, "room");
+  GridMap m = parse_ascii_map(test::room_text(20, 20), "room");
   m.resolution = 0.25;
   return m;
-}
-
-static double box_distance(double x, double y, double a, double lo, double hi) {
-  const double c = std::cos(a), s = std::sin(a);
-  double t = INFINITY;
-  if (c > 1e-12) t = std::min(t, (hi - x) / c);
-  if (c < -1e-12) t = std::min(t, (lo - x) / c);
-  if (s > 1e-12) t = std::min(t, (hi - y) / s);
-  if (s < -1e-12) t = std::min(t, (lo - y) / s);
-  return t;
 }
 
 TEST(Raycast, SquareRoomMatchesGeometry) {
@@ -40,7 +23,7 @@ TEST(Raycast, SquareRoomMatchesGeometry) {
   for (auto [x, y] : {std::pair{2.5, 2.5}, std::pair{0.4, 3.7}, std::pair{4.6, 0.3}})
     for (int i = 0; i < 720; ++i) {
       const double a = i * std::numbers::pi / 360 + 0.0001;
-      EXPECT_NEAR(rc.cast(x, y, a, 100, {}), box_distance(x, y, a, 0.25, 4.75), 1e-9) << x << "," << y << " " << a;
+      EXPECT_NEAR(rc.cast(x, y, a, 100, {}), test::box_distance(x, y, a, 0.25, 4.75), 1e-9) << x << "," << y << " " << a;
     }
 }
 

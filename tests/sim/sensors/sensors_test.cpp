@@ -6,44 +6,24 @@
 #include <numbers>
 
 #include "core/error.hpp"
-#include "test_util.hpp"
+#include "sim/sim_test_util.hpp"
 
 namespace rlnav {
 
 namespace {
 
-const std::string kBurger = test::source_dir() + "/robots/turtlebot3_burger/turtlebot3_burger.urdf";
-
-std::shared_ptr<const RobotModel> burger() {
-  static auto r = std::make_shared<const RobotModel>(load_robot(kBurger));
-  return r;
-}
+using test::box_distance;
+using test::burger;
 
 // A 16 x 16 room of 0.25 m cells, free inside [0.25, 3.75]^2, with a hole in the east wall at
 // cell (15, 8) (y in [2.0, 2.25)).
 std::string room_file(const std::string& extra = "") {
   const auto d = test::temp_dir();
-  std::string t;
-  for (int y = 15; y >= 0; --y) {
-    std::string row(16, '.');
-    if (y == 0 || y == 15) row = std::string(16, '#');
-    row[0] = row[15] = '#';
-    if (y == 8) row[15] = '.';
-    t += row + "\n";
-  }
+  std::string t = test::room_text(16, 16);
+  t[(15 - 8) * 17 + 15] = '.';  // row y = 8 is text line 15 - 8 (17 characters a line)
   test::write(d / "room.txt", t);
   return test::write(d / "room.yaml", "map: room.txt\ncell_size: 0.25\nstart: {cell: [7, 7], yaw: 0}\n"
-                                      "goal: {cell: [12, 12]}\nrobot: " + kBurger + "\n" + extra);
-}
-
-double box_distance(double x, double y, double a, double lo, double hi) {
-  const double c = std::cos(a), s = std::sin(a);
-  double t = INFINITY;
-  if (c > 1e-12) t = std::min(t, (hi - x) / c);
-  if (c < -1e-12) t = std::min(t, (lo - x) / c);
-  if (s > 1e-12) t = std::min(t, (hi - y) / s);
-  if (s < -1e-12) t = std::min(t, (lo - y) / s);
-  return t;
+                                      "goal: {cell: [12, 12]}\nrobot: " + test::burger_urdf() + "\n" + extra);
 }
 
 // The room with its hole: through it the ray leaves the map (+inf), or meets the hole's sides.
