@@ -93,7 +93,6 @@ struct PhysicsSim::Impl {
   std::vector<std::pair<btBoxShape*, btTransform>> walls;
   std::vector<btCollisionShape*> body_shapes;
   std::vector<btCylinderShapeZ*> obstacle_shapes;
-  int num_walls = 0;
   std::vector<bool> is_wheel;  // per body
   int left_joint = -1, right_joint = -1;  // indices into bodies.joints
   double left_sign = 1, right_sign = 1;   // hinge velocity per forward wheel speed
@@ -183,7 +182,6 @@ PhysicsSim::PhysicsSim(std::shared_ptr<const World> world, std::shared_ptr<const
     X.setOrigin(btVector3(m.origin_x + r.x * m.resolution + hx, m.origin_y + r.y * m.resolution + hy, hz));
     I.walls.push_back({box, X});
   }
-  I.num_walls = static_cast<int>(I.walls.size());
 
   std::vector<bool>& is_wheel = I.is_wheel;
   is_wheel.assign(I.bodies.bodies.size(), false);
@@ -397,6 +395,6 @@ std::optional<double> PhysicsSim::ray_cast(const Eigen::Vector3d& from, const Ei
   return cb.m_closestHitFraction;
 }
 
-int PhysicsSim::num_wall_boxes() const { return impl_->num_walls; }
+int PhysicsSim::num_wall_boxes() const { return static_cast<int>(impl_->walls.size()); }
 
 }  // namespace rlnav

@@ -42,9 +42,9 @@ SensorConfig load_sensor_config(const std::string& world_file) {
     l.range_min = y.get_double("range_min", l.range_min);
     l.range_max = y.get_double("range_max", l.range_max);
     if (!(l.range_min >= 0 && l.range_max > l.range_min)) y.fail("range_max", "must exceed range_min >= 0");
-    l.no_return_zero = y.get_string("no_return", "inf") == "zero";
-    if (y.has("no_return") && y.get_string("no_return") != "zero" && y.get_string("no_return") != "inf")
-      y.fail("no_return", "must be 'inf' (REP-117) or 'zero' (the LDS driver)");
+    const std::string no_return = y.get_string("no_return", "inf");
+    if (no_return != "zero" && no_return != "inf") y.fail("no_return", "must be 'inf' (REP-117) or 'zero' (the LDS driver)");
+    l.no_return_zero = no_return == "zero";
     for (auto [k, v] : {std::pair{"sigma", &l.sigma}, std::pair{"sigma_proportional", &l.sigma_proportional},
                         std::pair{"angular_jitter", &l.angular_jitter}}) {
       *v = y.get_double(k, *v);
