@@ -207,6 +207,14 @@ RunConfig parse_run_config(YAML::Node node, const std::string& file) {
     c.train.progress_every = count(t, "progress_every", 0, 0, 100000000);
     t.finish();
   }
+  if (y.has("record")) {
+    const YamlReader r = y.child("record");
+    c.record.every = count(r, "every", 0, 0, 100000000);
+    c.record.last = r.get_bool("last", c.record.last);
+    c.record.eval = r.get_bool("eval", c.record.eval);
+    c.record.lidar = r.get_bool("lidar", c.record.lidar);
+    r.finish();
+  }
   if (y.has("provenance")) y.raw("provenance");  // written by rlnav run into config.resolved.yaml; informational
   y.finish();
   c.node = YAML::Clone(node);

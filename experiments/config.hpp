@@ -9,6 +9,7 @@
 
 #include "agent/ddpg.hpp"
 #include "agent/tabular.hpp"
+#include "experiments/recording.hpp"
 #include "sim/env/grid_env.hpp"
 
 namespace rlnav::exp {
@@ -42,6 +43,7 @@ struct RunConfig {
   TabularState tabular_state = TabularState::CellPhase;
   PriorConfig prior;
   TrainConfig train;
+  RecordConfig record;
 };
 
 // Applies one "dotted.key=value" override; the value is read as YAML (so 0.5, true, [1, 2] keep their type).

@@ -19,10 +19,12 @@
 #include "core/error.hpp"
 #include "core/fs.hpp"
 #include "experiments/config.hpp"
+#include "experiments/film.hpp"
 #include "experiments/metrics.hpp"
 #include "experiments/run.hpp"
 #include "experiments/stats.hpp"
 #include "sim/plan/astar.hpp"
+#include "sim/render/video.hpp"
 #include "sim/world/world.hpp"
 
 extern char** environ;
@@ -186,6 +188,8 @@ int reproduce_paper(const ReproduceOptions& o) {
   if (python.empty())
     throw std::runtime_error("no python3 with matplotlib found (install Debian's python3-matplotlib, or set RLNAV_PYTHON)");
   if (!fs::exists(plot_script)) throw std::runtime_error(plot_script + ": plot script missing");
+  if (find_ffmpeg().empty())
+    throw InputError("ffmpeg not found (install Debian's ffmpeg, or point RLNAV_FFMPEG at one): the report's video needs it");
 
   std::vector<Algorithm> algos;
   for (const auto& a : paper_algorithms())
@@ -313,6 +317,45 @@ int reproduce_paper(const ReproduceOptions& o) {
   const std::string cmd = python + " '" + plot_script + "' '" + (out / "curves.csv").string() + "' '" + png + "'";
   if (std::system(cmd.c_str()) != 0) throw std::runtime_error("plotting failed: " + cmd);
 
+  // The video: one greedy episode of the best improved-DDPG run (highest final success, then
+  // fastest convergence, then lowest seed), which is that run's last evaluation replayed.
+  std::string video_md;
+  {
+    const Job* best = nullptr;
+    const RunData* best_d = nullptr;
+    std::map<std::string, std::size_t> seen;
+    for (const auto& j : jobs) {
+      const RunData& d = agg[j.algo->name].runs[seen[j.algo->name]++];
+      if (j.algo->name != "improved_ddpg") continue;
+      if (!best || d.m.final_success > best_d->m.final_success ||
+          (d.m.final_success == best_d->m.final_success && d.m.episodes_to_converge < best_d->m.episodes_to_converge)) {
+        best = &j;
+        best_d = &d;
+      }
+    }
+    if (best) {
+      const auto rec = greedy_episode(best->dir + "/checkpoint.bin");
+      FilmOptions fo;
+      fo.mp4 = (out / "improved_ddpg_best.mp4").string();
+      const auto film_res = film(rec, fo);
+      // A still of the last frame for viewers that do not play video.
+      Renderer still(load_world(rec.world), nullptr, fo.render);
+      write_png((out / "improved_ddpg_best.png").string(), still.render(to_frames(rec).back()));
+      std::ostringstream v;
+      v << "## Video\n\n[`improved_ddpg_best.mp4`](improved_ddpg_best.mp4): the greedy policy of the best improved-DDPG "
+           "run (seed "
+        << best->seed << ", final success " << fmt(best_d->m.final_success, 2) << ", converged at episode "
+        << best_d->m.episodes_to_converge << ") on the grid tier, " << rec.steps() << " steps, outcome `" << rec.outcome
+        << "`, return " << fmt(rec.total_return(), 2) << "; " << film_res.frames << " frames at " << rec.fps
+        << " fps, rendered off-screen with " << film_res.gl << " in " << fmt(film_res.seconds, 2)
+        << " s. Its last frame:\n\n![last frame of the video](improved_ddpg_best.png)\n\n"
+           "Blue: the robot (white nose: its heading); orange: the moving obstacle; green: the goal; magenta: the "
+           "path so far. Every run's last training episode and the greedy evaluation after it are recorded in its "
+           "`recordings/`; `rlnav render RUN_DIR --episode N [--eval] --out FILE.mp4` films them.\n\n";
+      video_md = v.str();
+    }
+  }
+
   // report.md
   auto find = [&](const std::string& n) -> const Line* {
     for (const auto& l : lines)
@@ -337,6 +380,7 @@ int reproduce_paper(const ReproduceOptions& o) {
   md << "\n![learning curves](learning_curves.png)\n\n"
      << "Left: mean training return per episode (the paper's Figure 4); right: greedy success after each episode. "
         "Bands: 95% bootstrap intervals across seeds.\n\n";
+  md << video_md;
   md << "## What the numbers say\n\n";
   const Line* imp = find("improved_ddpg");
   const Line* dd = find("ddpg");
@@ -425,7 +469,7 @@ int reproduce_paper(const ReproduceOptions& o) {
     md << "\n### " << a.config << "\n\n```yaml\n" << read_text_file(configs + "/" + a.config) << "```\n";
   }
   md << "\nEach run's folder `runs/<algorithm>/seed<N>/` holds its `config.resolved.yaml`, `episodes.csv`, "
-        "`summary.json` and `checkpoint.bin`. `summary.csv` and `curves.csv` hold the numbers above.\n";
+        "`summary.json`, `checkpoint.bin` and `recordings/`. `summary.csv` and `curves.csv` hold the numbers above.\n";
   write_file_atomic(out / "report.md", md.str());
   std::printf("report: %s\n", (out / "report.md").string().c_str());
   return 0;

@@ -67,10 +67,10 @@ static int to_move(const agent::Action& a) {
 }
 
 EpisodeStats run_episode(GridEnv& env, agent::Learner& learner, bool explore, bool filter_illegal,
-                         std::uint64_t seed, std::vector<CellXY>* trajectory) {
+                         std::uint64_t seed, GridRecorder* recorder, int episode, const char* kind) {
   EpisodeStats s;
   GridObservation obs = env.reset(seed);
-  if (trajectory) trajectory->assign(1, env.robot());
+  if (recorder) recorder->begin(env, episode, kind);
   if (explore) learner.begin_episode();
   for (;;) {
     const agent::Observation o = view(obs);
@@ -91,7 +91,7 @@ EpisodeStats run_episode(GridEnv& env, agent::Learner& learner, bool explore, bo
     GridStep st = env.step(move);
     s.ret += st.reward;
     if (explore) learner.observe(o, a, st.reward, view(st.obs), st.terminated, st.truncated);
-    if (trajectory) trajectory->push_back(env.robot());
+    if (recorder) recorder->step(env, move, st.reward, st.info, st.terminated, st.truncated);
     obs = std::move(st.obs);
     if (st.terminated || st.truncated) {
       s.steps = st.info.steps;
@@ -178,12 +178,23 @@ RunResult run_training(const RunConfig& cfg, const RunOptions& opt) {
   int recent[kConvergeRun] = {};
   int recent_sum = 0;
   long long total_steps = 0;
+  const RecordConfig& rc = cfg.record;
+  GridRecorder recorder(env, cfg.world, rc.lidar);
+  const fs::path rec_dir = fs::path(res.dir) / "recordings";
+  auto record_name = [&](const char* kind, int ep) {
+    char b[64];
+    std::snprintf(b, sizeof b, "%s_%06d.json", kind, ep);
+    return (rec_dir / b).string();
+  };
   for (int ep = 1; ep <= cfg.train.episodes; ++ep) {
     EpisodeRow row;
     row.episode = ep;
     row.epsilon = learner->epsilon();
-    const EpisodeStats tr =
-        run_episode(env, *learner, true, cfg.prior.filter_illegal, env_seed + static_cast<std::uint64_t>(ep));
+    const bool record = (rc.every > 0 && ep % rc.every == 0) || (rc.last && ep == cfg.train.episodes);
+    if (record) fs::create_directories(rec_dir);
+    const EpisodeStats tr = run_episode(env, *learner, true, cfg.prior.filter_illegal,
+                                        env_seed + static_cast<std::uint64_t>(ep), record ? &recorder : nullptr, ep, "train");
+    if (record) save_record(record_name("train", ep), recorder.record());
     row.steps = tr.steps;
     row.ret = tr.ret;
     row.success = tr.success;
@@ -193,7 +204,10 @@ RunResult run_training(const RunConfig& cfg, const RunOptions& opt) {
     row.path_length = tr.path_length;
     total_steps += tr.steps;
     if (ep % cfg.train.eval_every == 0) {
-      const EpisodeStats ev = run_episode(eval_env, *learner, false, cfg.prior.filter_illegal, eval_seed);
+      const bool rec_eval = record && rc.eval;
+      const EpisodeStats ev = run_episode(eval_env, *learner, false, cfg.prior.filter_illegal, eval_seed,
+                                          rec_eval ? &recorder : nullptr, ep, "eval");
+      if (rec_eval) save_record(record_name("eval", ep), recorder.record());
       row.evaluated = true;
       row.eval_success = ev.success;
       row.eval_path_length = ev.path_length;
@@ -239,6 +253,29 @@ RunResult run_training(const RunConfig& cfg, const RunOptions& opt) {
   j["steps_per_cpu_second"] = res.rows.back().cpu_time_s > 0 ? static_cast<double>(total_steps) / res.rows.back().cpu_time_s : 0.0;
   write_file_atomic(fs::path(res.dir) / "summary.json", j.dump(2) + "\n");
   return res;
+}
+
+EpisodeRecord greedy_episode(const std::string& checkpoint, const std::string& world_file, bool lidar) {
+  const fs::path dir = fs::path(checkpoint).parent_path();
+  const std::string cfg_file = (dir / "config.resolved.yaml").string();
+  if (!fs::exists(checkpoint)) throw InputError(checkpoint + ": checkpoint not found");
+  if (!fs::exists(cfg_file))
+    throw InputError(checkpoint + ": no config.resolved.yaml beside it (a checkpoint is read with its run folder's config)");
+  RunConfig cfg = load_run_config(cfg_file);
+  if (!world_file.empty()) cfg.world = world_file;
+  const auto world = load_world(cfg.world);
+  GridEnv env(world, cfg.reward, cfg.tabular_state);
+  auto learner = make_learner(cfg, env);
+  std::istringstream in(read_text_file(checkpoint));
+  try {
+    learner->load(in);
+  } catch (const std::runtime_error& e) {
+    throw InputError(checkpoint + ": " + e.what());
+  }
+  GridRecorder recorder(env, cfg.world, lidar);
+  run_episode(env, *learner, false, cfg.prior.filter_illegal, derive_seed(cfg.seed, "eval"), &recorder,
+              cfg.train.episodes, "greedy");
+  return recorder.record();
 }
 
 }  // namespace rlnav::exp

@@ -23,3 +23,13 @@ target_compile_definitions(rlnav_sim PRIVATE BT_USE_DOUBLE_PRECISION)
 
 target_link_libraries(rlnav_sim PUBLIC rlnav::core yaml-cpp Eigen3::Eigen
   PRIVATE urdfdom::urdfdom_model assimp::assimp ${RLNAV_BULLET_LIBS})
+
+# Off-screen rendering: a separate library so the simulation itself never needs OpenGL.
+find_package(PNG REQUIRED)
+find_path(OSMESA_INCLUDE_DIR GL/osmesa.h REQUIRED)
+find_library(OSMESA_LIB OSMesa REQUIRED)
+add_library(rlnav_render STATIC
+  render/image.cpp render/text.cpp render/scene.cpp render/gl_context.cpp render/renderer.cpp render/video.cpp)
+add_library(rlnav::render ALIAS rlnav_render)
+target_include_directories(rlnav_render SYSTEM PRIVATE ${OSMESA_INCLUDE_DIR})
+target_link_libraries(rlnav_render PUBLIC rlnav::sim PRIVATE PNG::PNG ${OSMESA_LIB})

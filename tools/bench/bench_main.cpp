@@ -12,6 +12,7 @@
 #include "sim/fusion/pipeline.hpp"
 #include "sim/physics/physics_sim.hpp"
 #include "sim/plan/astar.hpp"
+#include "sim/render/renderer.hpp"
 #include "sim/world/world.hpp"
 
 namespace {
@@ -217,5 +218,29 @@ void BM_SenseAll(benchmark::State& st) {
   }
 }
 BENCHMARK(BM_SenseAll)->Unit(benchmark::kMicrosecond);
+
+// One top-down frame of paper30 with the Burger from its meshes, the moving obstacle and a trail,
+// read back into an RGB image (what a video frame costs before encoding).
+void BM_RenderFrame(benchmark::State& st) {
+  const auto w = load_world(src("worlds/paper30.yaml"));
+  RenderOptions ro;
+  ro.width = static_cast<int>(st.range(0));
+  ro.height = static_cast<int>(st.range(1));
+  Renderer r(w, std::make_shared<const RobotModel>(load_robot(w->robot)), ro);
+  Frame f;
+  f.robot = {w->map.center_x(w->start.x), w->map.center_y(w->start.y), 0.3};
+  f.obstacles = {{3.6, 5.5, 0.0}};
+  for (int i = 0; i < 100; ++i) f.trail.emplace_back(f.robot.x + 0.01 * i, f.robot.y + 0.005 * i);
+  f.text = "TRAIN 200  STEP 12/40  RETURN -1.30";
+  std::size_t sum = 0;
+  for (auto _ : st) {
+    f.robot.yaw += 0.01;
+    sum += r.render(f).rgb[0];
+  }
+  benchmark::DoNotOptimize(sum);
+  st.counters["fps"] = benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
+  st.SetLabel(r.gl_description() + ", robot " + std::to_string(r.robot_triangles()) + " triangles");
+}
+BENCHMARK(BM_RenderFrame)->Args({640, 480})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();

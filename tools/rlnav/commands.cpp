@@ -1,5 +1,6 @@
 #include "tools/rlnav/commands.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -7,6 +8,7 @@
 
 #include "core/error.hpp"
 #include "experiments/config.hpp"
+#include "experiments/film.hpp"
 #include "experiments/reproduce.hpp"
 #include "experiments/run.hpp"
 #include "sim/fusion/pipeline.hpp"
@@ -347,6 +349,68 @@ int reproduce(const ReproduceArgs& a, const std::string& self_exe) {
   const auto self = fs::read_symlink("/proc/self/exe", ec);
   o.rlnav_exe = ec ? fs::absolute(self_exe).string() : self.string();
   return exp::reproduce_paper(o);
+}
+
+int render(const RenderArgs& a) {
+  const bool from_run = !a.run_dir.empty(), from_cmd = !a.cmd.empty(), from_ckpt = !a.checkpoint.empty();
+  if (from_run + from_cmd + from_ckpt != 1)
+    throw InputError("render: give exactly one of RUN_DIR (with --episode), --cmd (with --world and --seconds) or --checkpoint");
+  if (a.out.empty() && a.frames.empty()) throw InputError("render: give --out FILE.mp4, --frames DIR or both");
+  if (a.width < 2 || a.height < 2 || a.width > 8192 || a.height > 8192 || a.width % 2 || a.height % 2)
+    throw InputError("--width/--height " + std::to_string(a.width) + "x" + std::to_string(a.height) +
+                     ": must be even and in 2..8192 (H.264 in yuv420p needs even sizes)");
+  if (a.fps < 0 || a.fps > 1000 || !std::isfinite(a.fps)) throw InputError("--fps: must be in (0, 1000]");
+  if (a.camera != "top" && a.camera != "chase") throw InputError("--camera '" + a.camera + "': expected top or chase");
+  exp::EpisodeRecord rec;
+  if (from_run) {
+    if (a.episode < 0) throw InputError("render " + a.run_dir + ": --episode N is required");
+    if (!a.world.empty() || a.seconds > 0) throw InputError("render " + a.run_dir + ": --world and --seconds are for --cmd");
+    const fs::path dir = fs::path(a.run_dir) / "recordings";
+    if (!fs::is_directory(a.run_dir)) throw InputError(a.run_dir + ": no such run folder");
+    char name[64];
+    std::snprintf(name, sizeof name, "%s_%06lld.json", a.eval ? "eval" : "train", a.episode);
+    const fs::path file = dir / name;
+    if (!fs::exists(file)) {
+      std::vector<std::string> have;
+      std::error_code ec;
+      if (fs::is_directory(dir))
+        for (const auto& e : fs::directory_iterator(dir, ec)) {
+          const std::string n = e.path().filename().string();
+          if (n.rfind(a.eval ? "eval_" : "train_", 0) == 0) have.push_back(std::to_string(std::stoll(n.substr(n.find('_') + 1))));
+        }
+      std::sort(have.begin(), have.end(), [](const std::string& x, const std::string& y) { return std::stoll(x) < std::stoll(y); });
+      std::string list;
+      for (const auto& h : have) list += (list.empty() ? "" : ", ") + h;
+      throw InputError(a.run_dir + ": episode " + std::to_string(a.episode) + (a.eval ? " (eval)" : "") +
+                       " was not recorded; recorded: " + (list.empty() ? "none (see the run config's record: key)" : list));
+    }
+    rec = exp::load_record(file.string());
+    if (a.lidar && !rec.has_lidar)
+      throw InputError(file.string() + ": recorded without lidar (set record.lidar: true in the run config)");
+  } else if (from_cmd) {
+    if (a.world.empty()) throw InputError("render --cmd: --world is required");
+    if (a.seconds <= 0) throw InputError("render --cmd: --seconds T (> 0) is required");
+    const auto [v, omega] = parse_double_pair(a.cmd, "--cmd");
+    rec = exp::drive_episode(a.world, a.robot, a.package_path, v, omega, a.seconds, a.lidar);
+  } else {
+    if (a.episode >= 0 || a.seconds > 0) throw InputError("render --checkpoint: --episode and --seconds do not apply");
+    rec = exp::greedy_episode(a.checkpoint, a.world, a.lidar);
+  }
+  exp::FilmOptions fo;
+  fo.render.width = a.width;
+  fo.render.height = a.height;
+  fo.render.camera = a.camera == "chase" ? CameraKind::Chase : CameraKind::Top;
+  fo.mp4 = a.out;
+  fo.frames_dir = a.frames;
+  fo.fps = a.fps;
+  fo.overlay = !a.no_overlay;
+  fo.package_path = a.package_path;
+  const auto r = exp::film(rec, fo);
+  std::printf("%s%s%s: %d frames %dx%d at %g fps (%s %s %d, %d steps, outcome %s) in %.2f s; %s\n", a.out.c_str(),
+              !a.out.empty() && !a.frames.empty() ? " and " : "", a.frames.c_str(), r.frames, a.width, a.height,
+              a.fps > 0 ? a.fps : rec.fps, rec.tier.c_str(), rec.kind.c_str(), rec.episode, rec.steps(),
+              rec.outcome.empty() ? "-" : rec.outcome.c_str(), r.seconds, r.gl.c_str());
+  return 0;
 }
 
 }  // namespace rlnav::cli

@@ -47,6 +47,16 @@ struct SenseArgs {
 };
 int sense(const SenseArgs& a);
 
+struct RenderArgs {
+  std::string run_dir, world, cmd, checkpoint, out, frames, camera = "top", robot;
+  std::vector<std::string> package_path;
+  long long episode = -1;
+  bool eval = false, lidar = false, no_overlay = false;
+  double seconds = 0, fps = 0;
+  int width = 640, height = 480;
+};
+int render(const RenderArgs& a);
+
 // "X,Y" as two integers; InputError naming the option otherwise.
 std::pair<int, int> parse_int_pair(const std::string& s, const std::string& option);
 std::pair<double, double> parse_double_pair(const std::string& s, const std::string& option);

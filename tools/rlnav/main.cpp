@@ -52,6 +52,26 @@ int main(int argc, char** argv) {
   sns->add_option("--package-path", sa.package_path, "Folder containing ROS packages for package:// URIs (repeatable)");
   sns->add_flag("--json", sa.json, "One line of JSON: lidar, ultrasonic, imu, encoders, pose, state");
 
+  cli::RenderArgs rd;
+  auto* rnd = app.add_subcommand("render", "Film an episode off-screen (OSMesa) to an H.264 MP4 and/or PNG frames");
+  rnd->add_option("run_dir", rd.run_dir, "Run folder whose recorded episode to film (with --episode)");
+  rnd->add_option("--episode", rd.episode, "Recorded training episode number")->check(CLI::NonNegativeNumber);
+  rnd->add_flag("--eval", rd.eval, "The greedy evaluation recorded after that episode instead");
+  rnd->add_option("--world", rd.world, "World file: with --cmd, or the world for --checkpoint");
+  rnd->add_option("--cmd", rd.cmd, "Film the physics robot driving V,OMEGA (m/s, rad/s) from the world's start");
+  rnd->add_option("--seconds", rd.seconds, "Duration with --cmd");
+  rnd->add_option("--checkpoint", rd.checkpoint, "Film one greedy episode of a run's checkpoint.bin");
+  rnd->add_option("--out", rd.out, "MP4 file to write");
+  rnd->add_option("--frames", rd.frames, "Folder for PNG frames (frame_000000.png, ...)");
+  rnd->add_option("--camera", rd.camera, "top (orthographic, whole map) or chase (behind the robot)");
+  rnd->add_option("--width", rd.width, "Image width in pixels (even; default 640)");
+  rnd->add_option("--height", rd.height, "Image height in pixels (even; default 480)");
+  rnd->add_option("--fps", rd.fps, "Frames per second (default: one control step per frame in real time; grid 5)");
+  rnd->add_flag("--lidar", rd.lidar, "Draw the lidar beams and hits (recorded with --cmd and --checkpoint)");
+  rnd->add_flag("--no-overlay", rd.no_overlay, "No text overlay");
+  rnd->add_option("--robot", rd.robot, "URDF instead of the world's robot (--cmd)");
+  rnd->add_option("--package-path", rd.package_path, "Folder containing ROS packages for package:// URIs (repeatable)");
+
   cli::RunArgs ra;
   auto* run = app.add_subcommand("run", "Train one agent on one world and write a run folder");
   run->add_option("config", ra.config, "Run config (YAML)")->required();
@@ -89,6 +109,7 @@ int main(int argc, char** argv) {
     else if (*drv) status = cli::drive(da);
     else if (*sns) status = cli::sense(sa);
     else if (*run) status = cli::run(ra);
+    else if (*rnd) status = cli::render(rd);
     else if (*repro) status = cli::reproduce(rp, argv[0]);
   } catch (const InputError& e) {
     std::fprintf(stderr, "rlnav: error: %s\n", e.what());

@@ -1,0 +1,231 @@
+#include "experiments/recording.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "core/error.hpp"
+#include "core/fs.hpp"
+
+namespace rlnav::exp {
+
+namespace {
+
+constexpr int kFormatVersion = 1;
+
+double round_to(double v, double q) { return std::round(v / q) * q; }
+nlohmann::json pose_json(const PlanarPose& p) { return {round_to(p.x, 1e-4), round_to(p.y, 1e-4), round_to(p.yaw, 1e-4)}; }
+
+}  // namespace
+
+double EpisodeRecord::total_return() const {
+  double s = 0;
+  for (double r : rewards) s += r;
+  return s;
+}
+
+void save_record(const std::string& file, const EpisodeRecord& r) {
+  RLNAV_CHECK(r.robot_poses.size() == r.rewards.size() + 1 && r.obstacles.size() == r.robot_poses.size());
+  RLNAV_CHECK(r.actions.size() == r.rewards.size());
+  nlohmann::json j;
+  j["format"] = "rlnav-episode";
+  j["version"] = kFormatVersion;
+  j["tier"] = r.tier;
+  j["kind"] = r.kind;
+  j["world"] = r.world;
+  j["robot"] = r.robot;
+  j["episode"] = r.episode;
+  j["fps"] = r.fps;
+  j["steps"] = r.steps();
+  j["outcome"] = r.outcome;
+  j["return"] = round_to(r.total_return(), 1e-6);
+  auto& rp = j["robot_poses"] = nlohmann::json::array();
+  for (const auto& p : r.robot_poses) rp.push_back(pose_json(p));
+  auto& ob = j["obstacles"] = nlohmann::json::array();
+  for (const auto& step : r.obstacles) {
+    nlohmann::json s = nlohmann::json::array();
+    for (const auto& p : step) s.push_back(pose_json(p));
+    ob.push_back(std::move(s));
+  }
+  auto& ac = j["actions"] = nlohmann::json::array();
+  for (const auto& a : r.actions) {
+    nlohmann::json s = nlohmann::json::array();
+    for (double v : a) s.push_back(round_to(v, 1e-6));
+    ac.push_back(std::move(s));
+  }
+  auto& rw = j["rewards"] = nlohmann::json::array();
+  for (double v : r.rewards) rw.push_back(round_to(v, 1e-6));
+  if (r.has_lidar) {
+    RLNAV_CHECK(r.ranges.size() == r.robot_poses.size());
+    nlohmann::json l;
+    l["offset"] = {r.lidar_offset.x(), r.lidar_offset.y(), r.lidar_offset.z()};
+    l["yaw"] = r.lidar_yaw;
+    l["angle_min"] = r.angle_min;
+    l["angle_increment"] = r.angle_increment;
+    l["range_max"] = r.range_max;
+    auto& rs = l["ranges"] = nlohmann::json::array();
+    for (const auto& scan : r.ranges) {
+      nlohmann::json s = nlohmann::json::array();
+      for (float v : scan) s.push_back(std::isfinite(v) ? nlohmann::json(round_to(v, 1e-3)) : nlohmann::json(nullptr));
+      rs.push_back(std::move(s));
+    }
+    j["lidar"] = std::move(l);
+  }
+  write_file_atomic(file, j.dump() + "\n");
+}
+
+EpisodeRecord load_record(const std::string& file) {
+  const std::string text = read_text_file(file);
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(file + ": not a recording (" + e.what() + ")");
+  }
+  auto need = [&](const char* key) -> const nlohmann::json& {
+    if (!j.is_object() || !j.contains(key)) throw InputError(file + ": recording lacks key '" + std::string(key) + "'");
+    return j.at(key);
+  };
+  EpisodeRecord r;
+  try {
+    if (need("format") != "rlnav-episode") throw InputError(file + ": key 'format': not an rlnav episode recording");
+    if (need("version") != kFormatVersion)
+      throw InputError(file + ": key 'version': recording format " + need("version").dump() + ", this rlnav reads " +
+                       std::to_string(kFormatVersion));
+    r.tier = need("tier").get<std::string>();
+    if (r.tier != "grid" && r.tier != "physics") throw InputError(file + ": key 'tier': expected grid or physics");
+    r.kind = need("kind").get<std::string>();
+    r.world = need("world").get<std::string>();
+    r.robot = need("robot").get<std::string>();
+    r.episode = need("episode").get<int>();
+    r.fps = need("fps").get<double>();
+    if (!(r.fps > 0)) throw InputError(file + ": key 'fps': must be positive");
+    r.outcome = need("outcome").get<std::string>();
+    auto pose = [&](const nlohmann::json& p) {
+      if (!p.is_array() || p.size() != 3) throw InputError(file + ": a pose is not [x, y, yaw]");
+      return PlanarPose{p[0].get<double>(), p[1].get<double>(), p[2].get<double>()};
+    };
+    for (const auto& p : need("robot_poses")) r.robot_poses.push_back(pose(p));
+    for (const auto& s : need("obstacles")) {
+      std::vector<PlanarPose> v;
+      for (const auto& p : s) v.push_back(pose(p));
+      r.obstacles.push_back(std::move(v));
+    }
+    for (const auto& a : need("actions")) r.actions.push_back(a.get<std::vector<double>>());
+    for (const auto& v : need("rewards")) r.rewards.push_back(v.get<double>());
+    if (j.contains("lidar")) {
+      const auto& l = j["lidar"];
+      r.has_lidar = true;
+      const auto off = l.at("offset").get<std::vector<double>>();
+      if (off.size() != 3) throw InputError(file + ": key 'lidar.offset': expected [x, y, z]");
+      r.lidar_offset = {off[0], off[1], off[2]};
+      r.lidar_yaw = l.at("yaw").get<double>();
+      r.angle_min = l.at("angle_min").get<double>();
+      r.angle_increment = l.at("angle_increment").get<double>();
+      r.range_max = l.at("range_max").get<double>();
+      for (const auto& s : l.at("ranges")) {
+        std::vector<float> v;
+        for (const auto& x : s) v.push_back(x.is_null() ? INFINITY : x.get<float>());
+        r.ranges.push_back(std::move(v));
+      }
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(file + ": malformed recording (" + e.what() + ")");
+  }
+  if (r.robot_poses.empty()) throw InputError(file + ": key 'robot_poses': empty");
+  if (r.rewards.size() + 1 != r.robot_poses.size() || r.actions.size() != r.rewards.size() ||
+      r.obstacles.size() != r.robot_poses.size() || (r.has_lidar && r.ranges.size() != r.robot_poses.size()))
+    throw InputError(file + ": robot_poses, obstacles and lidar need steps + 1 entries, actions and rewards steps");
+  return r;
+}
+
+std::vector<Frame> to_frames(const EpisodeRecord& r, bool overlay) {
+  std::vector<Frame> frames;
+  frames.reserve(r.robot_poses.size());
+  double ret = 0;
+  for (std::size_t i = 0; i < r.robot_poses.size(); ++i) {
+    if (i > 0) ret += r.rewards[i - 1];
+    Frame f;
+    f.robot = r.robot_poses[i];
+    f.obstacles = r.obstacles[i];
+    f.trail.reserve(i + 1);
+    for (std::size_t k = 0; k <= i; ++k) f.trail.emplace_back(r.robot_poses[k].x, r.robot_poses[k].y);
+    if (r.has_lidar) {
+      f.has_lidar = true;
+      const Eigen::Isometry3d X = planar_to_3d(f.robot);
+      f.lidar.origin = X * r.lidar_offset;
+      f.lidar.yaw = f.robot.yaw + r.lidar_yaw;
+      f.lidar.angle_min = r.angle_min;
+      f.lidar.angle_increment = r.angle_increment;
+      f.lidar.ranges = r.ranges[i];
+    }
+    if (overlay) {
+      char b[160];
+      std::snprintf(b, sizeof b, "%s %d  STEP %zu/%d  RETURN %.2f%s%s", r.kind.c_str(), r.episode, i, r.steps(), ret,
+                    i + 1 == r.robot_poses.size() && !r.outcome.empty() ? "  " : "",
+                    i + 1 == r.robot_poses.size() ? r.outcome.c_str() : "");
+      f.text = b;
+    }
+    frames.push_back(std::move(f));
+  }
+  return frames;
+}
+
+GridRecorder::GridRecorder(const GridEnv& env, const std::string& world_file, bool lidar) {
+  rec_.tier = "grid";
+  rec_.world = world_file;
+  rec_.fps = 5.0;
+  if (lidar) {
+    lidar_ = load_sensor_config(world_file).lidar;
+    raycaster_.emplace(env.world().map);
+  }
+}
+
+void GridRecorder::sample(const GridEnv& env) {
+  const GridMap& m = env.world().map;
+  PlanarPose p{m.center_x(env.robot().x), m.center_y(env.robot().y), rec_.robot_poses.empty() ? env.world().start_yaw : 0.0};
+  if (!rec_.actions.empty()) p.yaw = std::remainder(rec_.actions.back()[0] * M_PI / 4.0, 2 * M_PI);
+  rec_.robot_poses.push_back(p);
+  std::vector<PlanarPose> obs;
+  std::vector<Circle> circles;
+  for (int i = 0; i < env.schedule().num_obstacles(); ++i) {
+    const CellXY c = env.obstacle(i);
+    obs.push_back({m.center_x(c.x), m.center_y(c.y), 0.0});
+    circles.push_back({m.center_x(c.x), m.center_y(c.y), env.world().dynamic_obstacles[static_cast<std::size_t>(i)].radius});
+  }
+  rec_.obstacles.push_back(std::move(obs));
+  if (raycaster_) {
+    const LaserScan s = scan_lidar(*raycaster_, lidar_, planar_to_3d(p), circles, nullptr);
+    std::vector<float> v(s.ranges.begin(), s.ranges.end());
+    rec_.ranges.push_back(std::move(v));
+  }
+}
+
+void GridRecorder::begin(const GridEnv& env, int episode, const std::string& kind) {
+  const std::string world = rec_.world;
+  const bool lidar = raycaster_.has_value();
+  rec_ = EpisodeRecord{};
+  rec_.tier = "grid";
+  rec_.world = world;
+  rec_.fps = 5.0;
+  rec_.kind = kind;
+  rec_.episode = episode;
+  if (lidar) {
+    rec_.has_lidar = true;
+    rec_.angle_min = lidar_.angle_min;
+    rec_.angle_increment = lidar_.fov / lidar_.beams;
+    rec_.range_max = lidar_.range_max;
+  }
+  sample(env);
+}
+
+void GridRecorder::step(const GridEnv& env, int move, double reward, const GridStepInfo& info, bool terminated,
+                        bool truncated) {
+  rec_.actions.push_back({static_cast<double>(move)});
+  rec_.rewards.push_back(reward);
+  sample(env);
+  if (terminated || truncated)
+    rec_.outcome = info.goal_reached ? "goal" : info.collision != Collision::None ? to_string(info.collision) : "truncated";
+}
+
+}  // namespace rlnav::exp
