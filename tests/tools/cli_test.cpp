@@ -3,9 +3,11 @@
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <nlohmann/json.hpp>
 #include <sys/wait.h>
 
+#include "core/fs.hpp"
 #include "test_util.hpp"
 
 namespace {
@@ -29,7 +31,7 @@ const std::string src = RLNAV_SOURCE_DIR;
 
 TEST(Cli, HelpForEveryCommand) {
   EXPECT_EQ(rlnav("--help").status, 0);
-  for (const char* c : {"check", "plan", "run", "reproduce", "drive", "sense", "robot-info"}) {
+  for (const char* c : {"check", "plan", "run", "reproduce", "drive", "sense", "robot-info", "render"}) {
     const auto r = rlnav(std::string(c) + " --help");
     EXPECT_EQ(r.status, 0) << c;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << c;
@@ -188,6 +190,71 @@ TEST(Cli, RunPrintsTheFolder) {
   EXPECT_EQ(r.status, 0) << r.out;
   EXPECT_NE(r.out.find("run folder"), std::string::npos);
   EXPECT_TRUE(std::filesystem::exists(d / "r" / "summary.json"));
+}
+
+bool have_ffmpeg() { return std::system("command -v ffmpeg > /dev/null 2>&1 && command -v ffprobe > /dev/null 2>&1") == 0; }
+
+std::string probe(const std::string& mp4) {
+  FILE* p = popen(("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+                   "stream=codec_name,width,height,pix_fmt,nb_read_frames -of csv=p=0 '" + mp4 + "'").c_str(), "r");
+  std::array<char, 256> buf{};
+  const std::size_t n = fread(buf.data(), 1, buf.size() - 1, p);
+  pclose(p);
+  return std::string(buf.data(), n);
+}
+
+TEST(Cli, RenderADriveToMp4AndFrames) {
+  if (!have_ffmpeg()) GTEST_SKIP() << "no ffmpeg/ffprobe";
+  const auto d = rlnav::test::temp_dir();
+  const std::string mp4 = (d / "drive.mp4").string();
+  const auto r = rlnav("render --world " + src + "/worlds/paper30.yaml --cmd 0.2,0.2 --seconds 1.5 --out " + mp4 +
+                       " --width 320 --height 240 --frames " + (d / "f").string() + " --lidar");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("16 frames 320x240"), std::string::npos) << r.out;
+  EXPECT_EQ(probe(mp4), "h264,320,240,yuv420p,16\n");
+  EXPECT_TRUE(std::filesystem::exists(d / "f" / "frame_000015.png"));
+  EXPECT_FALSE(std::filesystem::exists(d / "f" / "frame_000016.png"));
+}
+
+TEST(Cli, RenderARecordedEpisodeAndACheckpoint) {
+  if (!have_ffmpeg()) GTEST_SKIP() << "no ffmpeg/ffprobe";
+  const auto d = rlnav::test::temp_dir();
+  const std::string run = (d / "r").string();
+  ASSERT_EQ(rlnav("run " + src + "/experiments/paper/grid_q_learning.yaml --quiet --set train.episodes=6 "
+                  "--set record.every=2 --out " + run).status, 0);
+  const auto r = rlnav("render " + run + " --episode 4 --out " + (d / "e4.mp4").string() + " --camera chase");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto rec = nlohmann::json::parse(rlnav::read_text_file(run + "/recordings/train_000004.json"));
+  const int steps = rec["steps"];
+  EXPECT_EQ(probe((d / "e4.mp4").string()), "h264,640,480,yuv420p," + std::to_string(steps + 1) + "\n");
+  EXPECT_EQ(rlnav("render " + run + " --episode 6 --eval --out " + (d / "e6.mp4").string()).status, 0);
+  const auto c = rlnav("render --checkpoint " + run + "/checkpoint.bin --out " + (d / "g.mp4").string() +
+                       " --width 160 --height 120 --fps 12");
+  EXPECT_EQ(c.status, 0) << c.out;
+  EXPECT_NE(c.out.find("at 12 fps (grid greedy"), std::string::npos) << c.out;
+  // An episode that was not recorded names those that were.
+  const auto u = rlnav("render " + run + " --episode 3 --out " + (d / "x.mp4").string());
+  EXPECT_EQ(u.status, 2);
+  EXPECT_NE(u.out.find("recorded: 2, 4, 6"), std::string::npos) << u.out;
+}
+
+TEST(Cli, RenderBadInputExitsTwo) {
+  const auto d = rlnav::test::temp_dir();
+  const std::string w = src + "/worlds/paper30.yaml", out = " --out " + (d / "x.mp4").string();
+  EXPECT_EQ(rlnav("render --world " + w + " --cmd 0.2,0 --seconds 1 --width 321" + out).status, 2);
+  EXPECT_EQ(rlnav("render --world " + w + " --cmd 0.2,0 --seconds 1 --height 0" + out).status, 2);
+  EXPECT_EQ(rlnav("render --world " + w + " --cmd 0.2,0 --seconds 1 --camera side" + out).status, 2);
+  EXPECT_EQ(rlnav("render --world " + w + " --cmd 0.2 --seconds 1" + out).status, 2);
+  EXPECT_EQ(rlnav("render --world " + w + " --cmd 0.2,0" + out).status, 2);            // no --seconds
+  EXPECT_EQ(rlnav("render --world " + w + " --cmd 0.2,0 --seconds 1").status, 2);      // nothing to write
+  EXPECT_EQ(rlnav("render" + out).status, 2);                                          // no mode
+  EXPECT_EQ(rlnav("render /nonexistent --episode 1" + out).status, 2);
+  EXPECT_EQ(rlnav("render --checkpoint /nonexistent/checkpoint.bin" + out).status, 2);
+  ::setenv("RLNAV_FFMPEG", "/nonexistent/ffmpeg", 1);
+  const auto m = rlnav("render --world " + w + " --cmd 0.2,0 --seconds 1" + out);
+  ::unsetenv("RLNAV_FFMPEG");
+  EXPECT_EQ(m.status, 2);
+  EXPECT_NE(m.out.find("ffmpeg not found"), std::string::npos) << m.out;
 }
 
 }  // namespace
