@@ -159,7 +159,14 @@ std::vector<Frame> to_frames(const EpisodeRecord& r, bool overlay) {
       f.lidar.angle_increment = r.angle_increment;
       f.lidar.ranges = r.ranges[i];
     }
-    if (overlay) {
+    if (overlay && r.kind == "drive") {
+      char b[160];
+      const std::vector<double>& a = r.actions.empty() ? std::vector<double>{0, 0} : r.actions[i == 0 ? 0 : i - 1];
+      std::snprintf(b, sizeof b, "DRIVE  T %.1f S  CMD %.2f M/S %.2f RAD/S%s%s", static_cast<double>(i) / r.fps, a[0],
+                    a.size() > 1 ? a[1] : 0.0, i + 1 == r.robot_poses.size() && !r.outcome.empty() ? "  " : "",
+                    i + 1 == r.robot_poses.size() ? r.outcome.c_str() : "");
+      f.text = b;
+    } else if (overlay) {
       char b[160];
       std::snprintf(b, sizeof b, "%s %d  STEP %zu/%d  RETURN %.2f%s%s", r.kind.c_str(), r.episode, i, r.steps(), ret,
                     i + 1 == r.robot_poses.size() && !r.outcome.empty() ? "  " : "",

@@ -125,6 +125,11 @@ bool add_shape(MeshData& m, const Eigen::Isometry3d& X_RL, const Shape& s) {
   return false;
 }
 
+const World& checked(const std::shared_ptr<const World>& w) {
+  RLNAV_CHECK(w);
+  return *w;
+}
+
 }  // namespace
 
 struct Renderer::Gl {
@@ -151,8 +156,12 @@ struct Renderer::Gl {
 
 Renderer::Renderer(std::shared_ptr<const World> world, std::shared_ptr<const RobotModel> robot, RenderOptions opt,
                    std::unique_ptr<GlContext> ctx)
-    : world_(std::move(world)), robot_(std::move(robot)), opt_(opt), ctx_(std::move(ctx)), gl_(std::make_unique<Gl>()) {
-  RLNAV_CHECK(world_);
+    : world_(std::move(world)),
+      robot_(std::move(robot)),
+      opt_(opt),
+      ctx_(std::move(ctx)),
+      gl_(std::make_unique<Gl>()),
+      walls_(checked(world_).map) {
   if (opt_.width < 2 || opt_.height < 2 || opt_.width % 2 || opt_.height % 2 || opt_.width > 8192 || opt_.height > 8192)
     throw InputError("image size " + std::to_string(opt_.width) + "x" + std::to_string(opt_.height) +
                      ": width and height must be even and in 2..8192 (H.264 in yuv420p needs even sizes)");
@@ -249,7 +258,11 @@ Renderer::Renderer(std::shared_ptr<const World> world, std::shared_ptr<const Rob
     add_box(rb.data, Eigen::Isometry3f(Eigen::Translation3f(0.62f * r, 0, h + 0.01f * res)), {0.6f * r, 0.25f * r, 0.02f * res});
     rb.end_part();
   }
-  for (std::size_t i = 2; i < rb.data.pos.size(); i += 3) max_z_ = std::max(max_z_, static_cast<double>(rb.data.pos[i]));
+  double footprint = 0;
+  for (std::size_t i = 0; i + 2 < rb.data.pos.size(); i += 3) {
+    max_z_ = std::max(max_z_, static_cast<double>(rb.data.pos[i + 2]));
+    footprint = std::max(footprint, std::hypot(static_cast<double>(rb.data.pos[i]), static_cast<double>(rb.data.pos[i + 1])));
+  }
   g.robot_triangles = rb.data.vertices() / 3;
   rb.upload(false);
 
@@ -258,7 +271,8 @@ Renderer::Renderer(std::shared_ptr<const World> world, std::shared_ptr<const Rob
   g.obstacle.end_part();
   g.obstacle.upload(false);
   for (const auto& d : world_->dynamic_obstacles) max_z_ = std::max(max_z_, d.height);
-  chase_scale_ = std::max(1.0, 4.0 * map.resolution);
+  // Grid worlds are seen a few cells around the token; a physics robot from about five radii.
+  chase_scale_ = robot_ ? std::max(0.5, 5.0 * footprint) : std::max(1.0, 4.0 * map.resolution);
 
   glUseProgram(g.program);
   glUniform3fv(g.u_light, 1, kLightDir.data());
@@ -280,9 +294,14 @@ Renderer::~Renderer() {
 
 int Renderer::robot_triangles() const { return gl_->robot_triangles; }
 
+double Renderer::chase_room(const PlanarPose& p) const {
+  const double d = walls_.cast_walls(p.x, p.y, -std::cos(p.yaw), -std::sin(p.yaw), 10.0 * chase_scale_);
+  return std::isfinite(d) ? std::max(0.0, d - 0.05 * chase_scale_) : INFINITY;
+}
+
 Eigen::Matrix4f Renderer::view_projection(const Frame& f) const {
   return opt_.camera == CameraKind::Top ? top_camera(world_->map, opt_.width, opt_.height, max_z_)
-                                        : chase_camera(f.robot, opt_.width, opt_.height, chase_scale_);
+                                        : chase_camera(f.robot, opt_.width, opt_.height, chase_scale_, chase_room(f.robot));
 }
 
 const Image& Renderer::render(const Frame& f) {

@@ -8,6 +8,7 @@
 #include "sim/render/image.hpp"
 #include "sim/render/scene.hpp"
 #include "sim/robot/robot_model.hpp"
+#include "sim/sensors/raycast.hpp"
 #include "sim/world/world.hpp"
 
 namespace rlnav {
@@ -39,6 +40,7 @@ class Renderer {
 
  private:
   struct Gl;
+  double chase_room(const PlanarPose& p) const;
   std::shared_ptr<const World> world_;
   std::shared_ptr<const RobotModel> robot_;
   RenderOptions opt_;
@@ -46,6 +48,7 @@ class Renderer {
   std::unique_ptr<Gl> gl_;
   Image image_;
   double max_z_ = 1.0, chase_scale_ = 1.0;
+  Raycaster2D walls_;  // keeps the chase camera in front of walls
 };
 
 }  // namespace rlnav

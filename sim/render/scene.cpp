@@ -147,11 +147,13 @@ Eigen::Matrix4f top_camera(const GridMap& map, int width, int height, double max
   return P.cast<float>();
 }
 
-Eigen::Matrix4f chase_camera(const PlanarPose& robot, int width, int height, double scale) {
+Eigen::Matrix4f chase_camera(const PlanarPose& robot, int width, int height, double scale, double max_back) {
   const Eigen::Vector3d fwd(std::cos(robot.yaw), std::sin(robot.yaw), 0);
   const Eigen::Vector3d base(robot.x, robot.y, 0);
-  const Eigen::Vector3d eye = base - 1.1 * scale * fwd + Eigen::Vector3d(0, 0, 0.75 * scale);
-  const Eigen::Vector3d target = base + 0.9 * scale * fwd + Eigen::Vector3d(0, 0, 0.05 * scale);
+  // With a wall close behind, the whole rig shrinks about the robot: the same picture, nearer.
+  const double k = std::clamp(max_back / (1.1 * scale), 0.15, 1.0), sk = scale * k;
+  const Eigen::Vector3d eye = base - 1.1 * sk * fwd + Eigen::Vector3d(0, 0, 0.75 * sk);
+  const Eigen::Vector3d target = base + 0.9 * sk * fwd + Eigen::Vector3d(0, 0, 0.05 * sk);
   const Eigen::Vector3d f = (target - eye).normalized();
   const Eigen::Vector3d s = f.cross(Eigen::Vector3d::UnitZ()).normalized();
   const Eigen::Vector3d u = s.cross(f);
@@ -162,7 +164,7 @@ Eigen::Matrix4f chase_camera(const PlanarPose& robot, int width, int height, dou
   V(0, 3) = -s.dot(eye);
   V(1, 3) = -u.dot(eye);
   V(2, 3) = f.dot(eye);
-  const double fovy = 55.0 * M_PI / 180.0, n = 0.02 * scale, far = 200.0;
+  const double fovy = 55.0 * M_PI / 180.0, n = 0.02 * sk, far = 200.0;
   const double t = 1.0 / std::tan(fovy / 2), aspect = static_cast<double>(width) / height;
   Eigen::Matrix4d P = Eigen::Matrix4d::Zero();
   P(0, 0) = t / aspect;

@@ -4,6 +4,7 @@
 // same functions to know where and in which colour a thing must appear.
 #include <Eigen/Geometry>
 #include <array>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -72,8 +73,10 @@ void add_ribbon(MeshData& m, const std::vector<Eigen::Vector2d>& points, float w
 // with square pixels; +x to the right, +y up.
 Eigen::Matrix4f top_camera(const GridMap& map, int width, int height, double max_z);
 // Chase: perspective, behind and above the robot looking ahead; `scale` multiplies the
-// distances (1 for a Turtlebot-sized robot).
-Eigen::Matrix4f chase_camera(const PlanarPose& robot, int width, int height, double scale);
+// distances. `max_back` caps how far behind the robot the eye may be (the free space there, so
+// walls never come between the camera and the robot): the rig then shrinks about the robot,
+// down to 0.15 of its size, keeping the robot where it is in the picture.
+Eigen::Matrix4f chase_camera(const PlanarPose& robot, int width, int height, double scale, double max_back = INFINITY);
 // Pixel (column, row; row 0 at the top; pixel centres at +0.5) where a world point lands.
 Eigen::Vector2d project(const Eigen::Matrix4f& view_projection, const Eigen::Vector3d& p, int width, int height);
 

@@ -2,6 +2,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "agent/ddpg_learner.hpp"
 #include "agent/replay.hpp"
@@ -12,7 +13,9 @@
 #include "sim/fusion/pipeline.hpp"
 #include "sim/physics/physics_sim.hpp"
 #include "sim/plan/astar.hpp"
+#include "experiments/film.hpp"
 #include "sim/render/renderer.hpp"
+#include "sim/render/video.hpp"
 #include "sim/world/world.hpp"
 
 namespace {
@@ -242,5 +245,22 @@ void BM_RenderFrame(benchmark::State& st) {
   st.SetLabel(r.gl_description() + ", robot " + std::to_string(r.robot_triangles()) + " triangles");
 }
 BENCHMARK(BM_RenderFrame)->Args({640, 480})->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// A recorded 400-step physics episode (40 s at 0.1 s) filmed top-down at 640x480 into an H.264
+// MP4: rendering, the pipe and ffmpeg's encoding, wall time.
+void BM_EpisodeToMp4(benchmark::State& st) {
+  if (find_ffmpeg().empty()) {
+    st.SkipWithError("no ffmpeg on PATH");
+    return;
+  }
+  const auto rec = exp::drive_episode(src("worlds/paper30.yaml"), "", {}, 0.2, 0.1, 40.0, false);
+  exp::FilmOptions o;
+  o.mp4 = "/tmp/rlnav_bench_episode.mp4";
+  int frames = 0;
+  for (auto _ : st) frames = exp::film(rec, o).frames;
+  st.counters["frames"] = frames;
+  std::remove(o.mp4.c_str());
+}
+BENCHMARK(BM_EpisodeToMp4)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 
 BENCHMARK_MAIN();

@@ -164,6 +164,25 @@ TEST(Renderer, ChaseCameraPutsTheRobotLowInTheMiddle) {
   EXPECT_LE(colour_distance(img, x, y, shade({0.9f, 0.1f, 0.1f}, kUp)), kTol) << pixel_str(img, x, y);
 }
 
+TEST(Renderer, ChaseCameraStaysOnThisSideOfTheWallBehind) {
+  // Backed up to the border wall (its face at x = 0.5): the eye is pulled in front of it, so the
+  // robot stays in view instead of behind the wall's far side.
+  const auto world = test::render_room();
+  Renderer r(world, box_robot(), opts(CameraKind::Chase));
+  const Frame f = frame_at(0.75, 2.25, 0.0);
+  const Image& img = r.render(f);
+  const auto [x, y] = pixel_at(r.view_projection(f), {0.75, 2.25, 0.1}, W, H);
+  ASSERT_TRUE(x >= 0 && x < W && y >= 0 && y < H);
+  EXPECT_LE(colour_distance(img, x, y, shade({0.9f, 0.1f, 0.1f}, kUp)), kTol) << pixel_str(img, x, y);
+  // The capped rig is the uncapped one shrunk about the robot: the robot's base stays on the same
+  // pixel, and things beside it spread out (it is nearer).
+  const Eigen::Matrix4f far = chase_camera(f.robot, W, H, 1.0), near = chase_camera(f.robot, W, H, 1.0, 0.3);
+  EXPECT_NEAR((project(near, {0.75, 2.25, 0.0}, W, H) - project(far, {0.75, 2.25, 0.0}, W, H)).norm(), 0.0, 1e-3);
+  const double w_far = (project(far, {0.75, 2.35, 0.0}, W, H) - project(far, {0.75, 2.15, 0.0}, W, H)).norm();
+  const double w_near = (project(near, {0.75, 2.35, 0.0}, W, H) - project(near, {0.75, 2.15, 0.0}, W, H)).norm();
+  EXPECT_NEAR(w_near / w_far, 1.1 / 0.3, 0.05 * 1.1 / 0.3);
+}
+
 TEST(Renderer, SameFramesGiveIdenticalImages) {
   const auto world = test::render_room();
   Renderer a(world, test::burger(), opts()), b(world, test::burger(), opts());
