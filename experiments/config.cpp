@@ -169,7 +169,7 @@ RunConfig parse_run_config(YAML::Node node, const std::string& file) {
   c.file = file;
   YamlReader y(node, file);
   std::string world = y.get_string("world");
-  if (fs::path(world).is_relative()) world = (fs::path(file).parent_path() / world).lexically_normal().string();
+  if (fs::path(world).is_relative()) world = fs::absolute(fs::path(file).parent_path() / world).lexically_normal().string();
   if (!fs::exists(world)) y.fail("world", "file not found: " + world);
   c.world = world;
   const long long seed = y.get_int("seed", 0);

@@ -29,10 +29,11 @@ FilmResult film(const EpisodeRecord& r, const FilmOptions& o) {
     if (obs.size() != world->dynamic_obstacles.size())
       throw InputError("the recording has " + std::to_string(obs.size()) + " obstacles, its world " + r.world + " " +
                        std::to_string(world->dynamic_obstacles.size()));
-  // ffmpeg is looked for before any rendering, so a missing one fails at once.
+  // The renderer checks the size; ffmpeg is started before any frame is drawn, so a missing
+  // one fails at once.
+  Renderer renderer(world, robot, o.render);
   std::unique_ptr<Mp4Writer> video;
   if (!o.mp4.empty()) video = std::make_unique<Mp4Writer>(o.mp4, o.render.width, o.render.height, o.fps > 0 ? o.fps : r.fps);
-  Renderer renderer(world, robot, o.render);
   if (!o.frames_dir.empty()) {
     std::error_code ec;
     fs::create_directories(o.frames_dir, ec);

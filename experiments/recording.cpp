@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
@@ -180,7 +181,7 @@ std::vector<Frame> to_frames(const EpisodeRecord& r, bool overlay) {
 
 GridRecorder::GridRecorder(const GridEnv& env, const std::string& world_file, bool lidar) {
   rec_.tier = "grid";
-  rec_.world = world_file;
+  rec_.world = std::filesystem::absolute(world_file).lexically_normal().string();
   rec_.fps = 5.0;
   if (lidar) {
     lidar_ = load_sensor_config(world_file).lidar;

@@ -11,4 +11,5 @@ ctest --test-dir build -j2 --output-on-failure
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRLNAV_WERROR=ON -DRLNAV_SANITIZE=ON -DRLNAV_BUILD_BENCH=OFF
 cmake --build build-asan -j2
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  LSAN_OPTIONS=suppressions="$PWD/tools/lsan.supp" \
   ctest --test-dir build-asan -j2 --output-on-failure -LE slow

@@ -23,3 +23,4 @@ reward: {goal: 10.0, collision: -10.0, step: -0.1, shaping: true, shaping_scale:
 prior: {filter_illegal: true, demonstrations: 5}
 train:
   episodes: 200
+record: {every: 50, last: true, eval: true}   # recordings/ for rlnav render: episodes 50, 100, 150, 200
