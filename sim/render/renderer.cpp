@@ -211,15 +211,22 @@ Renderer::Renderer(std::shared_ptr<const World> world, std::shared_ptr<const Rob
   }
   s.end_part();
   const float wh = static_cast<float>(world_->wall_height);
-  s.begin_part(palette::wall, true);
-  for (const CellRect& r : merge_blocked_cells(map)) {
-    const float w = static_cast<float>(r.width) * res, h = static_cast<float>(r.height) * res;
-    add_box(s.data,
-            Eigen::Isometry3f(Eigen::Translation3f(x0 + static_cast<float>(r.x) * res + w / 2,
-                                                   y0 + static_cast<float>(r.y) * res + h / 2, wh / 2)),
-            {w, h, wh}, true);
+  // Occupied and unknown cells are both blocked (the physics tier's boxes cover both); they are
+  // drawn in two colours so a map_server map's unexplored part does not pass for walls.
+  GridMap unknown_only = map;
+  for (Cell& c : unknown_only.cells) c = c == Cell::Unknown ? Cell::Occupied : Cell::Free;
+  for (const auto& [cells, colour] : {std::pair{merge_blocked_cells(map, false), palette::wall},
+                                      std::pair{merge_blocked_cells(unknown_only, false), palette::unknown}}) {
+    s.begin_part(colour, true);
+    for (const CellRect& r : cells) {
+      const float w = static_cast<float>(r.width) * res, h = static_cast<float>(r.height) * res;
+      add_box(s.data,
+              Eigen::Isometry3f(Eigen::Translation3f(x0 + static_cast<float>(r.x) * res + w / 2,
+                                                     y0 + static_cast<float>(r.y) * res + h / 2, wh / 2)),
+              {w, h, wh}, true);
+    }
+    s.end_part();
   }
-  s.end_part();
   const float gx = static_cast<float>(map.center_x(world_->goal.x)), gy = static_cast<float>(map.center_y(world_->goal.y));
   const float gr = static_cast<float>(world_->goal_radius);
   s.begin_part(palette::goal, true);

@@ -128,8 +128,22 @@ void add_ribbon(MeshData& m, const std::vector<Eigen::Vector2d>& points, float w
 
 Eigen::Matrix4f top_camera(const GridMap& map, int width, int height, double max_z) {
   const double margin = 0.02;
-  const double mw = map.width * map.resolution, mh = map.height * map.resolution;
-  const double cx = map.origin_x + mw / 2, cy = map.origin_y + mh / 2;
+  int x0 = map.width, y0 = map.height, x1 = -1, y1 = -1;
+  for (int y = 0; y < map.height; ++y)
+    for (int x = 0; x < map.width; ++x)
+      if (map.at(x, y) != Cell::Unknown) {
+        x0 = std::min(x0, x);
+        y0 = std::min(y0, y);
+        x1 = std::max(x1, x);
+        y1 = std::max(y1, y);
+      }
+  if (x1 < 0) {
+    x0 = y0 = 0;
+    x1 = map.width - 1;
+    y1 = map.height - 1;
+  }
+  const double mw = (x1 - x0 + 1) * map.resolution, mh = (y1 - y0 + 1) * map.resolution;
+  const double cx = map.origin_x + x0 * map.resolution + mw / 2, cy = map.origin_y + y0 * map.resolution + mh / 2;
   // Half extents that keep pixels square and show the whole map.
   const double aspect = static_cast<double>(width) / height;
   double hw = mw / 2 * (1 + margin), hh = mh / 2 * (1 + margin);

@@ -37,6 +37,7 @@ const Eigen::Vector3f background{0.16f, 0.18f, 0.21f};  // outside the map
 const Eigen::Vector3f ground{0.88f, 0.88f, 0.85f};
 const Eigen::Vector3f grid_line{0.70f, 0.70f, 0.68f};
 const Eigen::Vector3f wall{0.58f, 0.40f, 0.28f};
+const Eigen::Vector3f unknown{0.40f, 0.41f, 0.44f};  // unknown cells: blocked like walls, drawn apart
 const Eigen::Vector3f obstacle{0.95f, 0.55f, 0.08f};
 const Eigen::Vector3f goal{0.16f, 0.72f, 0.28f};
 const Eigen::Vector3f trail{0.85f, 0.12f, 0.45f};
@@ -69,8 +70,9 @@ void add_trimesh(MeshData& m, const Eigen::Isometry3f& X, const TriMesh& mesh);
 void add_ribbon(MeshData& m, const std::vector<Eigen::Vector2d>& points, float width, float z);
 
 // Cameras: column-vector view-projection matrices to OpenGL clip space.
-// Top: orthographic, straight down, the whole map (plus a small margin) fitted to the image
-// with square pixels; +x to the right, +y up.
+// Top: orthographic, straight down, the map's known part (the bounding box of its free and
+// occupied cells; all of it when nothing is known) plus a small margin fitted to the image with
+// square pixels; +x to the right, +y up. A map_server map's unknown border is left out.
 Eigen::Matrix4f top_camera(const GridMap& map, int width, int height, double max_z);
 // Chase: perspective, behind and above the robot looking ahead; `scale` multiplies the
 // distances. `max_back` caps how far behind the robot the eye may be (the free space there, so

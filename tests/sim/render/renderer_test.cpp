@@ -209,6 +209,37 @@ TEST(Renderer, TheBurgerIsDrawnFromItsMeshes) {
   EXPECT_LE(colour_distance(img, x, y - 8, shade(palette::ground, kUp)), kTol) << pixel_str(img, x, y - 8);
 }
 
+TEST(Renderer, UnknownCellsAreBlockedButDrawnApartAndLeftOutOfTheTopView) {
+  // A map_server map, 12 x 8 cells of 0.5 m: an unknown band two cells wide all around, inside it
+  // an occupied ring around free space.
+  const auto d = test::temp_dir();
+  std::string pgm = "P2\n12 8\n255\n";
+  for (int r = 0; r < 8; ++r) {
+    for (int x = 0; x < 12; ++x) {
+      const int y = 7 - r;
+      const bool unknown = x < 2 || x > 9 || y < 2 || y > 5, wall = !unknown && (x == 2 || x == 9 || y == 2 || y == 5);
+      pgm += std::to_string(unknown ? 205 : wall ? 0 : 254) + " ";
+    }
+    pgm += "\n";
+  }
+  test::write(d / "m.pgm", pgm);
+  test::write(d / "m.yaml", "image: m.pgm\nresolution: 0.5\norigin: [0, 0, 0]\nnegate: 0\noccupied_thresh: 0.65\n"
+                            "free_thresh: 0.196\n");
+  const auto world = load_world(test::write(d / "w.yaml", "map: m.yaml\nstart: {cell: [4, 3]}\ngoal: {cell: [7, 4]}\n"));
+  Renderer r(world, nullptr, opts());
+  const Frame f = frame_at(2.25, 1.75);
+  const Image& img = r.render(f);
+  const Eigen::Matrix4f vp = r.view_projection(f);
+  const auto [wx, wy] = pixel_at(vp, {1.25, 2.3, 0.5}, W, H);  // occupied cell (2, 4)
+  EXPECT_LE(colour_distance(img, wx, wy, shade(palette::wall, kUp)), kTol) << pixel_str(img, wx, wy);
+  const auto [ux, uy] = pixel_at(vp, {2.3, 0.75, 0.5}, W, H);  // unknown cell (4, 1)
+  ASSERT_TRUE(ux >= 0 && ux < W && uy >= 0 && uy < H);
+  EXPECT_LE(colour_distance(img, ux, uy, shade(palette::unknown, kUp)), kTol) << pixel_str(img, ux, uy);
+  // The view fits the known 8 x 4 cells (4 m x 2 m), not the 6 m x 4 m map.
+  const double px_per_m = (project(vp, {1, 0, 0}, W, H) - project(vp, {0, 0, 0}, W, H)).norm();
+  EXPECT_NEAR(px_per_m, W / (4.0 * 1.02), 1.0);
+}
+
 TEST(Renderer, OddOrTinySizesAreInputErrors) {
   const auto world = test::render_room();
   RenderOptions o = opts();
