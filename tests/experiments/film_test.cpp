@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "core/error.hpp"
+#include "core/fs.hpp"
 #include "sim/render/video.hpp"
 #include "test_util.hpp"
 
@@ -75,6 +76,21 @@ TEST(Film, Mp4AndPngsTogetherAgree) {
   double err = 0;
   for (std::size_t i = 0; i < a.rgb.size(); ++i) err += std::abs(a.rgb[i] - b.rgb[i]);
   EXPECT_LT(err / static_cast<double>(a.rgb.size()), 4.0);
+}
+
+TEST(Film, TheSameRecordingGivesTheSameMp4Bytes) {
+  // x264 is deterministic unless told otherwise (--non-deterministic), threads included.
+  if (find_ffmpeg().empty()) GTEST_SKIP() << "no ffmpeg on PATH";
+  const auto d = test::temp_dir();
+  const EpisodeRecord r = drive_episode(paper30(), "", {}, 0.2, -0.4, 1.0, true);
+  FilmOptions o;
+  o.render.width = 320;
+  o.render.height = 240;
+  o.mp4 = (d / "a.mp4").string();
+  film(r, o);
+  o.mp4 = (d / "b.mp4").string();
+  film(r, o);
+  EXPECT_EQ(read_text_file((d / "a.mp4").string()), read_text_file((d / "b.mp4").string()));
 }
 
 TEST(Film, NothingToWriteOrAMissingWorldAreInputErrors) {
