@@ -15,7 +15,8 @@ namespace fs = std::filesystem;
 
 FilmResult film(const EpisodeRecord& r, const FilmOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
-  if (o.mp4.empty() && o.frames_dir.empty()) throw InputError("nothing to write: give an MP4 file, a frames folder or both");
+  if (o.mp4.empty() && o.frames_dir.empty() && o.last_png.empty())
+    throw InputError("nothing to write: give an MP4 file, a frames folder or both");
   if (!fs::exists(r.world)) throw InputError("the recording's world " + r.world + " is not there any more");
   const auto world = load_world(r.world);
   std::shared_ptr<const RobotModel> robot;
@@ -44,6 +45,7 @@ FilmResult film(const EpisodeRecord& r, const FilmOptions& o) {
   const auto frames = to_frames(r, o.overlay);
   for (const Frame& f : frames) {
     const Image& img = renderer.render(f);
+    if (!o.last_png.empty() && &f == &frames.back()) write_png(o.last_png, img);
     if (video) video->write(img);
     if (!o.frames_dir.empty()) {
       char name[32];
@@ -61,11 +63,7 @@ EpisodeRecord drive_episode(const std::string& world_file, const std::string& ur
                             const std::vector<std::string>& package_path_opt, double v, double omega, double seconds,
                             bool lidar) {
   const auto world = load_world(world_file);
-  const std::string robot_file = urdf.empty() ? world->robot : urdf;
-  if (robot_file.empty()) throw InputError(world_file + ": robot: missing (the URDF the physics tier drives); or pass --robot");
-  RobotLoadOptions ro;
-  ro.package_path = package_path(package_path_opt);
-  const auto robot = std::make_shared<const RobotModel>(load_robot(robot_file, ro));
+  const auto robot = load_world_robot(*world, urdf, package_path_opt);
   if (!std::isfinite(v) || !std::isfinite(omega)) throw InputError("--cmd: V and OMEGA must be finite");
   if (!std::isfinite(seconds) || seconds <= 0 || seconds > 1e5) throw InputError("--seconds: must be in (0, 1e5]");
   PhysicsSim sim(world, robot);
@@ -73,13 +71,13 @@ EpisodeRecord drive_episode(const std::string& world_file, const std::string& ur
   r.tier = "physics";
   r.kind = "drive";
   r.world = fs::absolute(world_file).lexically_normal().string();
-  r.robot = fs::absolute(robot_file).lexically_normal().string();
+  r.robot = fs::absolute(robot->file).lexically_normal().string();
   r.fps = 1.0 / world->control_dt;
   std::optional<Raycaster2D> rc;
   LidarConfig lc;
   if (lidar) {
     lc = load_sensor_config(world_file).lidar;
-    if (!robot->link(lc.frame)) throw InputError(world_file + ": sensors.lidar.frame '" + lc.frame + "' is not a link of " + robot_file);
+    if (!robot->link(lc.frame)) throw InputError(world_file + ": sensors.lidar.frame '" + lc.frame + "' is not a link of " + robot->file);
     rc.emplace(world->map);
     r.has_lidar = true;
     const Eigen::Isometry3d X = robot->X_RL.at(lc.frame);

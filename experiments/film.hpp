@@ -12,6 +12,7 @@ struct FilmOptions {
   RenderOptions render;
   std::string mp4;         // empty: no video
   std::string frames_dir;  // empty: no PNG frames (frame_000000.png, ...)
+  std::string last_png;    // empty: none; else the last frame as a still
   double fps = 0;          // 0: the recording's (one frame per control step)
   bool overlay = true;
   std::vector<std::string> package_path;  // for the recording's URDF

@@ -160,18 +160,18 @@ std::vector<Frame> to_frames(const EpisodeRecord& r, bool overlay) {
       f.lidar.angle_increment = r.angle_increment;
       f.lidar.ranges = r.ranges[i];
     }
-    if (overlay && r.kind == "drive") {
+    if (overlay) {
+      const bool last = i + 1 == r.robot_poses.size();
+      const std::string tail = last && !r.outcome.empty() ? "  " + r.outcome : "";
       char b[160];
-      const std::vector<double>& a = r.actions.empty() ? std::vector<double>{0, 0} : r.actions[i == 0 ? 0 : i - 1];
-      std::snprintf(b, sizeof b, "DRIVE  T %.1f S  CMD %.2f M/S %.2f RAD/S%s%s", static_cast<double>(i) / r.fps, a[0],
-                    a.size() > 1 ? a[1] : 0.0, i + 1 == r.robot_poses.size() && !r.outcome.empty() ? "  " : "",
-                    i + 1 == r.robot_poses.size() ? r.outcome.c_str() : "");
-      f.text = b;
-    } else if (overlay) {
-      char b[160];
-      std::snprintf(b, sizeof b, "%s %d  STEP %zu/%d  RETURN %.2f%s%s", r.kind.c_str(), r.episode, i, r.steps(), ret,
-                    i + 1 == r.robot_poses.size() && !r.outcome.empty() ? "  " : "",
-                    i + 1 == r.robot_poses.size() ? r.outcome.c_str() : "");
+      if (r.kind == "drive") {
+        const std::vector<double>& a = r.actions.empty() ? std::vector<double>{0, 0} : r.actions[i == 0 ? 0 : i - 1];
+        std::snprintf(b, sizeof b, "DRIVE  T %.1f S  CMD %.2f M/S %.2f RAD/S%s", static_cast<double>(i) / r.fps, a[0],
+                      a.size() > 1 ? a[1] : 0.0, tail.c_str());
+      } else {
+        std::snprintf(b, sizeof b, "%s %d  STEP %zu/%d  RETURN %.2f%s", r.kind.c_str(), r.episode, i, r.steps(), ret,
+                      tail.c_str());
+      }
       f.text = b;
     }
     frames.push_back(std::move(f));
@@ -180,12 +180,16 @@ std::vector<Frame> to_frames(const EpisodeRecord& r, bool overlay) {
 }
 
 GridRecorder::GridRecorder(const GridEnv& env, const std::string& world_file, bool lidar) {
-  rec_.tier = "grid";
-  rec_.world = std::filesystem::absolute(world_file).lexically_normal().string();
-  rec_.fps = 5.0;
+  blank_.tier = "grid";
+  blank_.world = std::filesystem::absolute(world_file).lexically_normal().string();
+  blank_.fps = 5.0;
   if (lidar) {
     lidar_ = load_sensor_config(world_file).lidar;
     raycaster_.emplace(env.world().map);
+    blank_.has_lidar = true;
+    blank_.angle_min = lidar_.angle_min;
+    blank_.angle_increment = lidar_.fov / lidar_.beams;
+    blank_.range_max = lidar_.range_max;
   }
 }
 
@@ -210,20 +214,9 @@ void GridRecorder::sample(const GridEnv& env) {
 }
 
 void GridRecorder::begin(const GridEnv& env, int episode, const std::string& kind) {
-  const std::string world = rec_.world;
-  const bool lidar = raycaster_.has_value();
-  rec_ = EpisodeRecord{};
-  rec_.tier = "grid";
-  rec_.world = world;
-  rec_.fps = 5.0;
+  rec_ = blank_;
   rec_.kind = kind;
   rec_.episode = episode;
-  if (lidar) {
-    rec_.has_lidar = true;
-    rec_.angle_min = lidar_.angle_min;
-    rec_.angle_increment = lidar_.fov / lidar_.beams;
-    rec_.range_max = lidar_.range_max;
-  }
   sample(env);
 }
 

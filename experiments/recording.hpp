@@ -63,6 +63,7 @@ class GridRecorder {
 
  private:
   void sample(const GridEnv& env);
+  EpisodeRecord blank_;  // what every recording starts as: tier, world, lidar geometry
   EpisodeRecord rec_;
   std::optional<Raycaster2D> raycaster_;
   LidarConfig lidar_;

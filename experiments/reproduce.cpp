@@ -337,10 +337,8 @@ int reproduce_paper(const ReproduceOptions& o) {
       const auto rec = greedy_episode(best->dir + "/checkpoint.bin");
       FilmOptions fo;
       fo.mp4 = (out / "improved_ddpg_best.mp4").string();
+      fo.last_png = (out / "improved_ddpg_best.png").string();  // a still for viewers that play no video
       const auto film_res = film(rec, fo);
-      // A still of the last frame for viewers that do not play video.
-      Renderer still(load_world(rec.world), nullptr, fo.render);
-      write_png((out / "improved_ddpg_best.png").string(), still.render(to_frames(rec).back()));
       std::ostringstream v;
       v << "## Video\n\n[`improved_ddpg_best.mp4`](improved_ddpg_best.mp4): the greedy policy of the best improved-DDPG "
            "run (seed "

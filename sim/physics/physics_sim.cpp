@@ -152,6 +152,15 @@ struct PhysicsSim::Impl {
   }
 };
 
+std::shared_ptr<const RobotModel> load_world_robot(const World& world, const std::string& override_urdf,
+                                                   const std::vector<std::string>& package_path_opt) {
+  const std::string urdf = override_urdf.empty() ? world.robot : override_urdf;
+  if (urdf.empty()) throw InputError(world.file + ": robot: missing (the URDF the physics tier drives); or pass --robot");
+  RobotLoadOptions ro;
+  ro.package_path = package_path(package_path_opt);
+  return std::make_shared<const RobotModel>(load_robot(urdf, ro));
+}
+
 PhysicsSim::PhysicsSim(std::shared_ptr<const World> world, std::shared_ptr<const RobotModel> robot, PhysicsOptions opt)
     : world_(std::move(world)),
       robot_(std::move(robot)),

@@ -41,6 +41,11 @@ struct PhysicsOptions {
   bool sphere_wheels = true;
 };
 
+// The robot the physics tier drives in `world`: its `robot:` URDF, or `override_urdf` when given;
+// InputError when there is neither.
+std::shared_ptr<const RobotModel> load_world_robot(const World& world, const std::string& override_urdf,
+                                                   const std::vector<std::string>& package_path_opt);
+
 class PhysicsSim {
  public:
   PhysicsSim(std::shared_ptr<const World> world, std::shared_ptr<const RobotModel> robot, PhysicsOptions opt = {});

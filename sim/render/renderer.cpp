@@ -132,6 +132,12 @@ const World& checked(const std::shared_ptr<const World>& w) {
 
 }  // namespace
 
+void check_frame_size(int width, int height) {
+  if (width < 2 || height < 2 || width % 2 || height % 2 || width > 8192 || height > 8192)
+    throw InputError("image size " + std::to_string(width) + "x" + std::to_string(height) +
+                     ": width and height must be even and in 2..8192 (H.264 in yuv420p needs even sizes)");
+}
+
 struct Renderer::Gl {
   GLuint program = 0;
   GLint u_vp = -1, u_model = -1, u_nmat = -1, u_color = -1, u_lit = -1, u_light = -1, u_ambient = -1;
@@ -162,9 +168,7 @@ Renderer::Renderer(std::shared_ptr<const World> world, std::shared_ptr<const Rob
       ctx_(std::move(ctx)),
       gl_(std::make_unique<Gl>()),
       walls_(checked(world_).map) {
-  if (opt_.width < 2 || opt_.height < 2 || opt_.width % 2 || opt_.height % 2 || opt_.width > 8192 || opt_.height > 8192)
-    throw InputError("image size " + std::to_string(opt_.width) + "x" + std::to_string(opt_.height) +
-                     ": width and height must be even and in 2..8192 (H.264 in yuv420p needs even sizes)");
+  check_frame_size(opt_.width, opt_.height);
   if (!ctx_) ctx_ = make_osmesa_context(opt_.width, opt_.height);
   RLNAV_CHECK(ctx_->width() == opt_.width && ctx_->height() == opt_.height);
   ctx_->make_current();
@@ -239,7 +243,7 @@ Renderer::Renderer(std::shared_ptr<const World> world, std::shared_ptr<const Rob
   s.data.add_triangle({x0, y0, 0}, {x0 + mw, y0 + mh, 0}, {x0, y0 + mh, 0}, up);
   s.end_part();
   s.upload(false);
-  max_z_ = std::max({static_cast<double>(wh), static_cast<double>(pole), 0.5});
+  double max_z = std::max({static_cast<double>(wh), static_cast<double>(pole), 0.5});
 
   // The robot, in its root frame.
   Batch& rb = g.robot;
@@ -267,7 +271,7 @@ Renderer::Renderer(std::shared_ptr<const World> world, std::shared_ptr<const Rob
   }
   double footprint = 0;
   for (std::size_t i = 0; i + 2 < rb.data.pos.size(); i += 3) {
-    max_z_ = std::max(max_z_, static_cast<double>(rb.data.pos[i + 2]));
+    max_z = std::max(max_z, static_cast<double>(rb.data.pos[i + 2]));
     footprint = std::max(footprint, std::hypot(static_cast<double>(rb.data.pos[i]), static_cast<double>(rb.data.pos[i + 1])));
   }
   g.robot_triangles = rb.data.vertices() / 3;
@@ -277,7 +281,9 @@ Renderer::Renderer(std::shared_ptr<const World> world, std::shared_ptr<const Rob
   add_cylinder(g.obstacle.data, Eigen::Isometry3f(Eigen::Translation3f(0, 0, 0.5f)), 1.0f, 1.0f, 32);
   g.obstacle.end_part();
   g.obstacle.upload(false);
-  for (const auto& d : world_->dynamic_obstacles) max_z_ = std::max(max_z_, d.height);
+  for (const auto& d : world_->dynamic_obstacles) max_z = std::max(max_z, d.height);
+  // The top view never moves (and fitting it scans the whole map): made once.
+  top_vp_ = top_camera(map, opt_.width, opt_.height, max_z);
   // Grid worlds are seen a few cells around the token; a physics robot from about five radii.
   chase_scale_ = robot_ ? std::max(0.5, 5.0 * footprint) : std::max(1.0, 4.0 * map.resolution);
 
@@ -307,7 +313,7 @@ double Renderer::chase_room(const PlanarPose& p) const {
 }
 
 Eigen::Matrix4f Renderer::view_projection(const Frame& f) const {
-  return opt_.camera == CameraKind::Top ? top_camera(world_->map, opt_.width, opt_.height, max_z_)
+  return opt_.camera == CameraKind::Top ? top_vp_
                                         : chase_camera(f.robot, opt_.width, opt_.height, chase_scale_, chase_room(f.robot));
 }
 

@@ -18,6 +18,9 @@ struct RenderOptions {
   CameraKind camera = CameraKind::Top;
 };
 
+// InputError unless both are even and in 2..8192 (H.264 in yuv420p needs even sizes).
+void check_frame_size(int width, int height);
+
 class Renderer {
  public:
   // robot null: the grid tier's token (a disc with a nose showing the heading). ctx null: an
@@ -47,7 +50,8 @@ class Renderer {
   std::unique_ptr<GlContext> ctx_;
   std::unique_ptr<Gl> gl_;
   Image image_;
-  double max_z_ = 1.0, chase_scale_ = 1.0;
+  Eigen::Matrix4f top_vp_ = Eigen::Matrix4f::Identity();
+  double chase_scale_ = 1.0;
   Raycaster2D walls_;  // keeps the chase camera in front of walls
 };
 

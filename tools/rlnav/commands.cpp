@@ -229,22 +229,13 @@ int plan(const PlanArgs& a) {
   return 0;
 }
 
-static std::shared_ptr<const RobotModel> world_robot(const World& world, const std::string& override_urdf,
-                                                     const std::vector<std::string>& pkg) {
-  const std::string urdf = override_urdf.empty() ? world.robot : override_urdf;
-  if (urdf.empty()) throw InputError(world.file + ": robot: missing (the URDF the physics tier drives); or pass --robot");
-  RobotLoadOptions ro;
-  ro.package_path = package_path(pkg);
-  return std::make_shared<const RobotModel>(load_robot(urdf, ro));
-}
-
 static nlohmann::json finite_or_null(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
 }
 
 int sense(const SenseArgs& a) {
   const auto world = load_world(a.world);
-  auto robot = world_robot(*world, a.robot, a.package_path);
+  auto robot = load_world_robot(*world, a.robot, a.package_path);
   SensorConfig sc = load_sensor_config(a.world);
   if (a.noise != "on" && a.noise != "off") throw InputError("--noise '" + a.noise + "': expected on or off");
   if (a.noise == "off") sc.noise = false;
@@ -287,7 +278,7 @@ int sense(const SenseArgs& a) {
 
 int drive(const DriveArgs& a) {
   const auto world = load_world(a.world);
-  auto robot = world_robot(*world, a.robot, a.package_path);
+  auto robot = load_world_robot(*world, a.robot, a.package_path);
   const auto [v, omega] = parse_double_pair(a.cmd, "--cmd");
   if (!std::isfinite(a.seconds) || a.seconds < 0 || a.seconds > 1e6) throw InputError("--seconds: must be in [0, 1e6]");
   PhysicsSim sim(world, robot);
@@ -356,9 +347,7 @@ int render(const RenderArgs& a) {
   if (from_run + from_cmd + from_ckpt != 1)
     throw InputError("render: give exactly one of RUN_DIR (with --episode), --cmd (with --world and --seconds) or --checkpoint");
   if (a.out.empty() && a.frames.empty()) throw InputError("render: give --out FILE.mp4, --frames DIR or both");
-  if (a.width < 2 || a.height < 2 || a.width > 8192 || a.height > 8192 || a.width % 2 || a.height % 2)
-    throw InputError("--width/--height " + std::to_string(a.width) + "x" + std::to_string(a.height) +
-                     ": must be even and in 2..8192 (H.264 in yuv420p needs even sizes)");
+  check_frame_size(a.width, a.height);  // before any simulation, so a bad size fails at once
   if (a.fps < 0 || a.fps > 1000 || !std::isfinite(a.fps)) throw InputError("--fps: must be in (0, 1000]");
   if (a.camera != "top" && a.camera != "chase") throw InputError("--camera '" + a.camera + "': expected top or chase");
   exp::EpisodeRecord rec;
