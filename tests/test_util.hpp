@@ -2,6 +2,8 @@
 // Helpers for tests: a fresh temp folder per test and file writing.
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -21,6 +23,22 @@ inline std::string write(const std::filesystem::path& p, const std::string& text
   std::filesystem::create_directories(p.parent_path());
   std::ofstream(p, std::ios::binary) << text;
   return p.string();
+}
+
+// What a shell command prints on stdout.
+inline std::string capture(const std::string& cmd) {
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf;
+  while (std::size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
+  pclose(p);
+  return out;
+}
+
+// "codec,width,height,pix_fmt,frames\n" of a video's first stream, frames counted by decoding.
+inline std::string probe_video(const std::string& file) {
+  return capture("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+                 "stream=codec_name,width,height,pix_fmt,nb_read_frames -of csv=p=0 '" + file + "'");
 }
 
 inline std::string source_dir() { return RLNAV_SOURCE_DIR; }

@@ -2,7 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include <array>
 #include <cstdio>
 
 #include "core/error.hpp"
@@ -40,8 +39,10 @@ TEST(Film, FramesAreOnePerStepAndIdenticalWhenFilmedTwice) {
   o.render.width = 160;
   o.render.height = 120;
   o.frames_dir = (d / "a").string();
+  o.last_png = (d / "last.png").string();
   const FilmResult fa = film(r, o);
   EXPECT_EQ(fa.frames, 9);
+  EXPECT_EQ(read_png(o.last_png), read_png((d / "a" / "frame_000008.png").string()));
   o.frames_dir = (d / "b").string();
   film(r, o);
   for (int i = 0; i < 9; ++i) {
@@ -63,12 +64,7 @@ TEST(Film, Mp4AndPngsTogetherAgree) {
   o.mp4 = (d / "v.mp4").string();
   o.frames_dir = (d / "f").string();
   EXPECT_EQ(film(r, o).frames, 13);
-  FILE* p = popen(("ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=width,height,nb_read_frames "
-                   "-of csv=p=0 '" + o.mp4 + "'").c_str(), "r");
-  std::array<char, 256> buf{};
-  const std::size_t n = fread(buf.data(), 1, buf.size() - 1, p);
-  pclose(p);
-  EXPECT_EQ(std::string(buf.data(), n), "320,240,13\n");
+  EXPECT_EQ(test::probe_video(o.mp4), "h264,320,240,yuv420p,13\n");
   const std::string first = (d / "first.png").string();
   ASSERT_EQ(std::system(("ffmpeg -v error -y -i '" + o.mp4 + "' -frames:v 1 '" + first + "'").c_str()), 0);
   const Image a = read_png(first), b = read_png((d / "f" / "frame_000000.png").string());

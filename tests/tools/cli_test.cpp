@@ -194,15 +194,6 @@ TEST(Cli, RunPrintsTheFolder) {
 
 bool have_ffmpeg() { return std::system("command -v ffmpeg > /dev/null 2>&1 && command -v ffprobe > /dev/null 2>&1") == 0; }
 
-std::string probe(const std::string& mp4) {
-  FILE* p = popen(("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
-                   "stream=codec_name,width,height,pix_fmt,nb_read_frames -of csv=p=0 '" + mp4 + "'").c_str(), "r");
-  std::array<char, 256> buf{};
-  const std::size_t n = fread(buf.data(), 1, buf.size() - 1, p);
-  pclose(p);
-  return std::string(buf.data(), n);
-}
-
 TEST(Cli, RenderADriveToMp4AndFrames) {
   if (!have_ffmpeg()) GTEST_SKIP() << "no ffmpeg/ffprobe";
   const auto d = rlnav::test::temp_dir();
@@ -211,7 +202,7 @@ TEST(Cli, RenderADriveToMp4AndFrames) {
                        " --width 320 --height 240 --frames " + (d / "f").string() + " --lidar");
   ASSERT_EQ(r.status, 0) << r.out;
   EXPECT_NE(r.out.find("16 frames 320x240"), std::string::npos) << r.out;
-  EXPECT_EQ(probe(mp4), "h264,320,240,yuv420p,16\n");
+  EXPECT_EQ(rlnav::test::probe_video(mp4), "h264,320,240,yuv420p,16\n");
   EXPECT_TRUE(std::filesystem::exists(d / "f" / "frame_000015.png"));
   EXPECT_FALSE(std::filesystem::exists(d / "f" / "frame_000016.png"));
 }
@@ -226,7 +217,7 @@ TEST(Cli, RenderARecordedEpisodeAndACheckpoint) {
   ASSERT_EQ(r.status, 0) << r.out;
   const auto rec = nlohmann::json::parse(rlnav::read_text_file(run + "/recordings/train_000004.json"));
   const int steps = rec["steps"];
-  EXPECT_EQ(probe((d / "e4.mp4").string()), "h264,640,480,yuv420p," + std::to_string(steps + 1) + "\n");
+  EXPECT_EQ(rlnav::test::probe_video((d / "e4.mp4").string()), "h264,640,480,yuv420p," + std::to_string(steps + 1) + "\n");
   EXPECT_EQ(rlnav("render " + run + " --episode 6 --eval --out " + (d / "e6.mp4").string()).status, 0);
   const auto c = rlnav("render --checkpoint " + run + "/checkpoint.bin --out " + (d / "g.mp4").string() +
                        " --width 160 --height 120 --fps 12");

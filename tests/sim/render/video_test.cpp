@@ -2,7 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include <array>
 #include <cstdio>
 #include <cstdlib>
 
@@ -11,15 +10,6 @@
 
 namespace rlnav {
 namespace {
-
-std::string sh(const std::string& cmd) {
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf;
-  while (std::size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
-  pclose(p);
-  return out;
-}
 
 // A frame with a moving square on a gradient.
 Image frame(int w, int h, int k) {
@@ -45,9 +35,7 @@ TEST(Video, Mp4HasTheSizeAndFrameCountAsked) {
   for (int k = 0; k < 17; ++k) w.write(frame(160, 96, k));
   w.close();
   EXPECT_EQ(w.frames(), 17);
-  const std::string info = sh("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
-                              "stream=codec_name,width,height,pix_fmt,nb_read_frames -of csv=p=0 '" + f + "'");
-  EXPECT_EQ(info, "h264,160,96,yuv420p,17\n");
+  EXPECT_EQ(test::probe_video(f), "h264,160,96,yuv420p,17\n");
 }
 
 TEST(Video, FirstFrameMatchesWhatWasWritten) {
