@@ -176,27 +176,90 @@ RunConfig parse_run_config(YAML::Node node, const std::string& file) {
   if (seed < 0) y.fail("seed", "must be >= 0");
   c.seed = static_cast<std::uint64_t>(seed);
   c.agent = parse_agent(y.child("agent"));
-  if (y.has("reward")) {
-    const YamlReader r = y.child("reward");
-    c.reward.goal = r.get_double("goal", c.reward.goal);
-    c.reward.collision = r.get_double("collision", c.reward.collision);
-    c.reward.step = r.get_double("step", c.reward.step);
-    c.reward.shaping = r.get_bool("shaping", c.reward.shaping);
-    c.reward.shaping_scale = r.get_double("shaping_scale", c.reward.shaping_scale);
-    r.finish();
-  }
   if (y.has("env")) {
     const YamlReader e = y.child("env");
+    c.tier = e.get_string("tier", "grid");
+    if (c.tier != "grid" && c.tier != "physics") e.fail("tier", "expected grid or physics, got '" + c.tier + "'");
+    const bool phys = c.tier == "physics";
+    auto only = [&](const char* k, bool physics_key) {
+      if (e.has(k) && physics_key != phys) e.fail(k, std::string("only for the ") + (physics_key ? "physics" : "grid") + " tier");
+    };
+    for (const char* k : {"worlds", "starts", "reverse", "route_hint", "route_ahead_m", "lidar_sectors"}) only(k, true);
+    only("tabular_state", false);
     const std::string ts = e.get_string("tabular_state", "cell_phase");
     if (ts == "cell_phase") c.tabular_state = TabularState::CellPhase;
     else if (ts == "cell") c.tabular_state = TabularState::Cell;
     else e.fail("tabular_state", "expected cell_phase or cell, got '" + ts + "'");
+    if (e.has("worlds")) {
+      const YAML::Node wl = e.raw("worlds");
+      if (!wl.IsSequence() || wl.size() == 0) e.fail("worlds", "expected a non-empty list of world files");
+      for (std::size_t i = 0; i < wl.size(); ++i) {
+        if (!wl[i].IsScalar()) throw InputError(e.where("worlds", i) + ": expected a world file");
+        std::string wf = wl[i].Scalar();
+        if (fs::path(wf).is_relative()) wf = fs::absolute(fs::path(file).parent_path() / wf).lexically_normal().string();
+        if (!fs::exists(wf)) throw InputError(e.where("worlds", i) + ": file not found: " + wf);
+        c.worlds.push_back(wf);
+      }
+    }
+    RobotEnvConfig& r = c.robot;
+    if (e.has("starts")) {
+      const YamlReader st = e.child("starts");
+      r.starts.random = st.get_bool("random", r.starts.random);
+      r.starts.min_geodesic_m = positive(st, "min_geodesic_m", r.starts.min_geodesic_m);
+      r.starts.clearance_m = st.get_double("clearance_m", r.starts.clearance_m);
+      if (!(r.starts.clearance_m >= 0 && r.starts.clearance_m <= 100)) st.fail("clearance_m", "must be in [0, 100] metres");
+      if (r.starts.min_geodesic_m > 1e6) st.fail("min_geodesic_m", "must be at most 1e6 metres");
+      st.finish();
+    }
+    r.reverse = e.get_bool("reverse", r.reverse);
+    r.route_hint = e.get_bool("route_hint", r.route_hint);
+    r.route_ahead_m = positive(e, "route_ahead_m", r.route_ahead_m);
+    if (r.route_ahead_m > 100) e.fail("route_ahead_m", "must be at most 100 metres");
+    r.state.lidar_sectors = count(e, "lidar_sectors", r.state.lidar_sectors, 1, 360);
     e.finish();
   }
+  const bool phys = c.tier == "physics";
+  if (y.has("reward")) {
+    const YamlReader r = y.child("reward");
+    for (const char* k : {"progress", "time", "proximity", "proximity_m", "heading"})
+      if (r.has(k) && !phys) r.fail(k, "only for the physics tier (env.tier: physics)");
+    if (r.has("step") && phys) r.fail("step", "only for the grid tier (the physics tier's time cost is 'time', per second)");
+    auto bounded = [&](const char* k, double fallback) {
+      const double v = r.get_double(k, fallback);
+      if (!(std::abs(v) <= 1e6)) r.fail(k, "must be within +-1e6");
+      return v;
+    };
+    if (phys) {
+      NavTaskConfig& t = c.robot.task;
+      t.goal = bounded("goal", t.goal);
+      t.collision = bounded("collision", t.collision);
+      t.progress = bounded("progress", t.progress);
+      t.time = bounded("time", t.time);
+      t.proximity = bounded("proximity", t.proximity);
+      t.proximity_m = positive(r, "proximity_m", t.proximity_m);
+      t.heading = bounded("heading", t.heading);
+      t.shaping = r.get_bool("shaping", t.shaping);
+      t.shaping_scale = bounded("shaping_scale", t.shaping_scale);
+    } else {
+      c.reward.goal = bounded("goal", c.reward.goal);
+      c.reward.collision = bounded("collision", c.reward.collision);
+      c.reward.step = bounded("step", c.reward.step);
+      c.reward.shaping = r.get_bool("shaping", c.reward.shaping);
+      c.reward.shaping_scale = bounded("shaping_scale", c.reward.shaping_scale);
+    }
+    r.finish();
+  }
+  if (phys && c.agent.is_tabular())
+    y.fail("agent", c.agent.type + " is tabular; the physics tier needs ddpg or td3 (continuous observations)");
   c.reward.shaping_gamma = c.agent.is_tabular() ? c.agent.tabular.gamma : c.agent.ddpg.gamma;
+  c.robot.task.shaping_gamma = c.reward.shaping_gamma;
   if (y.has("prior")) {
     const YamlReader p = y.child("prior");
     c.prior.filter_illegal = p.get_bool("filter_illegal", false);
+    if (p.has("filter_horizon_s") && !phys) p.fail("filter_horizon_s", "only for the physics tier");
+    c.prior.filter_horizon_s = p.get_double("filter_horizon_s", c.prior.filter_horizon_s);
+    if (!(c.prior.filter_horizon_s >= 0.05 && c.prior.filter_horizon_s <= 10)) p.fail("filter_horizon_s", "must be in [0.05, 10] seconds");
+    c.robot.safety.horizon_s = c.prior.filter_horizon_s;
     c.prior.demonstrations = count(p, "demonstrations", 0, 0, 100000);
     p.finish();
   }
@@ -205,6 +268,9 @@ RunConfig parse_run_config(YAML::Node node, const std::string& file) {
     c.train.episodes = count(t, "episodes", c.train.episodes, 1, 100000000);
     c.train.eval_every = count(t, "eval_every", c.train.eval_every, 1, 100000000);
     c.train.progress_every = count(t, "progress_every", 0, 0, 100000000);
+    c.train.test_every = count(t, "test_every", c.train.test_every, 0, 100000000);
+    c.train.test_episodes = count(t, "test_episodes", c.train.test_episodes, 1, 100000);
+    c.train.stats_every = count(t, "stats_every", c.train.stats_every, 1, 100000000);
     t.finish();
   }
   if (y.has("record")) {
@@ -217,6 +283,8 @@ RunConfig parse_run_config(YAML::Node node, const std::string& file) {
   }
   if (y.has("provenance")) y.raw("provenance");  // written by rlnav run into config.resolved.yaml; informational
   y.finish();
+  c.robot.filter = c.prior.filter_illegal;
+  if (c.worlds.empty()) c.worlds = {c.world};
   c.node = YAML::Clone(node);
   c.node["world"] = c.world;
   return c;

@@ -11,6 +11,7 @@
 #include "agent/tabular.hpp"
 #include "experiments/recording.hpp"
 #include "sim/env/grid_env.hpp"
+#include "sim/env/robot_env.hpp"
 
 namespace rlnav::exp {
 
@@ -24,12 +25,17 @@ struct AgentConfig {
 // The paper's a priori knowledge (README, "Improved DDPG"): each part a switch.
 struct PriorConfig {
   bool filter_illegal = false;  // replace actions the static map says are illegal by the nearest legal one
+  double filter_horizon_s = 0.4;  // physics: the predicted arc's length (README, "The physics environment")
   int demonstrations = 0;       // planner (A*) episodes fed to the learner before training
 };
 
 struct TrainConfig {
   int episodes = 500;
   int eval_every = 1;       // greedy evaluation after every Nth training episode
+  // eval.csv: every test_every episodes (0: never), test_episodes greedy episodes on a fixed test set.
+  int test_every = 0;
+  int test_episodes = 10;
+  int stats_every = 100;    // train.csv: learner statistics every N updates
   int progress_every = 0;   // plain progress line every N episodes when stderr is not a terminal; 0: 10%
 };
 
@@ -39,8 +45,11 @@ struct RunConfig {
   std::string world;       // resolved world file
   std::uint64_t seed = 0;
   AgentConfig agent;
-  GridRewardConfig reward;
+  std::string tier = "grid";        // grid | physics
+  std::vector<std::string> worlds;  // physics: training worlds (default: world alone)
+  GridRewardConfig reward;          // grid tier
   TabularState tabular_state = TabularState::CellPhase;
+  RobotEnvConfig robot;             // physics tier
   PriorConfig prior;
   TrainConfig train;
   RecordConfig record;

@@ -12,7 +12,8 @@ const std::vector<std::string>& episode_columns() {
   static const std::vector<std::string> c = {
       "episode",          "steps",        "return",           "success",     "collision",
       "illegal_actions",  "filtered_actions", "path_length",  "epsilon",     "eval_success",
-      "eval_path_length", "eval_return",  "eval_steps",  "eval_collision",       "wall_time_s", "cpu_time_s"};
+      "eval_path_length", "eval_return",  "eval_steps",  "eval_collision", "outcome", "path_m", "time_s", "spl",
+      "eval_outcome", "eval_path_m", "eval_time_s", "eval_spl", "wall_time_s", "cpu_time_s"};
   return c;
 }
 
@@ -47,12 +48,20 @@ std::string csv_row(const EpisodeRow& r) {
   add(r.evaluated ? num(r.eval_return) : "");
   add(r.evaluated ? std::to_string(r.eval_steps) : "");
   add(r.evaluated ? r.eval_collision : "");
+  add(r.outcome);
+  add(num(r.path_m));
+  add(num(r.time_s));
+  add(num(r.spl));
+  add(r.evaluated ? r.eval_outcome : "");
+  add(r.evaluated ? num(r.eval_path_m) : "");
+  add(r.evaluated ? num(r.eval_time_s) : "");
+  add(r.evaluated ? num(r.eval_spl) : "");
   add(num(r.wall_time_s));
   add(num(r.cpu_time_s));
   return s + "\n";
 }
 
-RunMetrics compute_metrics(const std::vector<EpisodeRow>& rows, double optimal_length) {
+RunMetrics compute_metrics(const std::vector<EpisodeRow>& rows, double reference_m) {
   RLNAV_CHECK(!rows.empty());
   RunMetrics m;
   const int n = static_cast<int>(rows.size());
@@ -80,11 +89,11 @@ RunMetrics compute_metrics(const std::vector<EpisodeRow>& rows, double optimal_l
     ++evals;
     if (rows[i].eval_success) {
       ++succ;
-      path += rows[i].eval_path_length;
+      path += rows[i].eval_path_m;
     }
   }
   m.final_success = evals ? static_cast<double>(succ) / evals : 0.0;
-  m.path_ratio = succ ? (path / succ) / optimal_length : std::numeric_limits<double>::quiet_NaN();
+  m.path_ratio = succ ? (path / succ) / reference_m : std::numeric_limits<double>::quiet_NaN();
   m.mean_return_last = ret / (n - from);
   long long steps = 0, illegal = 0;
   for (const auto& r : rows) {

@@ -14,7 +14,11 @@ struct EpisodeRow {
   std::string collision = "none";
   int illegal_actions = 0;   // steps whose proposed action the static map says is illegal
   int filtered_actions = 0;  // of those, replaced by the a priori filter
-  double path_length = 0.0;  // cells
+  double path_length = 0.0;  // map cells driven (path_m / cell size)
+  std::string outcome = "none";  // goal | wall | obstacle | time_limit | diverged
+  double path_m = 0.0;       // metres driven
+  double time_s = 0.0;       // simulated seconds
+  double spl = 0.0;          // success * reference / max(reference, path_m) (Anderson et al. 2018)
   double epsilon = 0.0;
   bool evaluated = false;
   bool eval_success = false;
@@ -22,6 +26,10 @@ struct EpisodeRow {
   double eval_return = 0.0;
   int eval_steps = 0;
   std::string eval_collision;
+  std::string eval_outcome;
+  double eval_path_m = 0.0;
+  double eval_time_s = 0.0;
+  double eval_spl = 0.0;
   double wall_time_s = 0.0;  // timing columns: excluded from determinism checks
   double cpu_time_s = 0.0;
 };
@@ -37,7 +45,7 @@ struct RunMetrics {
   double final_success = 0.0;          // greedy success over the last `window` episodes
   bool converged = false;
   int episodes_to_converge = 0;        // first E with greedy success on E..E+19; the budget when never
-  double path_ratio = 0.0;             // mean successful greedy path over the last window / A* optimum; NaN if none
+  double path_ratio = 0.0;             // mean successful greedy path (m) over the last window / reference (m); NaN if none
   double cpu_s_to_converge = 0.0;      // process CPU seconds until E (the whole run when never)
   double illegal_action_rate = 0.0;    // illegal proposals / training steps
   double mean_return_last = 0.0;
@@ -46,6 +54,7 @@ struct RunMetrics {
 inline constexpr int kConvergeRun = 20;
 inline constexpr int kFinalWindow = 50;
 
-RunMetrics compute_metrics(const std::vector<EpisodeRow>& rows, double optimal_length);
+// reference_m: the static map's shortest route, metres.
+RunMetrics compute_metrics(const std::vector<EpisodeRow>& rows, double reference_m);
 
 }  // namespace rlnav::exp

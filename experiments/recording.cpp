@@ -179,54 +179,52 @@ std::vector<Frame> to_frames(const EpisodeRecord& r, bool overlay) {
   return frames;
 }
 
-GridRecorder::GridRecorder(const GridEnv& env, const std::string& world_file, bool lidar) {
-  blank_.tier = "grid";
-  blank_.world = std::filesystem::absolute(world_file).lexically_normal().string();
-  blank_.fps = 5.0;
+Recorder::Recorder(const Env& env, bool lidar, const LidarConfig& lidar_cfg, const Eigen::Isometry3d& X_RS,
+                   const std::string& robot_file)
+    : lidar_(lidar_cfg), X_RS_(X_RS) {
+  const EnvSpec& spec = env.spec();
+  blank_.tier = spec.tier;
+  blank_.world = std::filesystem::absolute(env.world().file).lexically_normal().string();
+  if (!robot_file.empty()) blank_.robot = std::filesystem::absolute(robot_file).lexically_normal().string();
+  // Grid episodes play at 5 steps a second (one cell a frame is easy to follow); physics in real time.
+  blank_.fps = spec.tier == "grid" ? 5.0 : 1.0 / spec.control_dt;
+  for (const auto& d : env.world().dynamic_obstacles) radii_.push_back(d.radius);
   if (lidar) {
-    lidar_ = load_sensor_config(world_file).lidar;
     raycaster_.emplace(env.world().map);
     blank_.has_lidar = true;
+    blank_.lidar_offset = X_RS.translation();
+    blank_.lidar_yaw = std::atan2(X_RS.linear()(1, 0), X_RS.linear()(0, 0));
     blank_.angle_min = lidar_.angle_min;
     blank_.angle_increment = lidar_.fov / lidar_.beams;
     blank_.range_max = lidar_.range_max;
   }
 }
 
-void GridRecorder::sample(const GridEnv& env) {
-  const GridMap& m = env.world().map;
-  PlanarPose p{m.center_x(env.robot().x), m.center_y(env.robot().y), rec_.robot_poses.empty() ? env.world().start_yaw : 0.0};
-  if (!rec_.actions.empty()) p.yaw = std::remainder(rec_.actions.back()[0] * M_PI / 4.0, 2 * M_PI);
-  rec_.robot_poses.push_back(p);
-  std::vector<PlanarPose> obs;
-  std::vector<Circle> circles;
-  for (int i = 0; i < env.schedule().num_obstacles(); ++i) {
-    const CellXY c = env.obstacle(i);
-    obs.push_back({m.center_x(c.x), m.center_y(c.y), 0.0});
-    circles.push_back({m.center_x(c.x), m.center_y(c.y), env.world().dynamic_obstacles[static_cast<std::size_t>(i)].radius});
-  }
-  rec_.obstacles.push_back(std::move(obs));
+void Recorder::sample(const Env& env) {
+  env.scene(scene_);
+  rec_.robot_poses.push_back(scene_.robot);
+  rec_.obstacles.push_back(scene_.obstacles);
   if (raycaster_) {
-    const LaserScan s = scan_lidar(*raycaster_, lidar_, planar_to_3d(p), circles, nullptr);
-    std::vector<float> v(s.ranges.begin(), s.ranges.end());
-    rec_.ranges.push_back(std::move(v));
+    std::vector<Circle> circles;
+    for (std::size_t i = 0; i < scene_.obstacles.size(); ++i)
+      circles.push_back({scene_.obstacles[i].x, scene_.obstacles[i].y, radii_[i]});
+    const LaserScan s = scan_lidar(*raycaster_, lidar_, planar_to_3d(scene_.robot) * X_RS_, circles, nullptr);
+    rec_.ranges.emplace_back(s.ranges.begin(), s.ranges.end());
   }
 }
 
-void GridRecorder::begin(const GridEnv& env, int episode, const std::string& kind) {
+void Recorder::begin(const Env& env, int episode, const std::string& kind) {
   rec_ = blank_;
   rec_.kind = kind;
   rec_.episode = episode;
   sample(env);
 }
 
-void GridRecorder::step(const GridEnv& env, int move, double reward, const GridStepInfo& info, bool terminated,
-                        bool truncated) {
-  rec_.actions.push_back({static_cast<double>(move)});
-  rec_.rewards.push_back(reward);
+void Recorder::step(const Env& env, const TimeStep& ts) {
+  rec_.actions.emplace_back(ts.info.executed.begin(), ts.info.executed.end());
+  rec_.rewards.push_back(ts.reward);
   sample(env);
-  if (terminated || truncated)
-    rec_.outcome = info.goal_reached ? "goal" : info.collision != Collision::None ? to_string(info.collision) : "truncated";
+  if (ts.terminated || ts.truncated) rec_.outcome = to_string(ts.info.outcome);
 }
 
 }  // namespace rlnav::exp

@@ -7,7 +7,8 @@
 #include <vector>
 
 #include "agent/learner.hpp"
-#include "sim/env/grid_env.hpp"
+#include "sim/env/env.hpp"
+#include "sim/world/world.hpp"
 #include "sim/physics/obstacle_path.hpp"
 #include "sim/render/scene.hpp"
 #include "sim/sensors/raycast.hpp"
@@ -34,7 +35,7 @@ struct EpisodeRecord {
   std::vector<std::vector<PlanarPose>> obstacles;     // steps + 1, one pose per dynamic obstacle
   std::vector<std::vector<double>> actions;           // steps: what was executed (grid: the move index)
   std::vector<double> rewards;                        // steps
-  std::string outcome;                                // goal | wall | obstacle | truncated | "" (still running)
+  std::string outcome;                                // goal | wall | obstacle | time_limit | diverged | "" (still running)
   // Lidar, when recorded: the sensor's pose in the robot frame and one scan per pose.
   bool has_lidar = false;
   Eigen::Vector3d lidar_offset = Eigen::Vector3d::Zero();
@@ -53,20 +54,26 @@ EpisodeRecord load_record(const std::string& file);
 // The frames of a recording, one per pose; text overlays episode, step and return.
 std::vector<Frame> to_frames(const EpisodeRecord& r, bool overlay = true);
 
-// Records a grid-tier episode as run_episode plays it.
-class GridRecorder {
+// Records an episode of any env as the run loop plays it, from the env's scene state. Lidar
+// scans, when asked, are noise-free casts of the world's lidar from the recorded pose (the
+// sensor mounted at X_RS in the robot frame; the identity on the grid).
+class Recorder {
  public:
-  GridRecorder(const GridEnv& env, const std::string& world_file, bool lidar);
-  void begin(const GridEnv& env, int episode, const std::string& kind);  // after reset
-  void step(const GridEnv& env, int move, double reward, const GridStepInfo& info, bool terminated, bool truncated);
+  Recorder(const Env& env, bool lidar, const LidarConfig& lidar_cfg = {},
+           const Eigen::Isometry3d& X_RS = Eigen::Isometry3d::Identity(), const std::string& robot_file = {});
+  void begin(const Env& env, int episode, const std::string& kind);  // after reset
+  void step(const Env& env, const TimeStep& ts);
   const EpisodeRecord& record() const { return rec_; }
 
  private:
-  void sample(const GridEnv& env);
+  void sample(const Env& env);
   EpisodeRecord blank_;  // what every recording starts as: tier, world, lidar geometry
   EpisodeRecord rec_;
   std::optional<Raycaster2D> raycaster_;
   LidarConfig lidar_;
+  Eigen::Isometry3d X_RS_ = Eigen::Isometry3d::Identity();
+  std::vector<double> radii_;
+  SceneState scene_;
 };
 
 }  // namespace rlnav::exp

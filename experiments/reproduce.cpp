@@ -112,6 +112,14 @@ std::vector<EpisodeRow> read_episodes(const std::string& file) {
     r.eval_return = num("eval_return");
     r.eval_steps = static_cast<int>(num("eval_steps"));
     r.eval_collision = f[col.at("eval_collision")];
+    r.outcome = f[col.at("outcome")];
+    r.path_m = num("path_m");
+    r.time_s = num("time_s");
+    r.spl = num("spl");
+    r.eval_outcome = f[col.at("eval_outcome")];
+    r.eval_path_m = num("eval_path_m");
+    r.eval_time_s = num("eval_time_s");
+    r.eval_spl = num("eval_spl");
     r.wall_time_s = num("wall_time_s");
     r.cpu_time_s = num("cpu_time_s");
     rows.push_back(r);
@@ -259,7 +267,7 @@ int reproduce_paper(const ReproduceOptions& o) {
   for (const auto& j : jobs) {
     RunData d;
     d.rows = read_episodes(j.dir + "/episodes.csv");
-    d.m = compute_metrics(d.rows, opt->length);
+    d.m = compute_metrics(d.rows, opt->length * world->map.resolution);
     agg[j.algo->name].runs.push_back(std::move(d));
   }
   std::ostringstream csv, curves;

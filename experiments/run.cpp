@@ -14,8 +14,9 @@
 #include "core/fs.hpp"
 #include "experiments/progress.hpp"
 #include "rlnav_git_revision.hpp"
-#include "sim/plan/astar.hpp"
-#include "sim/world/moves.hpp"
+#include "sim/env/grid_env.hpp"
+#include "sim/env/robot_env.hpp"
+#include "sim/sensors/sensors.hpp"
 
 namespace rlnav::exp {
 
@@ -23,109 +24,112 @@ namespace fs = std::filesystem;
 
 std::string git_revision() { return RLNAV_GIT_REVISION; }
 
+double spl(bool success, double reference_m, double path_m) {
+  return success ? reference_m / std::max(reference_m, path_m) : 0.0;
+}
+
 static double cpu_seconds() {
   timespec ts{};
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-std::unique_ptr<agent::Learner> make_learner(const RunConfig& cfg, const GridEnv& env) {
-  const std::uint64_t seed = derive_seed(cfg.seed, "learner");
-  if (cfg.agent.is_tabular())
-    return std::make_unique<agent::TabularLearner>(env.num_states(), env.num_actions(), cfg.agent.tabular, seed);
-  return agent::make_ddpg(env.feature_dim(), 2, cfg.agent.ddpg, seed);
-}
-
-static agent::Observation view(const GridObservation& o) {
-  return {o.state, o.features.data(), static_cast<int>(o.features.size())};
-}
-
-static void set_move(agent::Action& a, int move) {
-  if (a.index >= 0) {
-    a.index = move;
-  } else {
-    a.value.resize(2);
-    a.value[0] = static_cast<float>(std::cos(move * M_PI / 4.0));
-    a.value[1] = static_cast<float>(std::sin(move * M_PI / 4.0));
+std::unique_ptr<Env> make_env(const RunConfig& cfg) {
+  if (cfg.tier == "physics") {
+    std::vector<Scenario> sc;
+    for (const auto& w : cfg.worlds) sc.push_back(load_scenario(w));
+    return std::make_unique<RobotEnv>(std::move(sc), cfg.robot);
   }
+  const auto world = load_world(cfg.world);
+  auto env = std::make_unique<GridEnv>(world, cfg.reward, cfg.tabular_state);
+  env->set_filter(cfg.prior.filter_illegal);
+  return env;
 }
 
-// The legal move nearest in angle; ties go counter-clockwise. -1 when boxed in.
-static int nearest_legal(const GridEnv& env, int move) {
-  for (int k = 1; k <= 4; ++k)
-    for (int s : {k, -k}) {
-      const int m = ((move + s) % kNumMoves + kNumMoves) % kNumMoves;
-      if (env.legal(m)) return m;
-    }
-  return -1;
+std::unique_ptr<agent::Learner> make_learner(const RunConfig& cfg, const EnvSpec& spec) {
+  const std::uint64_t seed = derive_seed(cfg.seed, "learner");
+  if (cfg.agent.is_tabular()) {
+    if (spec.num_states <= 0 || spec.num_actions <= 0)
+      throw InputError(cfg.file + ": key 'agent.type': " + cfg.agent.type + " needs a tabular env (the " + spec.tier +
+                       " tier has none)");
+    return std::make_unique<agent::TabularLearner>(spec.num_states, spec.num_actions, cfg.agent.tabular, seed);
+  }
+  return agent::make_ddpg(spec.observation.size(), spec.action.size(), cfg.agent.ddpg, seed);
 }
 
-static int to_move(const agent::Action& a) {
-  if (a.index >= 0) return a.index;
-  RLNAV_CHECK(a.value.size() >= 2);
-  return move_from_direction(a.value[0], a.value[1]);
+Recorder make_recorder(const RunConfig& cfg, const Env& env) {
+  if (const auto* r = dynamic_cast<const RobotEnv*>(&env)) {
+    const Scenario& s = r->scenario();
+    return Recorder(env, cfg.record.lidar, s.sensors.lidar, s.robot->X_RL.at(s.sensors.lidar.frame), s.robot->file);
+  }
+  LidarConfig lc;
+  if (cfg.record.lidar) lc = load_sensor_config(cfg.world).lidar;
+  return Recorder(env, cfg.record.lidar, lc);
 }
 
-EpisodeStats run_episode(GridEnv& env, agent::Learner& learner, bool explore, bool filter_illegal,
-                         std::uint64_t seed, GridRecorder* recorder, int episode, const char* kind) {
+namespace {
+
+agent::Observation view(const std::vector<float>& features, int state) {
+  return {state, features.data(), static_cast<int>(features.size())};
+}
+
+void to_env(const agent::Action& a, EnvAction& out) {
+  out.index = a.index;
+  out.value.assign(a.value.data(), a.value.data() + a.value.size());
+}
+
+agent::Action to_agent(const EnvAction& a) {
+  agent::Action out;
+  if (!a.value.empty()) {
+    out.value = Eigen::Map<const Eigen::VectorXf>(a.value.data(), static_cast<Eigen::Index>(a.value.size()));
+  } else {
+    out.index = a.index;
+  }
+  return out;
+}
+
+}  // namespace
+
+EpisodeStats run_episode(Env& env, agent::Learner& learner, EpisodeMode mode, std::uint64_t seed, Recorder* recorder,
+                         int episode, const char* kind) {
   EpisodeStats s;
-  GridObservation obs = env.reset(seed);
+  TimeStep ts = env.reset(seed);
+  std::vector<float> obs = *ts.obs;
+  int state = ts.state;
   if (recorder) recorder->begin(env, episode, kind);
-  if (explore) learner.begin_episode();
+  const bool learn = mode != EpisodeMode::Eval;
+  if (learn) learner.begin_episode();
+  EnvAction ea;
   for (;;) {
-    const agent::Observation o = view(obs);
-    // The learner is told the action it proposed: the filter is part of the dynamics it
-    // learns, so a critic is never asked to extrapolate to proposals it saw replaced.
-    const agent::Action a = learner.act(o, explore);
-    int move = to_move(a);
-    if (!env.legal(move)) {
-      ++s.illegal;
-      if (filter_illegal) {
-        const int m = nearest_legal(env, move);
-        if (m >= 0) {
-          move = m;
-          ++s.filtered;
-        }
-      }
+    const agent::Observation o = view(obs, state);
+    agent::Action a;
+    if (mode == EpisodeMode::Demo) {
+      if (!env.expert_action(ea)) break;
+      a = to_agent(ea);
+    } else {
+      // The learner is told the action it proposed: the filter is part of the dynamics it
+      // learns, so a critic is never asked to extrapolate to proposals it saw replaced.
+      a = learner.act(o, mode == EpisodeMode::Train);
+      to_env(a, ea);
     }
-    GridStep st = env.step(move);
-    s.ret += st.reward;
-    if (explore) learner.observe(o, a, st.reward, view(st.obs), st.terminated, st.truncated);
-    if (recorder) recorder->step(env, move, st.reward, st.info, st.terminated, st.truncated);
-    obs = std::move(st.obs);
-    if (st.terminated || st.truncated) {
-      s.steps = st.info.steps;
-      s.success = st.info.goal_reached;
-      s.collision = st.info.collision;
-      s.path_length = st.info.path_length;
+    ts = env.step(ea);
+    s.illegal += ts.info.illegal;
+    s.filtered += ts.info.filtered;
+    s.ret += ts.reward;
+    if (learn) learner.observe(o, a, ts.reward, view(*ts.obs, ts.state), ts.terminated, ts.truncated);
+    if (recorder) recorder->step(env, ts);
+    obs = *ts.obs;
+    state = ts.state;
+    if (ts.terminated || ts.truncated) {
+      s.outcome = ts.info.outcome;
       break;
     }
   }
-  if (explore) learner.end_episode({s.success, s.ret, s.steps});
+  s.steps = ts.info.steps;
+  s.path_m = ts.info.path_m;
+  s.time_s = ts.info.time_s;
+  if (mode == EpisodeMode::Train) learner.end_episode({s.success(), s.ret, s.steps});
   return s;
-}
-
-// A priori knowledge: planner episodes along the static A* path, fed as ordinary transitions.
-static void feed_demonstrations(GridEnv& env, agent::Learner& learner, const GridPath& path, int count,
-                                std::uint64_t seed) {
-  for (int d = 0; d < count; ++d) {
-    GridObservation obs = env.reset(seed + static_cast<std::uint64_t>(d));
-    learner.begin_episode();
-    for (std::size_t i = 1; i < path.cells.size(); ++i) {
-      int move = -1;
-      for (int m = 0; m < kNumMoves; ++m)
-        if (path.cells[i - 1].x + kMoveDx[m] == path.cells[i].x && path.cells[i - 1].y + kMoveDy[m] == path.cells[i].y)
-          move = m;
-      RLNAV_CHECK(move >= 0);
-      agent::Action a;
-      set_move(a, move);
-      const agent::Observation o = view(obs);
-      GridStep st = env.step(move);
-      learner.observe(o, a, st.reward, view(st.obs), st.terminated, st.truncated);
-      obs = std::move(st.obs);
-      if (st.terminated || st.truncated) break;
-    }
-  }
 }
 
 static std::string timestamp() {
@@ -140,15 +144,14 @@ static std::string timestamp() {
 RunResult run_training(const RunConfig& cfg, const RunOptions& opt) {
   if (cfg.agent.is_tabular() && cfg.prior.demonstrations > 0)
     throw InputError(cfg.file + ": key 'prior.demonstrations': only for ddpg and td3 agents");
-  const auto world = load_world(cfg.world);
-  GridEnv env(world, cfg.reward, cfg.tabular_state), eval_env(world, cfg.reward, cfg.tabular_state);
-  const auto opt_path = astar(world->map, world->start, world->goal);
-  RLNAV_CHECK(opt_path.has_value());  // GridEnv's constructor checked reachability
-  auto learner = make_learner(cfg, env);
+  auto env_p = make_env(cfg), eval_p = make_env(cfg);
+  Env &env = *env_p, &eval_env = *eval_p;
+  auto learner = make_learner(cfg, env.spec());
+  const double cell = env.world().map.resolution;
 
   const std::string stem = fs::path(cfg.file).stem().string();
   RunResult res;
-  res.optimal_length = opt_path->length;
+  res.reference_m = env.reference_length_m();
   res.dir = !opt.out_dir.empty() ? opt.out_dir : "runs/" + stem + "__seed" + std::to_string(cfg.seed) + "__" + timestamp();
   std::error_code ec;
   if (fs::exists(fs::path(res.dir) / "episodes.csv", ec))
@@ -170,8 +173,11 @@ RunResult run_training(const RunConfig& cfg, const RunOptions& opt) {
 
   const auto t0 = std::chrono::steady_clock::now();
   const double cpu0 = cpu_seconds();
-  if (cfg.prior.demonstrations > 0)
-    feed_demonstrations(env, *learner, *opt_path, cfg.prior.demonstrations, derive_seed(cfg.seed, "demo"));
+  if (cfg.prior.demonstrations > 0) {
+    const std::uint64_t demo_seed = derive_seed(cfg.seed, "demo");
+    for (int d = 0; d < cfg.prior.demonstrations; ++d)
+      run_episode(env, *learner, EpisodeMode::Demo, demo_seed + static_cast<std::uint64_t>(d));
+  }
 
   Progress progress(opt.label.empty() ? stem : opt.label, cfg.train.episodes, opt.quiet, cfg.train.progress_every);
   const std::uint64_t env_seed = derive_seed(cfg.seed, "env"), eval_seed = derive_seed(cfg.seed, "eval");
@@ -179,7 +185,7 @@ RunResult run_training(const RunConfig& cfg, const RunOptions& opt) {
   int recent_sum = 0;
   long long total_steps = 0;
   const RecordConfig& rc = cfg.record;
-  GridRecorder recorder(env, cfg.world, rc.lidar);
+  Recorder recorder = make_recorder(cfg, env);
   const fs::path rec_dir = fs::path(res.dir) / "recordings";
   auto record_name = [&](const char* kind, int ep) {
     char b[64];
@@ -192,28 +198,38 @@ RunResult run_training(const RunConfig& cfg, const RunOptions& opt) {
     row.epsilon = learner->epsilon();
     const bool record = (rc.every > 0 && ep % rc.every == 0) || (rc.last && ep == cfg.train.episodes);
     if (record) fs::create_directories(rec_dir);
-    const EpisodeStats tr = run_episode(env, *learner, true, cfg.prior.filter_illegal,
-                                        env_seed + static_cast<std::uint64_t>(ep), record ? &recorder : nullptr, ep, "train");
+    const EpisodeStats tr = run_episode(env, *learner, EpisodeMode::Train, env_seed + static_cast<std::uint64_t>(ep),
+                                        record ? &recorder : nullptr, ep, "train");
     if (record) save_record(record_name("train", ep), recorder.record());
+    const double ref = env.reference_length_m();
     row.steps = tr.steps;
     row.ret = tr.ret;
-    row.success = tr.success;
-    row.collision = to_string(tr.collision);
+    row.success = tr.success();
+    row.collision = is_collision(tr.outcome) ? to_string(tr.outcome) : "none";
+    row.outcome = to_string(tr.outcome);
     row.illegal_actions = tr.illegal;
     row.filtered_actions = tr.filtered;
-    row.path_length = tr.path_length;
+    row.path_length = tr.path_m / cell;
+    row.path_m = tr.path_m;
+    row.time_s = tr.time_s;
+    row.spl = spl(tr.success(), ref, tr.path_m);
     total_steps += tr.steps;
     if (ep % cfg.train.eval_every == 0) {
       const bool rec_eval = record && rc.eval;
-      const EpisodeStats ev = run_episode(eval_env, *learner, false, cfg.prior.filter_illegal, eval_seed,
+      const EpisodeStats ev = run_episode(eval_env, *learner, EpisodeMode::Eval, eval_seed,
                                           rec_eval ? &recorder : nullptr, ep, "eval");
       if (rec_eval) save_record(record_name("eval", ep), recorder.record());
+      const double eref = eval_env.reference_length_m();
       row.evaluated = true;
-      row.eval_success = ev.success;
-      row.eval_path_length = ev.path_length;
+      row.eval_success = ev.success();
+      row.eval_path_length = ev.path_m / cell;
       row.eval_return = ev.ret;
       row.eval_steps = ev.steps;
-      row.eval_collision = to_string(ev.collision);
+      row.eval_collision = is_collision(ev.outcome) ? to_string(ev.outcome) : "none";
+      row.eval_outcome = to_string(ev.outcome);
+      row.eval_path_m = ev.path_m;
+      row.eval_time_s = ev.time_s;
+      row.eval_spl = spl(ev.success(), eref, ev.path_m);
     }
     row.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     row.cpu_time_s = cpu_seconds() - cpu0;
@@ -231,7 +247,7 @@ RunResult run_training(const RunConfig& cfg, const RunOptions& opt) {
   learner->save(ck);
   write_file_atomic(fs::path(res.dir) / "checkpoint.bin", ck.str());
 
-  res.metrics = compute_metrics(res.rows, res.optimal_length);
+  res.metrics = compute_metrics(res.rows, res.reference_m);
   const RunMetrics& m = res.metrics;
   nlohmann::json j;
   j["config_file"] = cfg.file;
@@ -246,7 +262,8 @@ RunResult run_training(const RunConfig& cfg, const RunOptions& opt) {
   j["path_ratio"] = std::isfinite(m.path_ratio) ? nlohmann::json(m.path_ratio) : nlohmann::json(nullptr);
   j["cpu_s_to_converge"] = m.cpu_s_to_converge;
   j["illegal_action_rate"] = m.illegal_action_rate;
-  j["optimal_length_cells"] = res.optimal_length;
+  j["optimal_length_cells"] = res.reference_m / cell;
+  j["reference_length_m"] = res.reference_m;
   j["total_steps"] = total_steps;
   j["wall_time_s"] = res.rows.back().wall_time_s;
   j["cpu_time_s"] = res.rows.back().cpu_time_s;
@@ -263,18 +280,18 @@ EpisodeRecord greedy_episode(const std::string& checkpoint, const std::string& w
     throw InputError(checkpoint + ": no config.resolved.yaml beside it (a checkpoint is read with its run folder's config)");
   RunConfig cfg = load_run_config(cfg_file);
   if (!world_file.empty()) cfg.world = world_file;
-  const auto world = load_world(cfg.world);
-  GridEnv env(world, cfg.reward, cfg.tabular_state);
-  auto learner = make_learner(cfg, env);
+  auto env = make_env(cfg);
+  auto learner = make_learner(cfg, env->spec());
   std::istringstream in(read_text_file(checkpoint));
   try {
     learner->load(in);
   } catch (const std::runtime_error& e) {
     throw InputError(checkpoint + ": " + e.what());
   }
-  GridRecorder recorder(env, cfg.world, lidar);
-  run_episode(env, *learner, false, cfg.prior.filter_illegal, derive_seed(cfg.seed, "eval"), &recorder,
-              cfg.train.episodes, "greedy");
+  RunConfig rc = cfg;
+  rc.record.lidar = lidar;
+  Recorder recorder = make_recorder(rc, *env);
+  run_episode(*env, *learner, EpisodeMode::Eval, derive_seed(cfg.seed, "eval"), &recorder, cfg.train.episodes, "greedy");
   return recorder.record();
 }
 

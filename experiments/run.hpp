@@ -8,6 +8,7 @@
 #include "experiments/config.hpp"
 #include "experiments/metrics.hpp"
 #include "experiments/recording.hpp"
+#include "sim/env/env.hpp"
 
 namespace rlnav::exp {
 
@@ -20,26 +21,35 @@ struct RunOptions {
 struct RunResult {
   std::string dir;
   RunMetrics metrics;
-  double optimal_length = 0.0;
+  double reference_m = 0.0;  // the static map's shortest route from the start (m)
   std::vector<EpisodeRow> rows;
 };
 
-std::unique_ptr<agent::Learner> make_learner(const RunConfig& cfg, const GridEnv& env);
+// The env a run config describes (grid or physics tier), built once and reset per episode.
+std::unique_ptr<Env> make_env(const RunConfig& cfg);
+// The learner for an env: tabular from its state and action counts, DDPG/TD3 from its boxes.
+std::unique_ptr<agent::Learner> make_learner(const RunConfig& cfg, const EnvSpec& spec);
+// The recorder of a run's episodes on `env`.
+Recorder make_recorder(const RunConfig& cfg, const Env& env);
 
-// One episode; with explore the learner learns from it. Returns the filled row fields. With a
-// recorder, the episode is recorded (as `kind` number `episode`).
+// How an episode is driven: training (the learner explores and learns), evaluation (greedy,
+// learning state untouched) or demonstration (the env's expert acts, the learner learns from it;
+// demonstrations are not the learner's own episodes, so they do not move adaptive epsilon).
+enum class EpisodeMode { Train, Eval, Demo };
+
 struct EpisodeStats {
   int steps = 0;
   double ret = 0.0;
-  bool success = false;
-  Collision collision = Collision::None;
+  Outcome outcome = Outcome::None;
   int illegal = 0;
   int filtered = 0;
-  double path_length = 0.0;
+  double path_m = 0.0;
+  double time_s = 0.0;
+  bool success() const { return outcome == Outcome::Goal; }
 };
-EpisodeStats run_episode(GridEnv& env, agent::Learner& learner, bool explore, bool filter_illegal,
-                         std::uint64_t seed, GridRecorder* recorder = nullptr, int episode = 0,
-                         const char* kind = "train");
+// One episode; with a recorder, it is recorded (as `kind` number `episode`).
+EpisodeStats run_episode(Env& env, agent::Learner& learner, EpisodeMode mode, std::uint64_t seed,
+                         Recorder* recorder = nullptr, int episode = 0, const char* kind = "train");
 
 RunResult run_training(const RunConfig& cfg, const RunOptions& opt);
 
@@ -48,5 +58,7 @@ RunResult run_training(const RunConfig& cfg, const RunOptions& opt);
 EpisodeRecord greedy_episode(const std::string& checkpoint, const std::string& world_file = {}, bool lidar = false);
 
 std::string git_revision();
+// Success weighted by path length (Anderson et al. 2018, "On Evaluation of Embodied Navigation Agents").
+double spl(bool success, double reference_m, double path_m);
 
 }  // namespace rlnav::exp

@@ -32,28 +32,31 @@ Perception::Perception(const SensorSuite& sensors, const PhysicsSim& sim, StateV
   std::vector<std::string> frames;
   for (const auto& s : sensors.ultrasonic()) frames.push_back(s.frame);
   names_ = state_names(sc_, frames);
+  const World& w = sim.world();
+  set_goal(w.map.center_x(w.goal.x), w.map.center_y(w.goal.y));
   reset(sim.pose());
 }
 
 void Perception::reset(PlanarPose start) {
   odom_.reset(start, sensors_.encoders().left, sensors_.encoders().right);
   ekf_.reset(start);
-  update(0, 0);
+  build(0, 0);
 }
 
 void Perception::update(double prev_v, double prev_omega) {
   const double dt = sim_.world().control_dt;
-  if (sim_.steps() > 0) {
-    odom_.update(sensors_.encoders().left, sensors_.encoders().right, dt);
-    ekf_.step(dt, odom_.v(), odom_.omega(), sensors_.imu_mean().angular_velocity.z());
-  }
+  odom_.update(sensors_.encoders().left, sensors_.encoders().right, dt);
+  ekf_.step(dt, odom_.v(), odom_.omega(), sensors_.imu_mean().angular_velocity.z());
+  build(prev_v, prev_omega);
+}
+
+void Perception::build(double prev_v, double prev_omega) {
   StateInputs in;
   in.scan = &sensors_.lidar();
   in.sonar = &sensors_.ultrasonic();
   in.pose = ekf_.pose();
-  const World& w = sim_.world();
-  in.goal_x = w.map.center_x(w.goal.x);
-  in.goal_y = w.map.center_y(w.goal.y);
+  in.goal_x = goal_x_;
+  in.goal_y = goal_y_;
   in.v = ekf_.v();
   in.omega = ekf_.omega();
   in.prev_v = prev_v;

@@ -9,12 +9,16 @@
 
 namespace rlnav {
 
+// The goal is the task's: the world's goal until set_goal says otherwise.
 class Perception {
  public:
   Perception(const SensorSuite& sensors, const PhysicsSim& sim, StateVectorConfig sc = {});
-  // After SensorSuite::reset: the odom frame is the world frame at the start pose.
+  // After SensorSuite::reset: the odom frame is the world frame at the start pose; the state
+  // is built from the readings at rest (no filter step).
   void reset(PlanarPose start);
-  // After SensorSuite::sense for a control step; prev_v/prev_omega is the command just applied.
+  void set_goal(double x, double y) { goal_x_ = x, goal_y_ = y; }
+  // After SensorSuite::sense for a control step: one odometry and EKF step, then the state;
+  // prev_v/prev_omega is the command just applied.
   void update(double prev_v, double prev_omega);
   const std::vector<double>& state() const { return state_; }
   const std::vector<std::string>& names() const { return names_; }
@@ -29,6 +33,9 @@ class Perception {
   PoseEkf ekf_;
   std::vector<std::string> names_;
   std::vector<double> state_;
+  double goal_x_ = 0, goal_y_ = 0;
+
+  void build(double prev_v, double prev_omega);
 };
 
 EkfNoise ekf_noise_for(const SensorConfig& c, const PhysicsSim& sim);

@@ -54,7 +54,9 @@ void build_state(const StateVectorConfig& c, const StateInputs& in, std::vector<
       // The lidar's beams inside this sonar's cone (mounting yaw is in the robot frame).
       if (in.scan)
         for (std::size_t i = 0; i < in.scan->ranges.size(); ++i) {
-          const double d = std::remainder(beam_angle(i) - s.yaw_in_base, two_pi);
+          double d = std::fmod(beam_angle(i) - s.yaw_in_base, two_pi);  // wrapped to [-pi, pi] below
+          if (d > std::numbers::pi) d -= two_pi;
+          if (d < -std::numbers::pi) d += two_pi;
           if (std::abs(d) <= s.field_of_view / 2 && std::isfinite(in.scan->ranges[i]) && in.scan->ranges[i] > 0)
             r = std::min(r, in.scan->ranges[i]);
         }

@@ -10,13 +10,25 @@ namespace rlnav {
 DiffDrive::DiffDrive(double wheel_radius, double wheel_separation, DiffDriveLimits limits)
     : r_(wheel_radius), sep_(wheel_separation), lim_(limits) {
   RLNAV_CHECK(r_ > 0 && sep_ > 0);
-  RLNAV_CHECK(lim_.v_max > 0 && lim_.omega_max > 0 && lim_.a_max > 0 && lim_.alpha_max > 0);
+  RLNAV_CHECK(lim_.v_max > 0 && lim_.omega_max > 0 && lim_.a_max > 0 && lim_.alpha_max > 0 && lim_.wheel_speed_max > 0);
+}
+
+void DiffDrive::limit(double& v, double& omega) const {
+  RLNAV_CHECK(std::isfinite(v) && std::isfinite(omega));
+  v = std::clamp(v, -lim_.v_max, lim_.v_max);
+  omega = std::clamp(omega, -lim_.omega_max, lim_.omega_max);
+  const double fastest = std::abs(v) + std::abs(omega) * sep_ / 2, reach = lim_.wheel_speed_max * r_;
+  if (fastest > reach) {
+    const double k = reach / fastest;
+    v *= k;
+    omega *= k;
+  }
 }
 
 void DiffDrive::command(double v, double omega) {
-  RLNAV_CHECK(std::isfinite(v) && std::isfinite(omega));
-  tv_ = std::clamp(v, -lim_.v_max, lim_.v_max);
-  tw_ = std::clamp(omega, -lim_.omega_max, lim_.omega_max);
+  limit(v, omega);
+  tv_ = v;
+  tw_ = omega;
 }
 
 static double approach(double x, double target, double max_step) {

@@ -10,6 +10,11 @@ struct DiffDriveLimits {
   // Acceleration limits are not published; these let the Burger reach top speed in 0.2 s.
   double a_max = 1.1;       // m/s^2
   double alpha_max = 14.2;  // rad/s^2
+  // Each wheel's servo, ROBOTIS XL430-W250-T: no-load speed 61 rev/min at 12.0 V (57 at the
+  // nominal 11.1 V; a charged 3-cell battery gives 12.6 V), e-manual "Specifications". So
+  // |v| + |omega| * separation / 2 <= wheel_speed_max * radius: a diamond of (v, omega), cut
+  // by the box above. With the Burger's 0.033 m wheels: 0.211 m/s straight, 2.63 rad/s in place.
+  double wheel_speed_max = 61.0 * 2 * 3.14159265358979323846 / 60;  // rad/s
 };
 
 struct WheelSpeeds {
@@ -20,8 +25,11 @@ class DiffDrive {
  public:
   DiffDrive(double wheel_radius, double wheel_separation, DiffDriveLimits limits = {});
 
-  // Sets the target; values beyond the limits are clamped.
+  // Sets the target: clamped to the box, then, when a wheel would exceed its servo's speed,
+  // scaled down along the same turning radius (v / omega kept) onto the diamond's edge.
   void command(double v, double omega);
+  // The target command() would set for (v, omega).
+  void limit(double& v, double& omega) const;
   // Moves the current (v, omega) towards the target within the acceleration limits over dt
   // and returns the wheel speeds for it.
   WheelSpeeds step(double dt);

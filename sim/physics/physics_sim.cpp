@@ -249,7 +249,7 @@ void PhysicsSim::reset(PlanarPose start) {
   I.broadphase = std::make_unique<btDbvtBroadphase>();
   I.solver = std::make_unique<btMultiBodyConstraintSolver>();
   I.dyn = std::make_unique<btMultiBodyDynamicsWorld>(I.dispatcher.get(), I.broadphase.get(), I.solver.get(), I.config.get());
-  I.dyn->setGravity(btVector3(0, 0, -9.80665));
+  I.dyn->setGravity(btVector3(0, 0, -opt_.gravity));
   I.dyn->getSolverInfo().m_numIterations = opt_.solver_iterations;
 
   btTransform id;
@@ -318,7 +318,7 @@ void PhysicsSim::reset(PlanarPose start) {
   contacts_ = {};
 }
 
-void PhysicsSim::step(double v, double omega) {
+void PhysicsSim::step(double v, double omega, SubstepObserver* observer) {
   Impl& I = *impl_;
   drive_.command(v, omega);
   contacts_ = {};
@@ -347,9 +347,20 @@ void PhysicsSim::step(double v, double omega) {
         if (pm->getContactPoint(c).getDistance() <= 1e-3) (ta == kWall ? contacts_.wall : contacts_.obstacle) = true;
     }
     time_ = t_next;
-    if (on_substep) on_substep(s);
+    if (observer) observer->after_substep(s);
   }
   ++steps_;
+}
+
+bool PhysicsSim::diverged() const {
+  const btMultiBody& mb = *impl_->mb;
+  auto bad = [](const btVector3& v) { return !std::isfinite(v.x()) || !std::isfinite(v.y()) || !std::isfinite(v.z()); };
+  if (bad(mb.getBaseWorldTransform().getOrigin()) || bad(mb.getBaseVel()) || bad(mb.getBaseOmega())) return true;
+  const btQuaternion q = mb.getWorldToBaseRot();
+  if (!std::isfinite(q.x()) || !std::isfinite(q.y()) || !std::isfinite(q.z()) || !std::isfinite(q.w())) return true;
+  for (int j = 0; j < mb.getNumLinks(); ++j)
+    if (!std::isfinite(mb.getJointPos(j)) || !std::isfinite(mb.getJointVel(j))) return true;
+  return false;
 }
 
 PlanarPose PhysicsSim::pose() const {

@@ -32,13 +32,16 @@ struct PhysicsOptions {
   double wheel_friction = 1.0;
   // Chassis and ball caster: a ball caster rolls, so it drags little.
   double body_friction = 0.02;
-  int solver_iterations = 6;  // with servo_ki, 6 track the wheel speeds to 0.1% (README, "Physics tier")
+  // At 50 Hz, 20 iterations keep the wheels' slip in turns as small as 6 did at 240 Hz (EKF test
+  // route: 0.07 m of drift in 10 m) for a third of the cost (README, "Physics tier").
+  int solver_iterations = 20;
   // The servo's velocity loop: an integral term on the wheel-speed error removes the steady lag
   // of Bullet's iterative motor constraint, as the XL430's velocity PI controller does.
   double servo_ki = 20.0;  // 1/s
   // Drive wheels touch the ground as spheres of the wheel radius (one exact contact point) rather
   // than as their URDF cylinders, whose line contact Bullet approximates by jittering points.
   bool sphere_wheels = true;
+  double gravity = 9.80665;  // m/s^2, standard gravity
 };
 
 // The robot the physics tier drives in `world`: its `robot:` URDF, or `override_urdf` when given;
@@ -56,12 +59,17 @@ class PhysicsSim {
   // Rebuilds the Bullet world with the robot at rest at the world's start, or at `pose`.
   void reset();
   void reset(PlanarPose pose);
-  // One control step: the command (clamped to the limits) through the diff-drive controller for
+  // What runs after every physics substep (sensors sampling faster than the control rate). The
+  // caller of step() passes it, so nothing is installed in the sim for a second user to replace.
+  struct SubstepObserver {
+    virtual ~SubstepObserver() = default;
+    virtual void after_substep(int index) = 0;  // index within the control step
+  };
+  // One control step: the command (limited by the diff drive) through the controller for
   // world.substeps physics steps. contacts() then holds what touched the robot during it.
-  void step(double v, double omega);
-  // Called after every physics substep with its index in the control step (sensors sampling
-  // faster than the control rate).
-  std::function<void(int)> on_substep;
+  void step(double v, double omega, SubstepObserver* observer = nullptr);
+  // Any non-finite state of the robot's body (a diverged solver); checked after each step.
+  bool diverged() const;
 
   const World& world() const { return *world_; }
   const RobotModel& robot() const { return *robot_; }

@@ -146,7 +146,7 @@ double range_ultrasonic(const Raycaster2D& rc, const UltrasonicConfig& c, const 
   return best <= c.range_max ? best : kInf;
 }
 
-SensorSuite::SensorSuite(PhysicsSim& sim, SensorConfig cfg, std::uint64_t seed)
+SensorSuite::SensorSuite(const PhysicsSim& sim, SensorConfig cfg, std::uint64_t seed)
     : sim_(sim), cfg_(std::move(cfg)), rc_(sim.world().map) {
   const RobotModel& r = sim.robot();
   auto need = [&](const std::string& frame, const char* what) {
@@ -169,13 +169,15 @@ SensorSuite::SensorSuite(PhysicsSim& sim, SensorConfig cfg, std::uint64_t seed)
   } else {
     imu_every_ = 1;
   }
-  sim_.on_substep = [this](int s) {
-    if ((s + 1) % imu_every_ == 0) sample_imu(imu_every_ * sim_.world().physics_dt);
-  };
   reset(seed);
 }
 
-SensorSuite::~SensorSuite() { sim_.on_substep = nullptr; }
+SensorSuite::~SensorSuite() = default;
+
+void SensorSuite::after_substep(int s) {
+  if (s == 0) imu_samples_.clear();  // a new control step
+  if ((s + 1) % imu_every_ == 0) sample_imu(imu_every_ * sim_.world().physics_dt);
+}
 
 void SensorSuite::reset(std::uint64_t seed) {
   lidar_rng_ = Rng(seed, "sensor.lidar");
@@ -239,7 +241,6 @@ void SensorSuite::sense() {
       imu_mean_.linear_acceleration += m.linear_acceleration / static_cast<double>(imu_samples_.size());
     }
   }
-  imu_samples_.clear();
   const Eigen::Isometry3d X_WB = sim_.link_pose(sim_.robot().root);
   sonar_.clear();
   for (const std::string& f : cfg_.ultrasonic.frames) {

@@ -95,24 +95,27 @@ LaserScan scan_lidar(const Raycaster2D& rc, const LidarConfig& c, const Eigen::I
 double range_ultrasonic(const Raycaster2D& rc, const UltrasonicConfig& c, const Eigen::Isometry3d& X_WS,
                         const std::vector<Circle>& circles, Rng* rng);
 
-class SensorSuite {
+// Pass the suite to every PhysicsSim::step (it samples the IMU after each substep), then call
+// sense(). The sim must outlive the suite.
+class SensorSuite final : public PhysicsSim::SubstepObserver {
  public:
-  // Registers with sim.on_substep for the IMU; the sim must outlive the suite.
-  SensorSuite(PhysicsSim& sim, SensorConfig cfg, std::uint64_t seed);
+  SensorSuite(const PhysicsSim& sim, SensorConfig cfg, std::uint64_t seed);
   ~SensorSuite();
   SensorSuite(const SensorSuite&) = delete;
   SensorSuite& operator=(const SensorSuite&) = delete;
 
   // After sim.reset(): fresh noise streams and biases, encoders zeroed, the IMU at rest.
   void reset(std::uint64_t seed);
-  // After sim.step() (or a reset): reads every sensor.
+  void after_substep(int index) override;
+  // After sim.step(v, omega, this) (or a reset): reads every sensor.
   void sense();
 
   const SensorConfig& config() const { return cfg_; }
   const LaserScan& lidar() const { return scan_; }
   const ImuReading& imu() const { return imu_; }                  // the latest sample
   const ImuReading& imu_mean() const { return imu_mean_; }        // mean over the control step
-  const std::vector<ImuReading>& imu_samples() const { return imu_samples_; }  // this control step
+  // The samples of the last control step: valid from that step until the next step's first substep.
+  const std::vector<ImuReading>& imu_samples() const { return imu_samples_; }
   const std::vector<RangeReading>& ultrasonic() const { return sonar_; }
   const EncoderReading& encoders() const { return enc_; }
   double encoder_dt() const { return sim_.world().control_dt; }
@@ -123,7 +126,7 @@ class SensorSuite {
   void sample_imu(double dt);
   void add_imu_noise(ImuReading& m, double dt);
 
-  PhysicsSim& sim_;
+  const PhysicsSim& sim_;
   SensorConfig cfg_;
   Raycaster2D rc_;
   int imu_every_ = 1;  // substeps per IMU sample

@@ -103,6 +103,10 @@ std::shared_ptr<const World> load_world(const std::string& file) {
   const long long ms = y.get_int("max_steps", 400);
   if (ms <= 0 || ms > 100000000) y.fail("max_steps", "must be in 1..100000000");
   w->max_steps = static_cast<int>(ms);
+  if (y.has("time_limit_s")) {
+    w->time_limit_s = y.get_double("time_limit_s");
+    if (!(w->time_limit_s > 0 && w->time_limit_s <= 1e6)) y.fail("time_limit_s", "must be in (0, 1e6] seconds");
+  }
   if (y.has("robot")) {
     w->robot = resolve(y.get_string("robot"));
     if (!fs::exists(w->robot)) y.fail("robot", "file not found: " + w->robot);
@@ -110,7 +114,7 @@ std::shared_ptr<const World> load_world(const std::string& file) {
   if (y.has("sensors")) (void)y.raw("sensors");  // read by load_sensor_config (sim/sensors)
   if (y.has("physics")) {
     const YamlReader p = y.child("physics");
-    const double rate = p.get_double("rate_hz", 240.0);
+    const double rate = p.get_double("rate_hz", 50.0);
     if (!(rate >= 1 && rate <= 100000)) p.fail("rate_hz", "must be in 1..100000 (physics steps per second)");
     w->physics_dt = 1.0 / rate;
     w->control_dt = p.get_double("control_dt", 0.1);

@@ -26,13 +26,18 @@ struct World {
   double start_yaw = 0.0;          // rad, CCW from +x
   CellXY goal;
   double goal_radius = 0.2;        // metres
-  int max_steps = 400;             // episode limit -> truncated
+  int max_steps = 400;             // grid-tier episode limit (steps) -> truncated
+  double time_limit_s = 0;         // physics-tier episode limit (simulated s) -> truncated; 0: max_steps * control_dt
   std::string robot;               // resolved URDF path, empty when none
   // Physics tier: fixed physics step and control step, the latter a whole number of the former.
-  double physics_dt = 1.0 / 240.0;  // seconds
+  // 50 Hz with 20 solver iterations: the Burger drives as at 240 Hz with 6 (distances within
+  // 0.5%, the same slip in turns) at a third of the cost (README, "Physics tier").
+  double physics_dt = 1.0 / 50.0;  // seconds
   double control_dt = 0.1;          // seconds
-  int substeps = 24;                // control_dt / physics_dt
+  int substeps = 5;                 // control_dt / physics_dt
   std::vector<DynamicObstacleSpec> dynamic_obstacles;
+
+  double time_limit() const { return time_limit_s > 0 ? time_limit_s : max_steps * control_dt; }
 };
 
 std::shared_ptr<const World> load_world(const std::string& file);

@@ -15,7 +15,8 @@ static std::vector<EpisodeRow> rows(const std::string& evals) {
     e.illegal_actions = 1;
     e.evaluated = true;
     e.eval_success = evals[i] == '1';
-    e.eval_path_length = 12.0;
+    e.eval_path_length = 48.0;  // cells of 0.25 m
+    e.eval_path_m = 12.0;
     e.cpu_time_s = 0.1 * static_cast<double>(i + 1);
     r.push_back(e);
   }

@@ -90,13 +90,13 @@ TEST_F(RecordingTest, MalformedFilesAreInputErrors) {
 TEST_F(RecordingTest, GridEpisodeRecordsEveryStep) {
   const auto w = load_world(world);
   GridEnv env(w);
-  GridRecorder rec(env, world, true);
+  Recorder rec(env, true, load_sensor_config(world).lidar);
   env.reset(3);
   rec.begin(env, 7, "eval");
   const int moves[] = {0, 6, 6, 6};  // east, then south down column 1
   for (int m : moves) {
-    const GridStep st = env.step(m);
-    rec.step(env, m, st.reward, st.info, st.terminated, st.truncated);
+    const TimeStep st = env.step(m);
+    rec.step(env, st);
     if (st.terminated || st.truncated) break;
   }
   const EpisodeRecord& r = rec.record();

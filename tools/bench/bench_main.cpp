@@ -78,10 +78,10 @@ void BM_TabularEpisode(benchmark::State& st) {
   const auto cfg = exp::load_run_config(src("experiments/paper/grid_q_learning.yaml"));
   const auto world = load_world(cfg.world);
   GridEnv env(world, cfg.reward);
-  auto learner = exp::make_learner(cfg, env);
+  auto learner = exp::make_learner(cfg, env.spec());
   std::uint64_t ep = 0;
   long long steps = 0;
-  for (auto _ : st) steps += exp::run_episode(env, *learner, true, false, ++ep).steps;
+  for (auto _ : st) steps += exp::run_episode(env, *learner, exp::EpisodeMode::Train, ++ep).steps;
   st.counters["steps/episode"] = static_cast<double>(steps) / static_cast<double>(st.iterations());
 }
 BENCHMARK(BM_TabularEpisode)->Unit(benchmark::kMicrosecond);
@@ -145,7 +145,7 @@ BENCHMARK(BM_PerSample)->Arg(64)->Arg(256)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
-// One control step (24 physics substeps at 240 Hz) of the Burger in paper30 with its moving
+// One control step (10 physics substeps at 100 Hz) of the Burger in paper30 with its moving
 // obstacle, driving arcs in the open; the world is rebuilt (untimed) every 100 steps.
 void BM_PhysicsStep(benchmark::State& st) {
   const auto w = load_world(src("worlds/paper30.yaml"));
@@ -202,8 +202,8 @@ void BM_LidarScan(benchmark::State& st) {
 BENCHMARK(BM_LidarScan)->Arg(360)->Unit(benchmark::kMicrosecond);
 
 // All sensors (lidar, three sonars, encoders, the IMU's step mean), odometry, the EKF and the
-// state vector for one control step. Untimed: the physics step, with the IMU's 24 samples that
-// the substep hook takes inside it.
+// state vector for one control step. Untimed: the physics step, with the IMU's samples that
+// the substep observer takes inside it.
 void BM_SenseAll(benchmark::State& st) {
   const auto w = load_world(src("worlds/paper30.yaml"));
   PhysicsSim sim(w, std::make_shared<const RobotModel>(load_robot(w->robot)));
@@ -212,7 +212,7 @@ void BM_SenseAll(benchmark::State& st) {
   int i = 0;
   for (auto _ : st) {
     st.PauseTiming();
-    sim.step(0.2, 0.3);
+    sim.step(0.2, 0.3, &sensors);
     if (++i % 100 == 0) sim.reset();
     st.ResumeTiming();
     sensors.sense();
@@ -221,6 +221,61 @@ void BM_SenseAll(benchmark::State& st) {
   }
 }
 BENCHMARK(BM_SenseAll)->Unit(benchmark::kMicrosecond);
+
+// One full physics-tier agent step in paper30: the actor's forward pass on the observation, the
+// a priori filter's check, physics substeps with IMU sampling, every sensor, odometry, the EKF,
+// the state vector and the task's reward. The shipped improved-DDPG config's env and sizes.
+void BM_EnvStep(benchmark::State& st) {
+  auto cfg = exp::load_run_config(src("experiments/paper/physics_improved_ddpg.yaml"));
+  auto env = exp::make_env(cfg);
+  auto learner = exp::make_learner(cfg, env->spec());
+  TimeStep ts = env->reset(1);
+  std::vector<float> obs = *ts.obs;
+  EnvAction a;
+  std::uint64_t ep = 1;
+  for (auto _ : st) {
+    const agent::Action act = learner->act({-1, obs.data(), static_cast<int>(obs.size())}, false);
+    a.value.assign(act.value.data(), act.value.data() + act.value.size());
+    ts = env->step(a);
+    obs = *ts.obs;
+    if (env->done()) {
+      st.PauseTiming();
+      ts = env->reset(++ep);
+      obs = *ts.obs;
+      st.ResumeTiming();
+    }
+  }
+  st.counters["steps/s"] = benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_EnvStep)->Unit(benchmark::kMicrosecond);
+
+// BM_EnvStep plus what training adds: exploration noise, storing the transition and one DDPG
+// update (prioritized replay) at the shipped config's sizes, past the warm-up.
+void BM_TrainStep(benchmark::State& st) {
+  auto cfg = exp::load_run_config(src("experiments/paper/physics_improved_ddpg.yaml"));
+  auto env = exp::make_env(cfg);
+  auto learner = exp::make_learner(cfg, env->spec());
+  TimeStep ts = env->reset(1);
+  std::vector<float> obs = *ts.obs;
+  EnvAction a;
+  std::uint64_t ep = 1;
+  auto one = [&] {
+    const agent::Observation o{-1, obs.data(), static_cast<int>(obs.size())};
+    const agent::Action act = learner->act(o, true);
+    a.value.assign(act.value.data(), act.value.data() + act.value.size());
+    ts = env->step(a);
+    learner->observe(o, act, ts.reward, {-1, ts.obs->data(), static_cast<int>(ts.obs->size())}, ts.terminated, ts.truncated);
+    obs = *ts.obs;
+    if (env->done()) {
+      ts = env->reset(++ep);
+      obs = *ts.obs;
+    }
+  };
+  for (int i = 0; i < cfg.agent.ddpg.warmup + 10; ++i) one();
+  for (auto _ : st) one();
+  st.counters["steps/s"] = benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_TrainStep)->Unit(benchmark::kMicrosecond);
 
 // One top-down frame of paper30 with the Burger from its meshes, the moving obstacle and a trail,
 // read back into an RGB image (what a video frame costs before encoding).

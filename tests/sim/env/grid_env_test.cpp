@@ -32,9 +32,9 @@ TEST_F(GridEnvTest, MovesRewardAndGoal) {
   const auto r = env.step(0);
   EXPECT_TRUE(r.terminated);
   EXPECT_FALSE(r.truncated);
-  EXPECT_TRUE(r.info.goal_reached);
+  EXPECT_EQ(r.info.outcome, Outcome::Goal);
   EXPECT_DOUBLE_EQ(r.reward, 10.0 - 0.1);
-  EXPECT_DOUBLE_EQ(r.info.path_length, 4.0);
+  EXPECT_DOUBLE_EQ(r.info.path_m, 4.0 * env.world().map.resolution);
   EXPECT_EQ(r.info.steps, 4);
 }
 
@@ -43,8 +43,9 @@ TEST_F(GridEnvTest, WallEdgeAndCornerCutAreIllegalCollisions) {
   env.reset(0);
   auto r = env.step(4);  // west: off the map
   EXPECT_TRUE(r.terminated);
-  EXPECT_TRUE(r.info.illegal_action);
-  EXPECT_EQ(r.info.collision, Collision::Wall);
+  EXPECT_TRUE(r.info.illegal);
+  EXPECT_FALSE(r.info.filtered);
+  EXPECT_EQ(r.info.outcome, Outcome::Wall);
   EXPECT_EQ(env.robot(), (CellXY{0, 0}));  // stays put
   EXPECT_DOUBLE_EQ(r.reward, -10.0);
   env.reset(0);
@@ -53,7 +54,7 @@ TEST_F(GridEnvTest, WallEdgeAndCornerCutAreIllegalCollisions) {
   env.reset(0);
   EXPECT_FALSE(env.legal(1));               // NE would cut the corner (1, 1)
   r = env.step(1);
-  EXPECT_EQ(r.info.collision, Collision::Wall);
+  EXPECT_EQ(r.info.outcome, Outcome::Wall);
 }
 
 TEST_F(GridEnvTest, TruncationIsNotTermination) {
@@ -77,7 +78,7 @@ TEST_F(GridEnvTest, EnteringOrSwappingWithObstacleCollides) {
   // Step 1: obstacle moves to (1, 1); the robot moving NE to (1, 1) enters its cell.
   auto r = env.step(1);
   EXPECT_TRUE(r.terminated);
-  EXPECT_EQ(r.info.collision, Collision::Obstacle);
+  EXPECT_EQ(r.info.outcome, Outcome::Obstacle);
   EXPECT_DOUBLE_EQ(r.reward, -10.0 - 0.1 * kSqrt2);
   // Swap: robot at (0, 0) -> wait... place the robot under the obstacle's path instead.
   env.reset(0);
@@ -89,7 +90,7 @@ TEST_F(GridEnvTest, EnteringOrSwappingWithObstacleCollides) {
   env.step(0);      // robot (1, 0), obstacle (1, 1)
   env.place({0, 1});
   r = env.step(0);  // robot (0,1) -> (1,1) while obstacle (1,1) -> (0,1): a swap
-  EXPECT_EQ(r.info.collision, Collision::Obstacle);
+  EXPECT_EQ(r.info.outcome, Outcome::Obstacle);
 }
 
 TEST_F(GridEnvTest, TabularStateIsMarkovInObstaclePhase) {
@@ -100,8 +101,8 @@ TEST_F(GridEnvTest, TabularStateIsMarkovInObstaclePhase) {
   const auto o0 = env.reset(0);
   const auto r1 = env.step(0);
   const auto r2 = env.step(4);  // back to the start cell, two steps later
-  EXPECT_NE(o0.state, r2.obs.state);
-  EXPECT_EQ(o0.state / 4, r2.obs.state / 4);  // same cell
+  EXPECT_NE(o0.state, r2.state);
+  EXPECT_EQ(o0.state / 4, r2.state / 4);  // same cell
   (void)r1;
   GridEnv cell_only(w, {}, TabularState::Cell);
   EXPECT_EQ(cell_only.num_states(), 8);
@@ -119,7 +120,7 @@ TEST_F(GridEnvTest, ContinuousActionsMapToNearestMove) {
   EXPECT_EQ(move_from_direction(std::cos(M_PI / 8), std::sin(M_PI / 8)), 1);
   GridEnv env(world("S...G\n"));
   env.reset(0);
-  EXPECT_EQ(env.step_continuous(0.7f, 0.1f).info.path_length, 1.0);
+  EXPECT_EQ(env.step_continuous(0.7f, 0.1f).info.path_m, env.world().map.resolution);
 }
 
 TEST_F(GridEnvTest, ShapingIsPotentialBasedAndTelescopes) {
@@ -143,12 +144,50 @@ TEST_F(GridEnvTest, ShapingIsPotentialBasedAndTelescopes) {
 TEST_F(GridEnvTest, FeaturesAreNamedAndBounded) {
   GridEnv env(world("S...\n.#..\n...G\n"));
   const auto o = env.reset(0);
-  ASSERT_EQ(o.features.size(), GridEnv::feature_names().size());
+  ASSERT_EQ(o.obs->size(), GridEnv::feature_names().size());
   EXPECT_EQ(GridEnv::feature_names()[0], "x");
-  for (float f : o.features) {
+  EXPECT_EQ(env.spec().observation.names, GridEnv::feature_names());
+  EXPECT_TRUE(env.spec().observation.contains(*o.obs));
+  for (float f : *o.obs) {
     EXPECT_GE(f, -1.0f);
     EXPECT_LE(f, 1.0f);
   }
+}
+
+TEST_F(GridEnvTest, TheFilterReplacesIllegalMovesByTheNearestLegal) {
+  GridEnv env(world(".#.\nS.G\n"));
+  env.set_filter(true);
+  env.reset(0);
+  env.step(0);           // to (1, 0), under the '#'
+  auto r = env.step(2);  // N into the wall; NW and NE would cut its corners: W is nearest
+  EXPECT_TRUE(r.info.illegal);
+  EXPECT_TRUE(r.info.filtered);
+  EXPECT_EQ(r.info.executed, std::vector<float>{4.0f});
+  EXPECT_FALSE(r.terminated);
+  EXPECT_EQ(env.robot(), (CellXY{0, 0}));
+  r = env.step(0);  // legal: left alone
+  EXPECT_FALSE(r.info.illegal);
+  EXPECT_FALSE(r.info.filtered);
+  EXPECT_EQ(r.info.executed, std::vector<float>{0.0f});
+}
+
+TEST_F(GridEnvTest, ExpertFollowsTheOptimalPath) {
+  const auto w = load_world(test::source_dir() + "/worlds/paper30.yaml");
+  GridEnv env(w);
+  env.reset(0);
+  EXPECT_NEAR(env.reference_length_m(), env.optimal_path().length * 0.25, 1e-12);
+  EnvAction a;
+  TimeStep ts;
+  int n = 0;
+  while (!env.done() && env.expert_action(a)) {
+    ts = env.step(a);
+    ++n;
+  }
+  // The obstacle may block the gap; where it does not, the expert arrives on the optimum.
+  if (ts.info.outcome == Outcome::Goal) {
+    EXPECT_NEAR(ts.info.path_m, env.reference_length_m(), 1e-9);
+  }
+  EXPECT_EQ(n, ts.info.steps);
 }
 
 TEST_F(GridEnvTest, UnreachableGoalIsNoAnswer) {
@@ -164,8 +203,8 @@ TEST_F(GridEnvTest, SameSeedSameTrajectory) {
   for (int i = 0; i < 150 && !a.done(); ++i) {
     const int m = static_cast<int>(rng.below(8));
     const auto ra = a.step(m), rb = b.step(m);
-    EXPECT_EQ(ra.obs.state, rb.obs.state);
-    EXPECT_EQ(ra.obs.features, rb.obs.features);
+    EXPECT_EQ(ra.state, rb.state);
+    EXPECT_EQ(*ra.obs, *rb.obs);
     EXPECT_EQ(ra.reward, rb.reward);
     EXPECT_EQ(ra.terminated, rb.terminated);
   }

@@ -26,7 +26,8 @@ struct RouteResult {
   double ekf_error, odom_error, ekf_yaw_error, length;
 };
 
-// The known 10 m route: 50 s at 0.2 m/s, turning +-0.3 rad/s in 5 s blocks.
+// The known 9 m route: 50 s at 0.18 m/s, turning +-0.3 rad/s in 5 s blocks (the faster wheel at
+// 0.204 m/s, within its servo's 0.211).
 RouteResult drive_route(bool noise, std::uint64_t seed) {
   auto w = big_room();
   PhysicsSim sim(w, std::make_shared<const RobotModel>(load_robot(w->robot)));
@@ -38,9 +39,9 @@ RouteResult drive_route(bool noise, std::uint64_t seed) {
   PlanarPose prev = sim.pose();
   for (int k = 0; k < 500; ++k) {
     const double w_cmd = (k / 50) % 2 == 0 ? 0.3 : -0.3;
-    sim.step(0.2, w_cmd);
+    sim.step(0.18, w_cmd, &sensors);
     sensors.sense();
-    per.update(0.2, w_cmd);
+    per.update(0.18, w_cmd);
     const PlanarPose p = sim.pose();
     length += std::hypot(p.x - prev.x, p.y - prev.y);
     prev = p;
@@ -101,7 +102,7 @@ TEST(PoseEkf, NoiseOffReproducesGroundTruth) {
   const RouteResult r = drive_route(false, 1);
   std::printf("noise off: EKF %.4f m (yaw %.4f rad), odometry %.4f m over %.3f m\n", r.ekf_error, r.ekf_yaw_error,
               r.odom_error, r.length);
-  EXPECT_GT(r.length, 9.7);
+  EXPECT_GT(r.length, 8.7);
   // Heading exact (the gyro); position within the physics tier's own wheel slip in turns, about
   // 0.6% of the distance on this route (README, "Sensor fusion").
   EXPECT_LT(r.ekf_yaw_error, 1e-3);
@@ -109,7 +110,7 @@ TEST(PoseEkf, NoiseOffReproducesGroundTruth) {
   EXPECT_LT(r.ekf_error, r.odom_error);
 }
 
-// README, "Sensor fusion": over the 10 m route with the default noise the EKF's final position
+// README, "Sensor fusion": over the 9 m route with the default noise the EKF's final position
 // error stays under 0.10 m (mean over seeds) and below raw odometry's.
 TEST(PoseEkf, NoiseOnBeatsRawOdometryOnTheKnownRoute) {
   double ekf = 0, odom = 0;
@@ -121,7 +122,7 @@ TEST(PoseEkf, NoiseOnBeatsRawOdometryOnTheKnownRoute) {
   }
   EXPECT_LT(ekf, 0.10);
   EXPECT_LT(ekf, odom);
-  std::printf("10 m route, mean final position error over %d seeds: EKF %.4f m, odometry %.4f m\n", seeds, ekf, odom);
+  std::printf("9 m route, mean final position error over %d seeds: EKF %.4f m, odometry %.4f m\n", seeds, ekf, odom);
 }
 
 }  // namespace rlnav

@@ -20,7 +20,7 @@ TEST(Perception, StateOfThePaperWorldAtTheStart) {
   EXPECT_NEAR(p.state()[static_cast<std::size_t>(idx("goal_dist"))], 0.6, 1e-9);
   EXPECT_NEAR(p.state()[static_cast<std::size_t>(idx("goal_bearing_cos"))], 1.0, 1e-9);
   for (int k = 0; k < 10; ++k) {
-    sim.step(0.2, 0.0);
+    sim.step(0.2, 0.0, &sensors);
     sensors.sense();
     p.update(0.2, 0.0);
   }

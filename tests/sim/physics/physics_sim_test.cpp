@@ -86,18 +86,20 @@ TEST(PhysicsSim, ArcsFollowTheUnicycleModel) {
 
 TEST(PhysicsSim, CommandsAboveTheLimitsAreClamped) {
   PhysicsSim sim(room(), burger());
+  // The servos' 61 rev/min bind first (README, "Drive"): 0.2108 m/s straight, 2.635 rad/s in place.
+  const double rim = 61.0 * 2 * std::numbers::pi / 60 * 0.033, spin = rim / 0.08;
   for (int i = 0; i < 10; ++i) sim.step(1.0, 0.0);
-  EXPECT_DOUBLE_EQ(sim.drive().v(), 0.22);
+  EXPECT_NEAR(sim.drive().v(), rim, 1e-12);
   const double x0 = sim.pose().x;
   for (int i = 0; i < 10; ++i) sim.step(1.0, 0.0);  // 1 s at top speed
-  EXPECT_NEAR(sim.pose().x - x0, 0.22, 0.22 * 0.03);
+  EXPECT_NEAR(sim.pose().x - x0, rim, rim * 0.03);
   sim.reset();
   double total = 0, prev = sim.pose().yaw;
   for (int i = 0; i < 10; ++i) sim.step(0.0, -10.0);
-  EXPECT_DOUBLE_EQ(sim.drive().omega(), -2.84);
+  EXPECT_NEAR(sim.drive().omega(), -spin, 1e-12);
   const double t0 = unwrap_add(total, prev, sim.pose().yaw);
   for (int i = 0; i < 5; ++i) sim.step(0.0, -10.0);
-  EXPECT_NEAR(unwrap_add(total, prev, sim.pose().yaw) - t0, -2.84 * 0.5, 2.84 * 0.5 * 0.03);
+  EXPECT_NEAR(unwrap_add(total, prev, sim.pose().yaw) - t0, -spin * 0.5, spin * 0.5 * 0.03);
 }
 
 TEST(PhysicsSim, DrivingIntoAWallReportsItAndStops) {
@@ -195,7 +197,7 @@ TEST(PhysicsSim, PaperWorldHasItsRobotAndFewWallBodies) {
   ASSERT_FALSE(w->robot.empty());
   PhysicsSim sim(w, std::make_shared<const RobotModel>(load_robot(w->robot)));
   EXPECT_EQ(sim.num_wall_boxes(), static_cast<int>(merge_blocked_cells(w->map).size()));
-  EXPECT_EQ(w->substeps, 24);
+  EXPECT_EQ(w->substeps, 5);
 }
 
 TEST(PhysicsSim, RosMapAndRobotisBurgerDrive) {

@@ -96,7 +96,7 @@ TEST(Lidar, MovingObstacleAppearsWhereGeometrySays) {
   SensorSuite s(sim, quiet(), 1);
   bool seen = false;
   for (int k = 0; k < 150; ++k) {
-    sim.step(0, 0);
+    sim.step(0, 0, &s);
     s.sense();
     const PlanarPose o = sim.obstacle_poses()[0];
     const LaserScan& scan = s.lidar();
@@ -155,13 +155,13 @@ TEST(Imu, AtRestReadsGravityAndNoRotation) {
   PhysicsSim sim(w, burger());
   SensorSuite s(sim, SensorConfig{}, 3);
   for (int k = 0; k < 5; ++k) {  // settle on the wheels and caster
-    sim.step(0, 0);
+    sim.step(0, 0, &s);
     s.sense();
   }
   Eigen::Vector3d acc = Eigen::Vector3d::Zero(), gyro = Eigen::Vector3d::Zero();
   const int n = 200;
   for (int k = 0; k < n; ++k) {
-    sim.step(0, 0);
+    sim.step(0, 0, &s);
     s.sense();
     acc += s.imu().linear_acceleration;
     gyro += s.imu().angular_velocity;
@@ -176,18 +176,18 @@ TEST(Imu, AtRestReadsGravityAndNoRotation) {
 }
 
 TEST(Imu, ConstantTurnReadsTheTurnRate) {
-  auto w = load_world(room_file("sensors: {imu: {rate_hz: 80}}\n"));
+  auto w = load_world(room_file("physics: {rate_hz: 240}\nsensors: {imu: {rate_hz: 80}}\n"));
   PhysicsSim sim(w, burger());
   SensorSuite s(sim, load_sensor_config(w->file), 3);
   for (int k = 0; k < 20; ++k) {
-    sim.step(0, 1.0);
+    sim.step(0, 1.0, &s);
     s.sense();
   }
   EXPECT_EQ(s.imu().angular_velocity.size(), 3);
   double sum = 0;
   const int n = 20;
   for (int k = 0; k < n; ++k) {
-    sim.step(0, 1.0);
+    sim.step(0, 1.0, &s);
     EXPECT_EQ(s.imu_samples().size(), 8u * (k == 0 ? 1 : 1));  // 80 Hz in a 0.1 s step
     s.sense();
     sum += s.imu().angular_velocity.z();
@@ -223,7 +223,7 @@ TEST(Encoders, TicksFollowTheWheels) {
   PhysicsSim sim(w, burger());
   SensorSuite s(sim, quiet(), 1);
   for (int k = 0; k < 20; ++k) {
-    sim.step(0.2, 0.0);
+    sim.step(0.2, 0.0, &s);
     s.sense();
   }
   const double per_rad = 4096 / (2 * std::numbers::pi);
@@ -239,7 +239,7 @@ TEST(Sensors, DeterministicWithNoiseAndASeed) {
     SensorSuite s(sim, SensorConfig{}, seed);
     std::vector<double> out;
     for (int k = 0; k < 10; ++k) {
-      sim.step(0.1, 0.3);
+      sim.step(0.1, 0.3, &s);
       s.sense();
       out.insert(out.end(), s.lidar().ranges.begin(), s.lidar().ranges.end());
       for (int i = 0; i < 3; ++i) out.push_back(s.imu().linear_acceleration[i]);

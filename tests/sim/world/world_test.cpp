@@ -46,9 +46,9 @@ TEST_F(WorldFile, ExplicitPlacesCellAndXy) {
 
 TEST_F(WorldFile, PhysicsSteps) {
   const auto def = load_world(world("map: m.txt\ncell_size: 0.5\n"));
-  EXPECT_DOUBLE_EQ(def->physics_dt, 1.0 / 240);
+  EXPECT_DOUBLE_EQ(def->physics_dt, 1.0 / 50);
   EXPECT_DOUBLE_EQ(def->control_dt, 0.1);
-  EXPECT_EQ(def->substeps, 24);
+  EXPECT_EQ(def->substeps, 5);
   const auto w = load_world(world("map: m.txt\ncell_size: 0.5\nphysics: {rate_hz: 500, control_dt: 0.05}\n"));
   EXPECT_EQ(w->substeps, 25);
   EXPECT_NE(error_of("map: m.txt\ncell_size: 1\nphysics: {rate_hz: 240, control_dt: 0.01}\n").find("whole multiple"),

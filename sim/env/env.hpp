@@ -1,0 +1,90 @@
+#pragma once
+// The one environment interface of both tiers (README, "Environments"): Gymnasium semantics on
+// plain data. sim/ never sees agent/ and agent/ never sees sim/; experiments/ joins them.
+//
+// Seeding: reset(episode_seed) re-seeds every stream of the episode (start pair, sensor noise)
+// from that one number, where Gymnasium seeds once and carries state between episodes. A run
+// derives episode seeds from (run seed, episode), so an episode can be replayed alone and a run
+// resumed between episodes without saving any env state.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "sim/physics/obstacle_path.hpp"
+
+namespace rlnav {
+
+struct World;
+
+// How an episode ended, one spelling everywhere (CSV, JSON, recordings, reports).
+enum class Outcome : std::uint8_t { None, Goal, Wall, Obstacle, TimeLimit, Diverged };
+const char* to_string(Outcome o);  // "none", "goal", "wall", "obstacle", "time_limit", "diverged"
+bool is_collision(Outcome o);       // wall or obstacle
+
+// A box of named float elements; names are CSV and recording headers.
+struct Box {
+  std::vector<std::string> names;
+  std::vector<float> low, high;
+  int size() const { return static_cast<int>(names.size()); }
+  bool contains(const std::vector<float>& v) const;
+};
+
+struct EnvSpec {
+  std::string tier;        // "grid" | "physics"
+  Box observation, action;
+  int num_states = 0;      // tabular state count; 0 when the env has none
+  int num_actions = 0;     // discrete action count; 0 when the env has none
+  double control_dt = 0;   // seconds of the world per step
+};
+
+// An action: a discrete index (tabular learners) or a vector in the action box (continuous).
+// Envs with both accept either; index >= 0 wins.
+struct EnvAction {
+  int index = -1;
+  std::vector<float> value;
+};
+
+struct StepInfo {
+  Outcome outcome = Outcome::None;  // set on the step that ends the episode
+  bool illegal = false;             // the proposed action was illegal on the known map (grid) / predicted to collide (physics)
+  bool filtered = false;            // the a priori filter replaced it
+  int steps = 0;                    // steps so far
+  double path_m = 0;                // metres driven so far
+  double time_s = 0;                // simulated seconds so far
+  std::vector<float> executed;      // the action executed (after the filter): grid {move}, physics {v, omega}
+};
+
+// What reset and step return. obs is owned by the env and valid until its next call.
+struct TimeStep {
+  const std::vector<float>* obs = nullptr;
+  int state = -1;  // tabular index, -1 when none
+  double reward = 0;
+  bool terminated = false, truncated = false;
+  StepInfo info;
+};
+
+// What a recording keeps of the current moment.
+struct SceneState {
+  PlanarPose robot;
+  std::vector<PlanarPose> obstacles;
+};
+
+class Env {
+ public:
+  virtual ~Env() = default;
+  virtual const EnvSpec& spec() const = 0;
+  virtual TimeStep reset(std::uint64_t episode_seed) = 0;
+  // Stepping a finished episode (or before the first reset) is a logic error (RLNAV_CHECK).
+  virtual TimeStep step(const EnvAction& a) = 0;
+  // The a priori illegal-action filter (grid: nearest legal move; physics: nearest safe command).
+  virtual void set_filter(bool on) = 0;
+  // An expert's action for the current state (demonstrations); false when it has none.
+  virtual bool expert_action(EnvAction& out) = 0;
+  virtual void scene(SceneState& out) const = 0;
+  // The static map's shortest route from this episode's start to its goal, metres.
+  virtual double reference_length_m() const = 0;
+  virtual bool done() const = 0;
+  virtual const World& world() const = 0;
+};
+
+}  // namespace rlnav

@@ -1,0 +1,422 @@
+#include "sim/env/robot_env.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+
+#include "core/error.hpp"
+#include "sim/plan/astar.hpp"
+
+namespace rlnav {
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+// Routes keep the footprint this far off the walls (on 0.25 m cells: off the cells next to a wall).
+constexpr double kPlanClearance = 0.05;
+
+double wrap(double a) { return std::remainder(a, 2 * kPi); }
+
+bool unit_interval(const std::string& n) {
+  return n.rfind("lidar_", 0) == 0 || n.rfind("us_", 0) == 0 || n == "goal_dist" || n == "route_dist";
+}
+
+}  // namespace
+
+Scenario load_scenario(const std::string& world_file, const std::string& robot_override,
+                       const std::vector<std::string>& package_path_opt) {
+  Scenario s;
+  s.world = load_world(world_file);
+  s.robot = load_world_robot(*s.world, robot_override, package_path_opt);
+  s.sensors = load_sensor_config(world_file);
+  // What SensorSuite checks (frames on the robot's base, the IMU rate), now, with the file named.
+  PhysicsSim probe(s.world, s.robot);
+  try {
+    SensorSuite check(probe, s.sensors, 0);
+  } catch (const InputError& e) {
+    throw InputError(world_file + ": sensors: " + e.what());
+  }
+  return s;
+}
+
+double footprint_radius(const RobotModel& robot) {
+  double r = 0;
+  for (const RobotLink& l : robot.links) {
+    const auto it = robot.X_RL.find(l.name);
+    if (it == robot.X_RL.end()) continue;
+    for (const Shape& s : l.collision) {
+      const Eigen::Isometry3d X = it->second * s.X_LG;
+      const Geometry& g = s.geometry;
+      const double c = std::hypot(X.translation().x(), X.translation().y());
+      switch (g.type) {
+        case Geometry::Type::Box:
+          for (int k = 0; k < 8; ++k) {
+            const Eigen::Vector3d p = X * Eigen::Vector3d((k & 1 ? 0.5 : -0.5) * g.size.x(), (k & 2 ? 0.5 : -0.5) * g.size.y(),
+                                                          (k & 4 ? 0.5 : -0.5) * g.size.z());
+            r = std::max(r, std::hypot(p.x(), p.y()));
+          }
+          break;
+        case Geometry::Type::Cylinder: r = std::max(r, c + std::hypot(g.radius, g.length / 2)); break;
+        case Geometry::Type::Sphere: r = std::max(r, c + g.radius); break;
+        case Geometry::Type::Mesh:
+          if (g.mesh)
+            for (const Eigen::Vector3f& v : g.mesh->vertices) {
+              const Eigen::Vector3d p = X * v.cast<double>();
+              r = std::max(r, std::hypot(p.x(), p.y()));
+            }
+          break;
+      }
+    }
+  }
+  RLNAV_CHECK(r > 0);
+  return r;
+}
+
+struct RobotEnv::Rig {
+  Scenario sc;
+  GridMap plan;                    // inflated by the footprint
+  std::vector<double> clearance;   // per cell, of the raw map
+  std::vector<int> candidates;     // random-pair cells
+  std::unique_ptr<PhysicsSim> sim;
+  std::unique_ptr<SensorSuite> sensors;
+  std::unique_ptr<Perception> perception;
+  std::unique_ptr<SafetyFilter> safety;
+  GeodesicField field;             // to this episode's goal
+  GeodesicField world_field;       // to the world's goal (kept: most episodes use it)
+  Eigen::Isometry3d X_RS = Eigen::Isometry3d::Identity();  // lidar in the robot frame
+};
+
+RobotEnv::RobotEnv(std::vector<Scenario> scenarios, RobotEnvConfig cfg) : cfg_(std::move(cfg)), task_(cfg_.task) {
+  RLNAV_CHECK(!scenarios.empty());
+  for (Scenario& s : scenarios) {
+    auto rig = std::make_unique<Rig>();
+    rig->sc = std::move(s);
+    const World& w = *rig->sc.world;
+    const double radius = footprint_radius(*rig->sc.robot);
+    rig->plan = inflate(w.map, radius + kPlanClearance);
+    // Inflation must not close the world's start or goal: plan on the raw map then.
+    if (!rig->plan.free(w.start) || !rig->plan.free(w.goal) ||
+        !std::isfinite(distance_field(rig->plan, w.goal)[static_cast<std::size_t>(w.map.index(w.start))]))
+      rig->plan = w.map;
+    rig->clearance = clearance_field(w.map, std::max(cfg_.starts.clearance_m, radius) + w.map.resolution);
+    for (int i = 0; i < static_cast<int>(w.map.cells.size()); ++i)
+      if (rig->plan.cells[static_cast<std::size_t>(i)] == Cell::Free &&
+          rig->clearance[static_cast<std::size_t>(i)] >= cfg_.starts.clearance_m)
+        rig->candidates.push_back(i);
+    rig->sim = std::make_unique<PhysicsSim>(rig->sc.world, rig->sc.robot, cfg_.physics);
+    rig->sensors = std::make_unique<SensorSuite>(*rig->sim, rig->sc.sensors, 0);
+    rig->perception = std::make_unique<Perception>(*rig->sensors, *rig->sim, cfg_.state);
+    SafetyConfig sc = cfg_.safety;
+    sc.radius_m = radius;
+    rig->safety = std::make_unique<SafetyFilter>(w.map, sc, cfg_.physics.limits);
+    rig->world_field = GeodesicField(rig->plan, w.goal);
+    rig->X_RS = rig->sc.robot->X_RL.at(rig->sc.sensors.lidar.frame);
+    if (cfg_.starts.random && rig->candidates.size() < 2)
+      throw InputError(w.file + ": env.starts random: fewer than two free cells with " +
+                       std::to_string(cfg_.starts.clearance_m) + " m clearance");
+    rigs_.push_back(std::move(rig));
+  }
+  const auto& names0 = rigs_.front()->perception->names();
+  for (const auto& r : rigs_)
+    if (r->perception->names() != names0)
+      throw InputError(r->sc.world->file + ": its sensors give another state vector than " + rigs_.front()->sc.world->file);
+  if (std::abs(rigs_.front()->sc.world->control_dt - rigs_.back()->sc.world->control_dt) > 1e-12)
+    throw InputError(rigs_.back()->sc.world->file + ": physics.control_dt differs from the other worlds'");
+
+  goal_cell_ = rigs_.front()->sc.world->goal;
+  spec_.tier = "physics";
+  spec_.observation.names = names0;
+  if (cfg_.route_hint) spec_.observation.names.insert(spec_.observation.names.end(), {"route_dist", "route_sin", "route_cos"});
+  for (const auto& n : spec_.observation.names) {
+    spec_.observation.low.push_back(unit_interval(n) ? 0.0f : -1.0f);
+    spec_.observation.high.push_back(1.0f);
+  }
+  spec_.action.names = {"v", "omega"};
+  spec_.action.low = {-1.0f, -1.0f};
+  spec_.action.high = {1.0f, 1.0f};
+  spec_.control_dt = rigs_.front()->sc.world->control_dt;
+}
+
+RobotEnv::~RobotEnv() = default;
+
+const World& RobotEnv::world() const { return *rigs_[static_cast<std::size_t>(k_)]->sc.world; }
+const Scenario& RobotEnv::scenario() const { return rigs_[static_cast<std::size_t>(k_)]->sc; }
+const PhysicsSim& RobotEnv::sim() const { return *rigs_[static_cast<std::size_t>(k_)]->sim; }
+const SensorSuite& RobotEnv::sensors() const { return *rigs_[static_cast<std::size_t>(k_)]->sensors; }
+const Perception& RobotEnv::perception() const { return *rigs_[static_cast<std::size_t>(k_)]->perception; }
+const SafetyFilter& RobotEnv::safety() const { return *rigs_[static_cast<std::size_t>(k_)]->safety; }
+
+void RobotEnv::command_of(const std::vector<float>& a, double& v, double& omega) const {
+  const DiffDriveLimits& L = cfg_.physics.limits;
+  const double a0 = std::clamp(static_cast<double>(a[0]), -1.0, 1.0), a1 = std::clamp(static_cast<double>(a[1]), -1.0, 1.0);
+  v = cfg_.reverse ? L.v_max * a0 : L.v_max * (a0 + 1) / 2;
+  omega = L.omega_max * a1;
+}
+
+std::vector<float> RobotEnv::action_of(double v, double omega) const {
+  const DiffDriveLimits& L = cfg_.physics.limits;
+  const double a0 = cfg_.reverse ? v / L.v_max : 2 * v / L.v_max - 1;
+  return {static_cast<float>(std::clamp(a0, -1.0, 1.0)), static_cast<float>(std::clamp(omega / L.omega_max, -1.0, 1.0))};
+}
+
+void RobotEnv::begin_episode(const PlanarPose& start, CellXY goal_cell, std::uint64_t sensor_seed) {
+  Rig& R = *rigs_[static_cast<std::size_t>(k_)];
+  const World& w = *R.sc.world;
+  if (!(goal_cell == R.world_field.goal())) R.field = GeodesicField(R.plan, goal_cell);
+  else R.field = R.world_field;
+  goal_cell_ = goal_cell;
+  goal_x_ = w.map.center_x(goal_cell.x);
+  goal_y_ = w.map.center_y(goal_cell.y);
+  R.sim->reset(start);
+  R.sensors->reset(sensor_seed);
+  R.perception->set_goal(goal_x_, goal_y_);
+  R.perception->reset(start);
+  reference_m_ = R.field.at(start.x, start.y);
+  route_.clear();
+  for (CellXY c : R.field.route(w.map.cell_at(start.x, start.y))) route_.push_back({w.map.center_x(c.x), w.map.center_y(c.y), 0});
+  if (!route_.empty()) route_.front() = start;
+  route_i_ = 0;
+  steps_ = 0;
+  path_m_ = 0;
+  done_ = false;
+  terms_ = {};
+  update_filter_points();
+}
+
+TimeStep RobotEnv::reset(std::uint64_t episode_seed) {
+  Rng rng(episode_seed, "robot_env.episode");
+  k_ = rigs_.size() > 1 ? static_cast<int>(rng.below(rigs_.size())) : 0;
+  Rig& R = *rigs_[static_cast<std::size_t>(k_)];
+  const World& w = *R.sc.world;
+  const GridMap& m = w.map;
+  PlanarPose start{m.center_x(w.start.x), m.center_y(w.start.y), w.start_yaw};
+  CellXY goal = w.goal;
+  if (cfg_.starts.random) {
+    const double keep_off = footprint_radius(*R.sc.robot) + 0.2;
+    bool found = false;
+    for (int attempt = 0; attempt < 1000 && !found; ++attempt) {
+      const CellXY s = m.cell_of(R.candidates[rng.below(R.candidates.size())]);
+      const double sx = m.center_x(s.x), sy = m.center_y(s.y);
+      bool clear = true;
+      for (std::size_t o = 0; o < w.dynamic_obstacles.size(); ++o) {
+        const PlanarPose p = R.sim->obstacle_paths()[o].at(0.0);
+        clear &= std::hypot(p.x - sx, p.y - sy) > w.dynamic_obstacles[o].radius + keep_off;
+      }
+      if (!clear) continue;
+      const std::vector<double> from = distance_field(R.plan, s);
+      std::vector<int> goals;
+      for (int c : R.candidates)
+        if (std::isfinite(from[static_cast<std::size_t>(c)]) &&
+            from[static_cast<std::size_t>(c)] * m.resolution >= cfg_.starts.min_geodesic_m)
+          goals.push_back(c);
+      if (goals.empty()) continue;
+      goal = m.cell_of(goals[rng.below(goals.size())]);
+      start = {sx, sy, rng.uniform(-kPi, kPi)};
+      found = true;
+    }
+    if (!found)
+      throw InputError(w.file + ": no random start/goal pair " + std::to_string(cfg_.starts.min_geodesic_m) +
+                       " m apart in 1000 draws (lower env.starts.min_geodesic_m)");
+  }
+  begin_episode(start, goal, derive_seed(episode_seed, "robot_env.sensors"));
+  return observe();
+}
+
+TimeStep RobotEnv::place(const PlanarPose& pose) {
+  Rig& R = *rigs_[static_cast<std::size_t>(k_)];
+  RLNAV_CHECK(R.sc.world->map.free(R.sc.world->map.cell_at(pose.x, pose.y)));
+  begin_episode(pose, goal_cell_, 0);
+  return observe();
+}
+
+void RobotEnv::update_filter_points() {
+  Rig& R = *rigs_[static_cast<std::size_t>(k_)];
+  const LaserScan& s = R.sensors->lidar();
+  const PlanarPose est = R.perception->ekf().pose();
+  const SafetyConfig& c = R.safety->config();
+  const double reach = cfg_.physics.limits.v_max * c.horizon_s + c.radius_m + c.margin_m + c.obstacle_speed * c.horizon_s + 0.1;
+  const double ox = est.x + std::cos(est.yaw) * R.X_RS.translation().x() - std::sin(est.yaw) * R.X_RS.translation().y();
+  const double oy = est.y + std::sin(est.yaw) * R.X_RS.translation().x() + std::cos(est.yaw) * R.X_RS.translation().y();
+  const double yaw0 = est.yaw + std::atan2(R.X_RS.linear()(1, 0), R.X_RS.linear()(0, 0));
+  // Every return counts: the scan is measured from the robot, so it stays right where the pose
+  // estimate has drifted from the map (centimetres over a long episode). Returns no known wall
+  // explains may be the moving obstacle, and are given room for its motion.
+  std::vector<double> walls, moving;
+  for (std::size_t i = 0; i < s.ranges.size(); ++i) {
+    const double r = s.ranges[i];
+    if (!std::isfinite(r) || r <= 0 || r > reach) continue;
+    const double a = yaw0 + s.angle_min + static_cast<double>(i) * s.angle_increment;
+    const double px = ox + r * std::cos(a), py = oy + r * std::sin(a);
+    auto& to = R.safety->wall_distance(px, py, 0.08) < 0.08 ? walls : moving;
+    to.push_back(px);
+    to.push_back(py);
+  }
+  R.safety->set_points(std::move(walls), std::move(moving));
+}
+
+bool RobotEnv::command_safe(double v, double omega) const {
+  const Rig& R = *rigs_[static_cast<std::size_t>(k_)];
+  return R.safety->safe(R.perception->ekf().pose(), R.sim->drive().v(), R.sim->drive().omega(), v, omega);
+}
+
+TimeStep RobotEnv::step(const EnvAction& a) {
+  RLNAV_CHECK(!done_);
+  if (a.value.size() != 2) throw InputError("action: expected 2 values (v, omega in [-1, 1]), got " + std::to_string(a.value.size()));
+  if (!std::isfinite(a.value[0]) || !std::isfinite(a.value[1])) throw InputError("action: not finite");
+  Rig& R = *rigs_[static_cast<std::size_t>(k_)];
+  const World& w = *R.sc.world;
+  StepInfo info;
+  double v, omega;
+  command_of(a.value, v, omega);
+  R.sim->drive().limit(v, omega);
+  if (!command_safe(v, omega)) {
+    info.illegal = true;
+    if (cfg_.filter) {
+      // The nearest safe command on a 9 x 17 lattice of the action box (ties: lattice order).
+      const std::vector<float> p = action_of(v, omega);
+      std::array<std::pair<float, int>, 9 * 17> order;
+      for (int k = 0; k < 9 * 17; ++k) {
+        const float c0 = -1.0f + 0.25f * static_cast<float>(k / 17), c1 = -1.0f + 0.125f * static_cast<float>(k % 17);
+        order[static_cast<std::size_t>(k)] = {(c0 - p[0]) * (c0 - p[0]) + (c1 - p[1]) * (c1 - p[1]), k};
+      }
+      std::sort(order.begin(), order.end());
+      double bv = 0, bw = 0;  // (0, 0) when nothing is safe
+      for (const auto& [d, k] : order) {
+        double cv, cw;
+        command_of({-1.0f + 0.25f * static_cast<float>(k / 17), -1.0f + 0.125f * static_cast<float>(k % 17)}, cv, cw);
+        R.sim->drive().limit(cv, cw);
+        if (command_safe(cv, cw)) {
+          bv = cv, bw = cw;
+          break;
+        }
+      }
+      v = bv;
+      omega = bw;
+      info.filtered = true;
+    }
+  }
+  const PlanarPose from = R.sim->pose();
+  R.sim->step(v, omega, R.sensors.get());
+  ++steps_;
+  bool terminated = false, truncated = false;
+  Outcome outcome = Outcome::None;
+  if (R.sim->diverged()) {
+    // The last good observation stands; nothing non-finite reaches a learner.
+    outcome = Outcome::Diverged;
+    truncated = true;
+    done_ = true;
+    TimeStep ts;
+    ts.obs = &obs_;
+    ts.truncated = true;
+    info.outcome = outcome;
+    info.steps = steps_;
+    info.path_m = path_m_;
+    info.time_s = steps_ * w.control_dt;
+    info.executed = {static_cast<float>(v), static_cast<float>(omega)};
+    ts.info = std::move(info);
+    terms_ = {};
+    return ts;
+  }
+  R.sensors->sense();
+  R.perception->update(v, omega);
+  update_filter_points();
+  const PlanarPose to = R.sim->pose();
+  path_m_ += std::hypot(to.x - from.x, to.y - from.y);
+  const ContactKind contact = R.sim->contacts().kind();
+  if (contact == ContactKind::Obstacle) outcome = Outcome::Obstacle;
+  else if (contact == ContactKind::Wall) outcome = Outcome::Wall;
+  else if (std::hypot(to.x - goal_x_, to.y - goal_y_) <= w.goal_radius) outcome = Outcome::Goal;
+  terminated = outcome != Outcome::None;
+  const long long limit = static_cast<long long>(std::ceil(w.time_limit() / w.control_dt - 1e-9));
+  if (!terminated && steps_ >= limit) {
+    outcome = Outcome::TimeLimit;
+    truncated = true;
+  }
+  double nearest = 1e9;
+  for (double r : R.sensors->lidar().ranges)
+    if (std::isfinite(r) && r > 0) nearest = std::min(nearest, r);
+  double rx, ry;
+  R.field.lookahead(to.x, to.y, cfg_.route_ahead_m, rx, ry);
+  terms_ = task_.reward(R.field, from, to, outcome, w.control_dt, nearest, std::atan2(ry - to.y, rx - to.x),
+                        reference_m_);
+  done_ = terminated || truncated;
+  TimeStep ts = observe();
+  ts.reward = terms_.total();
+  ts.terminated = terminated;
+  ts.truncated = truncated;
+  info.outcome = outcome;
+  info.steps = steps_;
+  info.path_m = path_m_;
+  info.time_s = ts.info.time_s;
+  info.executed = {static_cast<float>(v), static_cast<float>(omega)};
+  ts.info = std::move(info);
+  return ts;
+}
+
+TimeStep RobotEnv::observe() {
+  const Rig& R = *rigs_[static_cast<std::size_t>(k_)];
+  const std::vector<double>& st = R.perception->state();
+  obs_.resize(spec_.observation.names.size());
+  for (std::size_t i = 0; i < st.size(); ++i) obs_[i] = static_cast<float>(st[i]);
+  if (cfg_.route_hint) {
+    const PlanarPose e = R.perception->ekf().pose();
+    double px, py;
+    R.field.lookahead(e.x, e.y, cfg_.route_ahead_m, px, py);
+    const double b = std::atan2(py - e.y, px - e.x) - e.yaw;
+    obs_[st.size()] = static_cast<float>(std::hypot(px - e.x, py - e.y) / (cfg_.route_ahead_m + R.sc.world->map.resolution * 2));
+    obs_[st.size() + 1] = static_cast<float>(std::sin(b));
+    obs_[st.size() + 2] = static_cast<float>(std::cos(b));
+  }
+  for (std::size_t i = 0; i < obs_.size(); ++i) {
+    // A non-finite estimate would poison a learner: clamp and keep finite.
+    if (!std::isfinite(obs_[i])) obs_[i] = 0.0f;
+    obs_[i] = std::clamp(obs_[i], spec_.observation.low[i], spec_.observation.high[i]);
+  }
+  TimeStep ts;
+  ts.obs = &obs_;
+  ts.info.steps = steps_;
+  ts.info.path_m = path_m_;
+  ts.info.time_s = steps_ * R.sc.world->control_dt;
+  return ts;
+}
+
+bool RobotEnv::expert_action(EnvAction& out) {
+  if (done_ || route_.empty()) return false;
+  const PlanarPose p = sim().pose();
+  // The nearest route point ahead (the route never folds back within a few points).
+  std::size_t best = route_i_;
+  double bd = 1e300;
+  for (std::size_t i = route_i_; i < std::min(route_.size(), route_i_ + 12); ++i) {
+    const double d = std::hypot(route_[i].x - p.x, route_[i].y - p.y);
+    if (d < bd) bd = d, best = i;
+  }
+  route_i_ = best;
+  constexpr double kAhead = 0.35;  // m: about two Burger lengths, smooth at 0.2 m/s
+  PlanarPose t = route_.back();
+  for (std::size_t i = route_i_; i < route_.size(); ++i)
+    if (std::hypot(route_[i].x - p.x, route_[i].y - p.y) >= kAhead) {
+      t = route_[i];
+      break;
+    }
+  const double alpha = wrap(std::atan2(t.y - p.y, t.x - p.x) - p.yaw);
+  const double L = std::max(0.05, std::hypot(t.x - p.x, t.y - p.y));
+  const DiffDriveLimits& lim = cfg_.physics.limits;
+  double v = 0, omega = 0;
+  if (std::abs(alpha) > 0.7) {
+    omega = std::clamp(3.0 * alpha, -lim.omega_max, lim.omega_max);  // turn in place towards the route
+  } else {
+    v = lim.v_max * std::cos(alpha);
+    omega = 2 * v * std::sin(alpha) / L;  // pure pursuit: curvature 2 sin(alpha) / L
+  }
+  out.index = -1;
+  out.value = action_of(v, omega);
+  return true;
+}
+
+void RobotEnv::scene(SceneState& out) const {
+  out.robot = sim().pose();
+  out.obstacles = sim().obstacle_poses();
+}
+
+}  // namespace rlnav

@@ -1,0 +1,113 @@
+#pragma once
+// The physics tier's environment (README, "The physics environment"): the Bullet Burger driven
+// through its sensors and fusion, on the Env interface. It owns the order of everything at
+// reset (sim -> sensors -> perception -> task) and at each step (command -> physics substeps
+// with IMU sampling -> sensing -> fusion -> reward and termination).
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/rng.hpp"
+#include "sim/env/env.hpp"
+#include "sim/env/nav_task.hpp"
+#include "sim/env/safety_filter.hpp"
+#include "sim/fusion/pipeline.hpp"
+#include "sim/physics/physics_sim.hpp"
+#include "sim/sensors/sensors.hpp"
+
+namespace rlnav {
+
+// One world as the physics tier needs it, loaded and validated once: the world, its robot and
+// its sensor configuration (every check `rlnav sense` makes).
+struct Scenario {
+  std::shared_ptr<const World> world;
+  std::shared_ptr<const RobotModel> robot;
+  SensorConfig sensors;
+};
+Scenario load_scenario(const std::string& world_file, const std::string& robot_override = {},
+                       const std::vector<std::string>& package_path = {});
+
+struct StartConfig {
+  bool random = false;          // false: the world's start and goal; true: random pairs in free space
+  double min_geodesic_m = 2.0;  // random pairs: at least this far apart along the route
+  double clearance_m = 0.3;     // random pairs: start and goal this far from any wall
+};
+
+struct RobotEnvConfig {
+  NavTaskConfig task;
+  StateVectorConfig state;
+  StartConfig starts;
+  // Action a in [-1, 1]^2: v = v_max (a0 + 1) / 2 (forward only, as peers drive), or
+  // v = v_max a0 with reverse; omega = omega_max a1; then the drive's wheel-speed diamond.
+  bool reverse = false;
+  // The route's next point as an observation (a planner's subgoal, from the known map and the
+  // EKF pose): its distance / ahead and bearing sin, cos in the robot frame.
+  bool route_hint = true;
+  double route_ahead_m = 0.75;
+  SafetyConfig safety;          // radius_m is set from the robot's footprint
+  bool filter = false;
+  PhysicsOptions physics;
+};
+
+// The Burger's footprint: the radius of the circle about the base frame that holds every
+// collision shape's horizontal extent.
+double footprint_radius(const RobotModel& robot);
+
+class RobotEnv final : public Env {
+ public:
+  // Several scenarios: each episode's seed picks one (training on a list of worlds). They must
+  // give the same observation.
+  RobotEnv(std::vector<Scenario> scenarios, RobotEnvConfig cfg);
+  ~RobotEnv() override;
+
+  const EnvSpec& spec() const override { return spec_; }
+  TimeStep reset(std::uint64_t episode_seed) override;
+  TimeStep step(const EnvAction& a) override;
+  void set_filter(bool on) override { cfg_.filter = on; }
+  // Pure pursuit along the episode's A* route from the ground-truth pose (a privileged teacher).
+  bool expert_action(EnvAction& out) override;
+  void scene(SceneState& out) const override;
+  double reference_length_m() const override { return reference_m_; }
+  bool done() const override { return done_; }
+  const World& world() const override;
+
+  // Episode starts: the world's by default; place() puts the robot at a pose at rest (tests,
+  // Python's sensor studies) without stepping time.
+  TimeStep place(const PlanarPose& pose);
+  const Scenario& scenario() const;
+  const PhysicsSim& sim() const;
+  const SensorSuite& sensors() const;
+  const Perception& perception() const;
+  const SafetyFilter& safety() const;
+  const RobotEnvConfig& config() const { return cfg_; }
+  PlanarPose goal() const { return {goal_x_, goal_y_, 0}; }
+  const std::vector<PlanarPose>& route() const { return route_; }  // metres, start to goal
+  RewardTerms last_reward() const { return terms_; }
+  // Command for an action, before the drive's limits.
+  void command_of(const std::vector<float>& a, double& v, double& omega) const;
+  std::vector<float> action_of(double v, double omega) const;  // the inverse, clipped to the box
+
+ private:
+  struct Rig;
+  void begin_episode(const PlanarPose& start, CellXY goal_cell, std::uint64_t sensor_seed);
+  TimeStep observe();
+  bool command_safe(double v, double omega) const;
+  void update_filter_points();
+
+  std::vector<std::unique_ptr<Rig>> rigs_;
+  RobotEnvConfig cfg_;
+  EnvSpec spec_;
+  NavTask task_;
+  int k_ = 0;  // the rig of this episode
+  std::vector<float> obs_;
+  CellXY goal_cell_;
+  double goal_x_ = 0, goal_y_ = 0, reference_m_ = 0;
+  std::vector<PlanarPose> route_;
+  std::size_t route_i_ = 0;
+  int steps_ = 0;
+  double path_m_ = 0;
+  bool done_ = true;
+  RewardTerms terms_;
+};
+
+}  // namespace rlnav

@@ -1,0 +1,97 @@
+#include "sim/env/safety_filter.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.hpp"
+
+namespace rlnav {
+
+SafetyFilter::SafetyFilter(const GridMap& map, SafetyConfig c, DiffDriveLimits lim) : map_(map), c_(c), lim_(lim) {
+  RLNAV_CHECK(c_.horizon_s > 0 && c_.dt > 0 && c_.radius_m > 0 && c_.margin_m >= 0);
+}
+
+void SafetyFilter::set_points(std::vector<double> still, std::vector<double> moving) {
+  RLNAV_CHECK(still.size() % 2 == 0 && moving.size() % 2 == 0);
+  still_ = std::move(still);
+  moving_ = std::move(moving);
+}
+
+double SafetyFilter::wall_distance(double x, double y, double reach) const {
+  const GridMap& m = map_;
+  const int x0 = static_cast<int>(std::floor((x - reach - m.origin_x) / m.resolution));
+  const int x1 = static_cast<int>(std::floor((x + reach - m.origin_x) / m.resolution));
+  const int y0 = static_cast<int>(std::floor((y - reach - m.origin_y) / m.resolution));
+  const int y1 = static_cast<int>(std::floor((y + reach - m.origin_y) / m.resolution));
+  double best = reach * reach;
+  for (int cy = y0; cy <= y1; ++cy)
+    for (int cx = x0; cx <= x1; ++cx) {
+      if (m.free(cx, cy)) continue;
+      const double bx = m.origin_x + cx * m.resolution, by = m.origin_y + cy * m.resolution;
+      const double dx = std::max({bx - x, 0.0, x - (bx + m.resolution)});
+      const double dy = std::max({by - y, 0.0, y - (by + m.resolution)});
+      best = std::min(best, dx * dx + dy * dy);
+    }
+  return std::sqrt(best);
+}
+
+double SafetyFilter::point_distance(double x, double y) const {
+  double best = 1e18;
+  for (const auto* v : {&still_, &moving_})
+    for (std::size_t k = 0; k + 1 < v->size(); k += 2) {
+      const double dx = (*v)[k] - x, dy = (*v)[k + 1] - y;
+      best = std::min(best, dx * dx + dy * dy);
+    }
+  return std::sqrt(best);
+}
+
+bool SafetyFilter::hits_wall(double x, double y, double r) const {
+  const GridMap& m = map_;
+  const int x0 = static_cast<int>(std::floor((x - r - m.origin_x) / m.resolution));
+  const int x1 = static_cast<int>(std::floor((x + r - m.origin_x) / m.resolution));
+  const int y0 = static_cast<int>(std::floor((y - r - m.origin_y) / m.resolution));
+  const int y1 = static_cast<int>(std::floor((y + r - m.origin_y) / m.resolution));
+  for (int cy = y0; cy <= y1; ++cy)
+    for (int cx = x0; cx <= x1; ++cx) {
+      if (m.free(cx, cy)) continue;  // off the map counts as a wall
+      const double bx = m.origin_x + cx * m.resolution, by = m.origin_y + cy * m.resolution;
+      const double dx = std::max({bx - x, 0.0, x - (bx + m.resolution)});
+      const double dy = std::max({by - y, 0.0, y - (by + m.resolution)});
+      if (dx * dx + dy * dy < r * r) return true;
+    }
+  return false;
+}
+
+static double approach(double x, double target, double max_step) {
+  return x + std::clamp(target - x, -max_step, max_step);
+}
+
+bool SafetyFilter::safe(const PlanarPose& pose, double v0, double w0, double v, double w) const {
+  // Already inside the margin (pushed there, or started there): an arc may not get closer than now.
+  const double want = c_.radius_m + c_.margin_m;
+  const double rw = std::min(want, wall_distance(pose.x, pose.y, want) - 1e-3);
+  const double rp = std::min(want, point_distance(pose.x, pose.y) - 1e-3);
+  double x = pose.x, y = pose.y, th = pose.yaw, cv = v0, cw = w0;
+  const int n = static_cast<int>(std::ceil(c_.horizon_s / c_.dt - 1e-9));
+  for (int i = 1; i <= n; ++i) {
+    cv = approach(cv, v, lim_.a_max * c_.dt);
+    cw = approach(cw, w, lim_.alpha_max * c_.dt);
+    const double mid = th + 0.5 * cw * c_.dt;
+    x += cv * c_.dt * std::cos(mid);
+    y += cv * c_.dt * std::sin(mid);
+    th += cw * c_.dt;
+    if (rw > 0 && hits_wall(x, y, rw)) return false;
+    const double rs = std::max(rp, 0.0), rm = rs + c_.obstacle_speed * i * c_.dt;
+    for (std::size_t k = 0; k + 1 < still_.size(); k += 2) {
+      const double dx = still_[k] - x, dy = still_[k + 1] - y;
+      if (dx * dx + dy * dy < rs * rs) return false;
+    }
+    for (std::size_t k = 0; k + 1 < moving_.size(); k += 2) {
+      const double dx = moving_[k] - x, dy = moving_[k + 1] - y;
+      if (dx * dx + dy * dy < rm * rm) return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace rlnav

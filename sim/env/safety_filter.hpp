@@ -1,0 +1,50 @@
+#pragma once
+// The paper's a priori knowledge (a) on the physics tier: an illegal-action filter. It predicts
+// the short arc a command would drive from the robot's own pose estimate and rejects commands
+// whose arc would bring the footprint onto a wall of the known map or onto an obstacle point of
+// the current lidar scan (never ground truth the robot could not sense). A rejected command is
+// replaced by the nearest safe one on a lattice of the action box.
+//
+// Horizon: 0.4 s = one control period (0.1 s: the command holds that long before the next
+// decision) + the time to brake from top speed (0.21 m/s at 1.1 m/s^2: 0.19 s) + 0.1 s for the
+// pose estimate's error. The arc follows the drive's acceleration limits from the current velocity.
+#include <vector>
+
+#include "sim/physics/diff_drive.hpp"
+#include "sim/physics/obstacle_path.hpp"
+#include "sim/world/grid_map.hpp"
+
+namespace rlnav {
+
+struct SafetyConfig {
+  double horizon_s = 0.4;
+  double dt = 0.05;                  // arc sampling
+  double radius_m = 0.12;            // footprint circle about the base frame
+  double margin_m = 0.03;
+  double obstacle_speed = 0.11;      // m/s: unmapped points may move this fast towards the arc
+};
+
+class SafetyFilter {
+ public:
+  SafetyFilter(const GridMap& map, SafetyConfig c, DiffDriveLimits lim);
+  const SafetyConfig& config() const { return c_; }
+  // The points of a scan (world frame, x0, y0, x1, ...): those on known walls, and the rest,
+  // which may move at obstacle_speed.
+  void set_points(std::vector<double> still, std::vector<double> moving = {});
+  // Whether the arc from `pose` at velocity (v0, w0) towards command (v, w) stays clear.
+  bool safe(const PlanarPose& pose, double v0, double w0, double v, double w) const;
+  // A known wall within the footprint (plus margin) at (x, y).
+  bool hits_wall(double x, double y, double r) const;
+  // Distance to the nearest known wall within `reach` (reach when none), and to the nearest point.
+  double wall_distance(double x, double y, double reach) const;
+  double point_distance(double x, double y) const;
+  std::size_t num_points() const { return (still_.size() + moving_.size()) / 2; }
+
+ private:
+  const GridMap& map_;
+  SafetyConfig c_;
+  DiffDriveLimits lim_;
+  std::vector<double> still_, moving_;
+};
+
+}  // namespace rlnav

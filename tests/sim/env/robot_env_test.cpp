@@ -1,0 +1,164 @@
+#include "sim/env/robot_env.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "sim/sim_test_util.hpp"
+
+namespace rlnav {
+namespace {
+
+// A 40 x 12 room of 0.25 m cells with the Burger, noise off unless asked.
+Scenario room(const std::string& extra = "", bool noise = false, const std::string& goal = "[36, 6]") {
+  const auto d = test::temp_dir();
+  test::write(d / "room.txt", test::room_text(40, 12));
+  return load_scenario(test::write(d / "room.yaml", "map: room.txt\ncell_size: 0.25\nstart: {cell: [2, 6], yaw: 0}\n"
+                                                    "goal: {cell: " + goal + "}\ntime_limit_s: 60\nrobot: " +
+                                                        test::burger_urdf() + "\nsensors: {noise: " +
+                                                        (noise ? "true" : "false") + "}\n" + extra));
+}
+
+RobotEnv make(const Scenario& s, bool filter = false) {
+  RobotEnvConfig c;
+  c.filter = filter;
+  return RobotEnv({s}, c);
+}
+
+std::vector<float> act(float a0, float a1) { return {a0, a1}; }
+
+}  // namespace
+
+TEST(RobotEnv, FootprintHoldsTheBurgersCollisionShapes) {
+  // Chassis 0.140 x 0.140 centred 0.032 m behind the base origin: its far corners at
+  // hypot(0.102, 0.070) = 0.124 m; the wheels reach less far.
+  const double r = footprint_radius(*test::burger());
+  EXPECT_NEAR(r, std::hypot(0.102, 0.070), 0.01);
+}
+
+TEST(RobotEnv, ActionMappingIsForwardOnlyByDefault) {
+  const auto s = room();
+  RobotEnv env = make(s);
+  double v, w;
+  env.command_of(act(-1, 0), v, w);
+  EXPECT_DOUBLE_EQ(v, 0.0);
+  env.command_of(act(1, -1), v, w);
+  EXPECT_DOUBLE_EQ(v, 0.22);
+  EXPECT_DOUBLE_EQ(w, -2.84);
+  const auto a = env.action_of(0.11, 1.42);
+  EXPECT_NEAR(a[0], 0.0f, 1e-6);
+  EXPECT_NEAR(a[1], 0.5f, 1e-6);
+}
+
+TEST(RobotEnv, TheFilterNeverLetsTheRobotReachAWall) {
+  // Full speed at the east wall: unfiltered it hits; filtered it stops short, every time.
+  for (bool filter : {false, true}) {
+    const auto s = room("", true, "[20, 10]");
+    RobotEnv env = make(s, filter);
+    env.reset(3);
+    Outcome out = Outcome::None;
+    int filtered = 0;
+    for (int i = 0; i < 600 && !env.done(); ++i) {
+      const TimeStep ts = env.step({-1, act(1, 0)});
+      filtered += ts.info.filtered;
+      out = ts.info.outcome;
+    }
+    if (filter) {
+      EXPECT_EQ(out, Outcome::TimeLimit);
+      EXPECT_GT(filtered, 0);
+      EXPECT_GT(env.safety().wall_distance(env.sim().pose().x, env.sim().pose().y, 1.0), 0.11);
+    } else {
+      EXPECT_EQ(out, Outcome::Wall);
+    }
+  }
+}
+
+TEST(RobotEnv, TheFilterLeavesSafeCommandsAlone) {
+  const auto s = room();
+  RobotEnv env = make(s, true);
+  env.reset(1);
+  for (int i = 0; i < 30; ++i) {
+    const TimeStep ts = env.step({-1, act(0.5f, 0.1f)});
+    EXPECT_FALSE(ts.info.filtered);
+    EXPECT_FALSE(ts.info.illegal);
+    double v, w;
+    env.command_of(act(0.5f, 0.1f), v, w);
+    EXPECT_FLOAT_EQ(ts.info.executed[0], static_cast<float>(v));
+    EXPECT_FLOAT_EQ(ts.info.executed[1], static_cast<float>(w));
+  }
+}
+
+TEST(RobotEnv, ExpertReachesTheGoalOfPaper30WithoutTheObstacle) {
+  const auto d = test::temp_dir();
+  const std::string src = test::source_dir();
+  const std::string w = test::write(d / "p.yaml", "map: " + src + "/worlds/paper30.txt\ncell_size: 0.25\n"
+                                    "start: {cell: [2, 2], yaw: 0.0}\ngoal: {cell: [26, 2]}\ntime_limit_s: 150\n"
+                                    "robot: " + test::burger_urdf() + "\n");
+  RobotEnv env({load_scenario(w)}, RobotEnvConfig{});
+  env.reset(0);
+  // The A* optimum is 47.7 cells (11.93 m); the route keeps the footprint off the walls: a little longer.
+  EXPECT_GT(env.reference_length_m(), 11.9);
+  EXPECT_LT(env.reference_length_m(), 12.6);
+  EnvAction a;
+  TimeStep ts;
+  while (!env.done()) {
+    ASSERT_TRUE(env.expert_action(a));
+    ts = env.step(a);
+  }
+  EXPECT_EQ(ts.info.outcome, Outcome::Goal);
+  EXPECT_LT(ts.info.path_m, 1.15 * env.reference_length_m());
+}
+
+TEST(RobotEnv, RandomPairsAreFarApartInFreeSpaceAndSeeded) {
+  const auto s = room();
+  RobotEnvConfig c;
+  c.starts.random = true;
+  c.starts.min_geodesic_m = 3.0;
+  c.starts.clearance_m = 0.3;
+  RobotEnv env({s}, c), again({s}, c);
+  for (std::uint64_t seed = 0; seed < 20; ++seed) {
+    env.reset(seed);
+    again.reset(seed);
+    EXPECT_GE(env.reference_length_m(), 3.0);
+    const PlanarPose p = env.sim().pose();
+    EXPECT_GE(env.safety().wall_distance(p.x, p.y, 1.0), 0.3 - 0.125);
+    EXPECT_EQ(p.x, again.sim().pose().x);
+    EXPECT_EQ(env.goal().x, again.goal().x);
+  }
+}
+
+TEST(RobotEnv, RewardTermsAddUpAndProgressIsGeodesic) {
+  const auto s = room();
+  RobotEnvConfig c;
+  c.task.time = -0.5;
+  c.task.progress = 2.0;
+  RobotEnv env({s}, c);
+  env.reset(0);
+  const PlanarPose p0 = env.sim().pose();
+  for (int i = 0; i < 10; ++i) env.step({-1, act(1, 0)});
+  const TimeStep ts = env.step({-1, act(1, 0)});
+  const RewardTerms t = env.last_reward();
+  EXPECT_DOUBLE_EQ(ts.reward, t.total());
+  EXPECT_DOUBLE_EQ(t.time, -0.5 * 0.1);
+  // Straight east towards a goal straight east: geodesic progress = distance driven.
+  EXPECT_NEAR(t.progress, 2.0 * 0.2108 * 0.1, 0.004);
+  EXPECT_GT(env.sim().pose().x, p0.x + 0.2);
+}
+
+TEST(RobotEnv, DivergedPhysicsEndsTheEpisodeAsAnOutcome) {
+  // NaN gravity makes the solver's state non-finite at the first step.
+  const auto s = room();
+  RobotEnvConfig c;
+  c.physics.gravity = std::nan("");
+  RobotEnv env({s}, c);
+  env.reset(0);
+  TimeStep ts;
+  for (int i = 0; i < 50 && !env.done(); ++i) ts = env.step({-1, act(1, 1)});
+  ASSERT_EQ(ts.info.outcome, Outcome::Diverged);
+  EXPECT_TRUE(ts.truncated);
+  EXPECT_FALSE(ts.terminated);
+  EXPECT_TRUE(env.done());
+  for (float v : *ts.obs) EXPECT_TRUE(std::isfinite(v));
+}
+
+}  // namespace rlnav
