@@ -79,6 +79,11 @@ void DdpgLearner::critic_step(Mlp& critic, Adam& opt, const Batch& b) {
   const int B = static_cast<int>(b.r.size());
   const Mat& q = critic.forward(sa_);
   td_ = q.row(0).transpose() - y_;
+  if (stats_every_ > 0 && &critic == &critic_) {
+    sum_closs_ += static_cast<double>(b.weight.cwiseProduct(td_.cwiseProduct(td_)).mean());
+    sum_q_ += static_cast<double>(q.row(0).mean());
+    ++n_closs_;
+  }
   dq_.resize(1, B);
   dq_.row(0) = (2.0f / static_cast<float>(B)) * b.weight.cwiseProduct(td_).transpose();
   critic.backward(dq_);
@@ -116,12 +121,33 @@ void DdpgLearner::update_on(const Batch& b) {
   }
   if (c_.td3) critic_step(critic2_, critic2_opt_, b);
   ++updates_;
+  struct Flush {  // closes a statistics window on every path out of the update
+    DdpgLearner& l;
+    ~Flush() {
+      if (l.stats_every_ <= 0 || l.updates_ % l.stats_every_ != 0) return;
+      LearnerStats s;
+      s.updates = l.updates_;
+      s.critic_loss = l.n_closs_ ? l.sum_closs_ / static_cast<double>(l.n_closs_) : std::nan("");
+      s.mean_q = l.n_closs_ ? l.sum_q_ / static_cast<double>(l.n_closs_) : std::nan("");
+      s.actor_loss = l.n_aloss_ ? l.sum_aloss_ / static_cast<double>(l.n_aloss_) : std::nan("");
+      s.epsilon = l.eps_.value();
+      s.noise_scale = l.c_.noise_sigma;
+      l.stats_.push_back(s);
+      l.sum_closs_ = l.sum_aloss_ = l.sum_q_ = 0;
+      l.n_closs_ = l.n_aloss_ = 0;
+    }
+  } flush{*this};
 
   if (c_.td3 && updates_ % c_.policy_delay != 0) return;
   // Actor: ascend Q(s, mu(s)); the critic's input gradient w.r.t. the action rows.
   const Mat& mu = actor_.forward(b.s);
   sa_.bottomRows(act_) = mu;
-  critic_.forward(sa_);
+  const Mat& qmu = critic_.forward(sa_);
+  if (stats_every_ > 0) {
+    sum_aloss_ += -static_cast<double>(qmu.row(0).mean()) +
+                  c_.action_l2 * static_cast<double>(mu.squaredNorm()) / static_cast<double>(B);
+    ++n_aloss_;
+  }
   dq_.setConstant(1, B, -1.0f / static_cast<float>(B));
   const Mat& dx = critic_.backward(dq_, false, true);
   dmu_ = dx.bottomRows(act_);
@@ -135,14 +161,21 @@ void DdpgLearner::update_on(const Batch& b) {
   if (c_.td3) critic2_t_.soft_update_from(critic2_, tau);
 }
 
+void DdpgLearner::drain_stats(std::vector<LearnerStats>& out) {
+  out.insert(out.end(), stats_.begin(), stats_.end());
+  stats_.clear();
+}
+
 namespace {
-constexpr std::uint32_t kMagic = 0x44445031;  // "DDP1"
+constexpr std::uint32_t kMagicV1 = 0x44445031;  // "DDP1": no sizes
+constexpr std::uint32_t kMagic = 0x44445032;    // "DDP2": with the observation and action sizes
 }
 
 void DdpgLearner::save(std::ostream& out) const {
   out.write(reinterpret_cast<const char*>(&kMagic), 4);
-  const std::int32_t td3 = c_.td3;
+  const std::int32_t td3 = c_.td3, dims[2] = {obs_, act_};
   out.write(reinterpret_cast<const char*>(&td3), 4);
+  out.write(reinterpret_cast<const char*>(dims), 8);
   actor_.save(out);
   actor_t_.save(out);
   critic_.save(out);
@@ -161,8 +194,17 @@ void DdpgLearner::load(std::istream& in) {
   std::int32_t td3 = 0;
   in.read(reinterpret_cast<char*>(&magic), 4);
   in.read(reinterpret_cast<char*>(&td3), 4);
-  if (!in || magic != kMagic) throw std::runtime_error("not a DDPG/TD3 checkpoint");
+  if (!in || (magic != kMagic && magic != kMagicV1)) throw std::runtime_error("not a DDPG/TD3 checkpoint");
   if ((td3 != 0) != c_.td3) throw std::runtime_error("checkpoint is for a different algorithm (DDPG vs TD3)");
+  if (magic == kMagic) {
+    std::int32_t dims[2] = {0, 0};
+    in.read(reinterpret_cast<char*>(dims), 8);
+    if (!in) throw std::runtime_error("truncated DDPG/TD3 checkpoint");
+    if (dims[0] != obs_ || dims[1] != act_)
+      throw std::runtime_error("checkpoint has observation size " + std::to_string(dims[0]) + " and action size " +
+                               std::to_string(dims[1]) + "; the env gives " + std::to_string(obs_) + " and " +
+                               std::to_string(act_));
+  }
   actor_.load(in);
   actor_t_.load(in);
   critic_.load(in);

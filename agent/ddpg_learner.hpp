@@ -17,6 +17,8 @@ class DdpgLearner final : public Learner {
                bool truncated) override;
   void end_episode(const EpisodeOutcome& e) override;
   double epsilon() const override { return eps_.value(); }
+  void set_stats_every(int every) override { stats_every_ = every; }
+  void drain_stats(std::vector<LearnerStats>& out) override;
   void save(std::ostream& out) const override;
   void load(std::istream& in) override;
 
@@ -50,6 +52,10 @@ class DdpgLearner final : public Learner {
   Mat sa_, dq_, dmu_;
   Vec y_, td_, td_abs_;
   long long updates_ = 0;
+  int stats_every_ = 0;
+  double sum_closs_ = 0, sum_aloss_ = 0, sum_q_ = 0;
+  long long n_closs_ = 0, n_aloss_ = 0;
+  std::vector<LearnerStats> stats_;
 };
 
 }  // namespace rlnav::agent

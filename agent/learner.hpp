@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 #include <iosfwd>
 #include <string>
+#include <vector>
 
 namespace rlnav::agent {
 
@@ -25,6 +26,16 @@ struct EpisodeOutcome {
   int steps = 0;
 };
 
+// Learning statistics over a window of updates (train.csv), NaN where a learner has none.
+struct LearnerStats {
+  long long updates = 0;       // at the window's end
+  double critic_loss = 0;      // mean importance-weighted squared TD error
+  double actor_loss = 0;       // mean -Q(s, mu(s)) (+ the action penalty)
+  double mean_q = 0;           // mean Q(s, a) of the sampled batches
+  double epsilon = 0;
+  double noise_scale = 0;      // sigma of the action noise
+};
+
 class Learner {
  public:
   virtual ~Learner() = default;
@@ -36,6 +47,9 @@ class Learner {
                        bool truncated) = 0;
   virtual void end_episode(const EpisodeOutcome&) {}
   virtual double epsilon() const { return 0.0; }
+  // Statistics every `every` updates: windows completed since the last call are appended.
+  virtual void set_stats_every(int every) { (void)every; }
+  virtual void drain_stats(std::vector<LearnerStats>& out) { (void)out; }
   // Checkpoints: a versioned binary blob; load throws std::runtime_error on a mismatch.
   virtual void save(std::ostream& out) const = 0;
   virtual void load(std::istream& in) = 0;

@@ -252,7 +252,10 @@ RunConfig parse_run_config(YAML::Node node, const std::string& file) {
   if (phys && c.agent.is_tabular())
     y.fail("agent", c.agent.type + " is tabular; the physics tier needs ddpg or td3 (continuous observations)");
   c.reward.shaping_gamma = c.agent.is_tabular() ? c.agent.tabular.gamma : c.agent.ddpg.gamma;
-  c.robot.task.shaping_gamma = c.reward.shaping_gamma;
+  // Physics: F = Phi(s') - Phi(s) (gamma_F = 1), exactly the geodesic progress term. With the
+  // learner's gamma < 1 a 1500-step episode pays (1 - gamma) Phi(s) for every step spent anywhere
+  // but the start, which taught DDPG to stall (README, "The physics environment").
+  c.robot.task.shaping_gamma = 1.0;
   if (y.has("prior")) {
     const YamlReader p = y.child("prior");
     c.prior.filter_illegal = p.get_bool("filter_illegal", false);

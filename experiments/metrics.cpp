@@ -66,14 +66,19 @@ RunMetrics compute_metrics(const std::vector<EpisodeRow>& rows, double reference
   RunMetrics m;
   const int n = static_cast<int>(rows.size());
   m.episodes = n;
-  // Convergence: the first E whose evaluations E..E+19 all succeed (unevaluated rows break a run).
+  // Convergence: the first evaluated E whose evaluations from E on, 20 in a row, all succeed.
+  // Unevaluated rows (train.eval_every > 1) are skipped, not counted as failures.
   m.episodes_to_converge = n;
   m.cpu_s_to_converge = rows.back().cpu_time_s;
-  int streak = 0;
+  int streak = 0, first = -1;
   for (int i = 0; i < n; ++i) {
-    streak = (rows[i].evaluated && rows[i].eval_success) ? streak + 1 : 0;
+    if (!rows[i].evaluated) continue;
+    if (!rows[i].eval_success) {
+      streak = 0;
+      continue;
+    }
+    if (streak++ == 0) first = i;
     if (streak == kConvergeRun) {
-      const int first = i - kConvergeRun + 1;
       m.converged = true;
       m.episodes_to_converge = rows[first].episode;
       m.cpu_s_to_converge = rows[first].cpu_time_s;

@@ -44,7 +44,7 @@ struct RunMetrics {
   int episodes = 0;
   double final_success = 0.0;          // greedy success over the last `window` episodes
   bool converged = false;
-  int episodes_to_converge = 0;        // first E with greedy success on E..E+19; the budget when never
+  int episodes_to_converge = 0;        // first evaluated E starting 20 successful evaluations in a row; the budget when never
   double path_ratio = 0.0;             // mean successful greedy path (m) over the last window / reference (m); NaN if none
   double cpu_s_to_converge = 0.0;      // process CPU seconds until E (the whole run when never)
   double illegal_action_rate = 0.0;    // illegal proposals / training steps

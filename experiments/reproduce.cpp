@@ -62,17 +62,12 @@ std::vector<Algorithm> paper_algorithms() {
   };
 }
 
-struct Job {
-  const Algorithm* algo;
-  int seed;
-  std::string dir;
-  std::vector<std::string> argv;
-};
-
 struct RunData {
   std::vector<EpisodeRow> rows;
   RunMetrics m;
 };
+
+}  // namespace
 
 std::vector<EpisodeRow> read_episodes(const std::string& file) {
   std::ifstream in(file);
@@ -127,6 +122,8 @@ std::vector<EpisodeRow> read_episodes(const std::string& file) {
   return rows;
 }
 
+namespace {
+
 std::string fmt(double v, int prec = 3) {
   if (!std::isfinite(v)) return "nan";
   char b[64];
@@ -134,8 +131,9 @@ std::string fmt(double v, int prec = 3) {
   return b;
 }
 
-// Runs the jobs, at most `jobs` at a time; returns the ones that failed.
-std::vector<std::string> run_all(std::vector<Job>& todo, int jobs) {
+}  // namespace
+
+std::vector<std::string> run_jobs(std::vector<Job>& todo, int jobs) {
   std::map<pid_t, Job*> running;
   std::vector<std::string> failed;
   std::size_t next = 0, done = 0;
@@ -148,7 +146,7 @@ std::vector<std::string> run_all(std::vector<Job>& todo, int jobs) {
       av.push_back(nullptr);
       posix_spawn_file_actions_t fa;
       posix_spawn_file_actions_init(&fa);
-      const std::string log = j.dir + ".log";
+      const std::string log = j.log.empty() ? j.dir + ".log" : j.log;
       posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
       posix_spawn_file_actions_adddup2(&fa, 1, 2);
       pid_t pid;
@@ -163,8 +161,8 @@ std::vector<std::string> run_all(std::vector<Job>& todo, int jobs) {
     auto it = running.find(pid);
     if (it == running.end()) continue;
     if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
-      failed.push_back(it->second->algo->name + " seed " + std::to_string(it->second->seed) + " (log " +
-                       it->second->dir + ".log)");
+      failed.push_back(it->second->label + " seed " + std::to_string(it->second->seed) + " (log " +
+                       (it->second->log.empty() ? it->second->dir + ".log" : it->second->log) + ")");
     running.erase(it);
     ++done;
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -185,8 +183,6 @@ std::string find_python() {
     if (std::system((c + " -c 'import matplotlib' > /dev/null 2>&1").c_str()) == 0) return c;
   return "";
 }
-
-}  // namespace
 
 int reproduce_paper(const ReproduceOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -239,7 +235,7 @@ int reproduce_paper(const ReproduceOptions& o) {
   for (const auto& a : algos)
     for (int s = 0; s < o.seeds; ++s) {
       Job j;
-      j.algo = &a;
+      j.label = a.name;
       j.seed = s;
       j.dir = (out / "runs" / a.name / ("seed" + std::to_string(s))).string();
       fs::create_directories(fs::path(j.dir).parent_path());
@@ -251,7 +247,7 @@ int reproduce_paper(const ReproduceOptions& o) {
   const int par = o.jobs > 0 ? o.jobs : std::max(1, static_cast<int>(::sysconf(_SC_NPROCESSORS_ONLN)));
   std::fprintf(stderr, "reproduce: %zu algorithms x %d seeds = %zu runs, %d at a time, into %s\n", algos.size(), o.seeds,
                jobs.size(), par, o.out.c_str());
-  const auto failed = run_all(jobs, par);
+  const auto failed = run_jobs(jobs, par);
   if (!failed.empty()) {
     std::string msg = "runs failed:";
     for (const auto& f : failed) msg += "\n  " + f;
@@ -268,7 +264,7 @@ int reproduce_paper(const ReproduceOptions& o) {
     RunData d;
     d.rows = read_episodes(j.dir + "/episodes.csv");
     d.m = compute_metrics(d.rows, opt->length * world->map.resolution);
-    agg[j.algo->name].runs.push_back(std::move(d));
+    agg[j.label].runs.push_back(std::move(d));
   }
   std::ostringstream csv, curves;
   csv << "algorithm,seeds,final_success,final_success_ci_low,final_success_ci_high,episodes_to_converge,"
@@ -333,8 +329,8 @@ int reproduce_paper(const ReproduceOptions& o) {
     const RunData* best_d = nullptr;
     std::map<std::string, std::size_t> seen;
     for (const auto& j : jobs) {
-      const RunData& d = agg[j.algo->name].runs[seen[j.algo->name]++];
-      if (j.algo->name != "improved_ddpg") continue;
+      const RunData& d = agg[j.label].runs[seen[j.label]++];
+      if (j.label != "improved_ddpg") continue;
       if (!best || d.m.final_success > best_d->m.final_success ||
           (d.m.final_success == best_d->m.final_success && d.m.episodes_to_converge < best_d->m.episodes_to_converge)) {
         best = &j;

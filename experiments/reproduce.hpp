@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "experiments/metrics.hpp"
+
 namespace rlnav::exp {
 
 struct ReproduceOptions {
@@ -17,5 +19,22 @@ struct ReproduceOptions {
 };
 
 int reproduce_paper(const ReproduceOptions& o);
+// `rlnav reproduce physics`: DDPG, TD3, the improved DDPG and its ablations on the physics tier,
+// each run then evaluated on 100 episodes of the world's start and goal and 100 random pairs.
+int reproduce_physics(const ReproduceOptions& o);
+
+// One child process of a study: argv[0] is an executable; stdout and stderr go to `log`
+// (default dir + ".log").
+struct Job {
+  std::string label;
+  int seed = 0;
+  std::string dir, log;
+  std::vector<std::string> argv;
+};
+// Runs the jobs, at most `jobs` at a time, with progress on stderr; returns the failures.
+std::vector<std::string> run_jobs(std::vector<Job>& todo, int jobs);
+std::vector<EpisodeRow> read_episodes(const std::string& file);
+// A python3 with matplotlib ($RLNAV_PYTHON, /usr/bin/python3, python3), or empty.
+std::string find_python();
 
 }  // namespace rlnav::exp

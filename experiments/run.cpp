@@ -8,11 +8,14 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
+#include <tuple>
 
 #include "core/error.hpp"
 #include "core/fs.hpp"
 #include "experiments/progress.hpp"
+#include "experiments/stats.hpp"
 #include "rlnav_git_revision.hpp"
 #include "sim/env/grid_env.hpp"
 #include "sim/env/robot_env.hpp"
@@ -132,6 +135,13 @@ EpisodeStats run_episode(Env& env, agent::Learner& learner, EpisodeMode mode, st
   return s;
 }
 
+static std::string num(double v) {
+  if (!std::isfinite(v)) return "";
+  char b[40];
+  std::snprintf(b, sizeof b, "%.9g", v);
+  return b;
+}
+
 static std::string timestamp() {
   const std::time_t t = std::time(nullptr);
   std::tm tm{};
@@ -170,13 +180,26 @@ RunResult run_training(const RunConfig& cfg, const RunOptions& opt) {
   std::ofstream csv(fs::path(res.dir) / "episodes.csv", std::ios::trunc);
   if (!csv) throw std::runtime_error(res.dir + "/episodes.csv: cannot create");
   csv << csv_header();
+  std::ofstream train_csv(fs::path(res.dir) / "train.csv", std::ios::trunc), eval_csv;
+  if (!train_csv) throw std::runtime_error(res.dir + "/train.csv: cannot create");
+  train_csv << "episode,updates,critic_loss,actor_loss,mean_q,epsilon,noise_scale\n";
+  learner->set_stats_every(cfg.train.stats_every);
+  std::vector<agent::LearnerStats> stats;
+  if (cfg.train.test_every > 0) {
+    eval_csv.open(fs::path(res.dir) / "eval.csv", std::ios::trunc);
+    if (!eval_csv) throw std::runtime_error(res.dir + "/eval.csv: cannot create");
+    eval_csv << "episode,test_episodes,success_rate,success_ci_low,success_ci_high,wall_rate,obstacle_rate,"
+                "time_limit_rate,diverged_rate,spl,mean_path_m,mean_time_to_goal_s\n";
+  }
+  auto test_env = cfg.train.test_every > 0 ? make_env(cfg) : nullptr;
 
   const auto t0 = std::chrono::steady_clock::now();
   const double cpu0 = cpu_seconds();
+  long long env_steps_all = 0;
   if (cfg.prior.demonstrations > 0) {
     const std::uint64_t demo_seed = derive_seed(cfg.seed, "demo");
     for (int d = 0; d < cfg.prior.demonstrations; ++d)
-      run_episode(env, *learner, EpisodeMode::Demo, demo_seed + static_cast<std::uint64_t>(d));
+      env_steps_all += run_episode(env, *learner, EpisodeMode::Demo, demo_seed + static_cast<std::uint64_t>(d)).steps;
   }
 
   Progress progress(opt.label.empty() ? stem : opt.label, cfg.train.episodes, opt.quiet, cfg.train.progress_every);
@@ -214,12 +237,14 @@ RunResult run_training(const RunConfig& cfg, const RunOptions& opt) {
     row.time_s = tr.time_s;
     row.spl = spl(tr.success(), ref, tr.path_m);
     total_steps += tr.steps;
+    env_steps_all += tr.steps;
     if (ep % cfg.train.eval_every == 0) {
       const bool rec_eval = record && rc.eval;
       const EpisodeStats ev = run_episode(eval_env, *learner, EpisodeMode::Eval, eval_seed,
                                           rec_eval ? &recorder : nullptr, ep, "eval");
       if (rec_eval) save_record(record_name("eval", ep), recorder.record());
       const double eref = eval_env.reference_length_m();
+      env_steps_all += ev.steps;
       row.evaluated = true;
       row.eval_success = ev.success();
       row.eval_path_length = ev.path_m / cell;
@@ -231,9 +256,25 @@ RunResult run_training(const RunConfig& cfg, const RunOptions& opt) {
       row.eval_time_s = ev.time_s;
       row.eval_spl = spl(ev.success(), eref, ev.path_m);
     }
+    stats.clear();
+    learner->drain_stats(stats);
+    for (const auto& st : stats)
+      train_csv << ep << "," << st.updates << "," << num(st.critic_loss) << "," << num(st.actor_loss) << ","
+                << num(st.mean_q) << "," << num(st.epsilon) << "," << num(st.noise_scale) << "\n";
+    if (test_env && ep % cfg.train.test_every == 0) {
+      const EvalSummary t = evaluate(*test_env, *learner, cfg.train.test_episodes, cfg.seed, cfg);
+      env_steps_all += t.steps;
+      eval_csv << ep << "," << t.episodes << "," << num(t.success_rate) << "," << num(t.success_lo) << ","
+               << num(t.success_hi) << "," << num(t.rate(t.wall)) << "," << num(t.rate(t.obstacle)) << ","
+               << num(t.rate(t.time_limit)) << "," << num(t.rate(t.diverged)) << "," << num(t.spl) << ","
+               << num(t.mean_path_m) << "," << num(t.mean_time_to_goal_s) << "\n";
+      eval_csv.flush();
+    }
     row.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     row.cpu_time_s = cpu_seconds() - cpu0;
     csv << csv_row(row);
+    csv.flush();  // a run's progress is readable while it runs
+    train_csv.flush();
     recent_sum += (row.eval_success ? 1 : 0) - recent[ep % kConvergeRun];
     recent[ep % kConvergeRun] = row.eval_success ? 1 : 0;
     res.rows.push_back(row);
@@ -241,6 +282,12 @@ RunResult run_training(const RunConfig& cfg, const RunOptions& opt) {
   }
   csv.close();
   if (!csv) throw std::runtime_error(res.dir + "/episodes.csv: write failed");
+  train_csv.close();
+  if (!train_csv) throw std::runtime_error(res.dir + "/train.csv: write failed");
+  if (eval_csv.is_open()) {
+    eval_csv.close();
+    if (!eval_csv) throw std::runtime_error(res.dir + "/eval.csv: write failed");
+  }
   progress.finish(cfg.train.episodes, recent_sum / static_cast<double>(std::min(cfg.train.episodes, kConvergeRun)));
 
   std::ostringstream ck;
@@ -248,6 +295,7 @@ RunResult run_training(const RunConfig& cfg, const RunOptions& opt) {
   write_file_atomic(fs::path(res.dir) / "checkpoint.bin", ck.str());
 
   res.metrics = compute_metrics(res.rows, res.reference_m);
+  res.total_steps = total_steps;
   const RunMetrics& m = res.metrics;
   nlohmann::json j;
   j["config_file"] = cfg.file;
@@ -268,30 +316,95 @@ RunResult run_training(const RunConfig& cfg, const RunOptions& opt) {
   j["wall_time_s"] = res.rows.back().wall_time_s;
   j["cpu_time_s"] = res.rows.back().cpu_time_s;
   j["steps_per_cpu_second"] = res.rows.back().cpu_time_s > 0 ? static_cast<double>(total_steps) / res.rows.back().cpu_time_s : 0.0;
+  // Every env step of the run (demonstrations, training, evaluations) over its wall time.
+  j["env_steps"] = env_steps_all;
+  j["steps_per_second"] = res.rows.back().wall_time_s > 0 ? static_cast<double>(env_steps_all) / res.rows.back().wall_time_s : 0.0;
+  j["tier"] = cfg.tier;
   write_file_atomic(fs::path(res.dir) / "summary.json", j.dump(2) + "\n");
   return res;
 }
 
-EpisodeRecord greedy_episode(const std::string& checkpoint, const std::string& world_file, bool lidar) {
+LoadedRun load_checkpoint(const std::string& checkpoint, const std::vector<std::string>& worlds, bool random_pairs) {
   const fs::path dir = fs::path(checkpoint).parent_path();
   const std::string cfg_file = (dir / "config.resolved.yaml").string();
   if (!fs::exists(checkpoint)) throw InputError(checkpoint + ": checkpoint not found");
   if (!fs::exists(cfg_file))
     throw InputError(checkpoint + ": no config.resolved.yaml beside it (a checkpoint is read with its run folder's config)");
-  RunConfig cfg = load_run_config(cfg_file);
-  if (!world_file.empty()) cfg.world = world_file;
-  auto env = make_env(cfg);
-  auto learner = make_learner(cfg, env->spec());
+  LoadedRun r;
+  r.cfg = load_run_config(cfg_file);
+  if (!worlds.empty()) {
+    for (const auto& w : worlds)
+      if (!fs::exists(w)) throw InputError("--world " + w + ": file not found");
+    r.cfg.world = fs::absolute(worlds.front()).lexically_normal().string();
+    r.cfg.worlds.clear();
+    for (const auto& w : worlds) r.cfg.worlds.push_back(fs::absolute(w).lexically_normal().string());
+  }
+  if (random_pairs) {
+    if (r.cfg.tier != "physics") throw InputError("--random-pairs: only for physics-tier runs (the grid tier has one start)");
+    r.cfg.robot.starts.random = true;
+  }
+  r.env = make_env(r.cfg);
+  r.learner = make_learner(r.cfg, r.env->spec());
   std::istringstream in(read_text_file(checkpoint));
   try {
-    learner->load(in);
+    r.learner->load(in);
   } catch (const std::runtime_error& e) {
     throw InputError(checkpoint + ": " + e.what());
   }
-  RunConfig rc = cfg;
+  return r;
+}
+
+EvalSummary evaluate(Env& env, agent::Learner& learner, int episodes, std::uint64_t seed, const RunConfig& cfg,
+                     const std::string& record_dir, int record) {
+  RLNAV_CHECK(episodes > 0);
+  EvalSummary s;
+  s.episodes = episodes;
+  const std::uint64_t base = derive_seed(seed, "test");
+  std::optional<Recorder> rec;
+  if (!record_dir.empty() && record > 0) {
+    rec.emplace(make_recorder(cfg, env));
+    fs::create_directories(record_dir);
+  }
+  double path = 0, time = 0, spl_sum = 0;
+  for (int i = 0; i < episodes; ++i) {
+    const bool keep = rec && i < record;
+    const EpisodeStats e = run_episode(env, learner, EpisodeMode::Eval, base + static_cast<std::uint64_t>(i),
+                                       keep ? &*rec : nullptr, i, "eval");
+    if (keep) {
+      char b[64];
+      std::snprintf(b, sizeof b, "test_%06d.json", i);
+      save_record((fs::path(record_dir) / b).string(), rec->record());
+    }
+    s.steps += e.steps;
+    switch (e.outcome) {
+      case Outcome::Goal:
+        ++s.successes;
+        path += e.path_m;
+        time += e.time_s;
+        break;
+      case Outcome::Wall: ++s.wall; break;
+      case Outcome::Obstacle: ++s.obstacle; break;
+      case Outcome::TimeLimit: ++s.time_limit; break;
+      case Outcome::Diverged: ++s.diverged; break;
+      case Outcome::None: break;
+    }
+    spl_sum += spl(e.success(), env.reference_length_m(), e.path_m);
+  }
+  s.success_rate = s.rate(s.successes);
+  std::tie(s.success_lo, s.success_hi) = wilson_ci(s.successes, episodes);
+  s.spl = spl_sum / episodes;
+  s.mean_path_m = s.successes ? path / s.successes : std::nan("");
+  s.mean_time_to_goal_s = s.successes ? time / s.successes : std::nan("");
+  return s;
+}
+
+EpisodeRecord greedy_episode(const std::string& checkpoint, const std::string& world_file, bool lidar) {
+  LoadedRun r = load_checkpoint(checkpoint, world_file.empty() ? std::vector<std::string>{} : std::vector<std::string>{world_file});
+  RunConfig rc = r.cfg;
   rc.record.lidar = lidar;
-  Recorder recorder = make_recorder(rc, *env);
-  run_episode(*env, *learner, EpisodeMode::Eval, derive_seed(cfg.seed, "eval"), &recorder, cfg.train.episodes, "greedy");
+  Recorder recorder = make_recorder(rc, *r.env);
+  run_episode(*r.env, *r.learner, EpisodeMode::Eval, derive_seed(r.cfg.seed, "eval"), &recorder, r.cfg.train.episodes,
+              "greedy");
   return recorder.record();
 }
 

@@ -20,6 +20,7 @@ struct RunOptions {
 
 struct RunResult {
   std::string dir;
+  long long total_steps = 0;
   RunMetrics metrics;
   double reference_m = 0.0;  // the static map's shortest route from the start (m)
   std::vector<EpisodeRow> rows;
@@ -50,6 +51,31 @@ struct EpisodeStats {
 // One episode; with a recorder, it is recorded (as `kind` number `episode`).
 EpisodeStats run_episode(Env& env, agent::Learner& learner, EpisodeMode mode, std::uint64_t seed,
                          Recorder* recorder = nullptr, int episode = 0, const char* kind = "train");
+
+// Greedy episodes on a fixed, seeded test set: episode i has seed derive_seed(seed, "test") + i.
+struct EvalSummary {
+  int episodes = 0, successes = 0, wall = 0, obstacle = 0, time_limit = 0, diverged = 0;
+  long long steps = 0;
+  double success_rate = 0, success_lo = 0, success_hi = 0;  // 95% Wilson interval
+  double spl = 0;                 // mean over all episodes
+  double mean_path_m = 0;         // successful episodes; NaN when none
+  double mean_time_to_goal_s = 0; // successful episodes; NaN when none
+  double rate(int k) const { return episodes ? static_cast<double>(k) / episodes : 0.0; }
+};
+// With record_dir, the first `record` episodes are saved as test_NNNNNN.json there.
+EvalSummary evaluate(Env& env, agent::Learner& learner, int episodes, std::uint64_t seed, const RunConfig& cfg,
+                     const std::string& record_dir = {}, int record = 0);
+
+// A run's checkpoint with its folder's config: the env (on `worlds` instead of the run's when
+// given; random start pairs when asked) and the learner with the checkpoint's state. InputError
+// when they do not fit (the sizes named).
+struct LoadedRun {
+  RunConfig cfg;
+  std::unique_ptr<Env> env;
+  std::unique_ptr<agent::Learner> learner;
+};
+LoadedRun load_checkpoint(const std::string& checkpoint, const std::vector<std::string>& worlds = {},
+                          bool random_pairs = false);
 
 RunResult run_training(const RunConfig& cfg, const RunOptions& opt);
 

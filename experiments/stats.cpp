@@ -35,4 +35,12 @@ std::pair<double, double> bootstrap_ci(const std::vector<double>& v, std::uint64
   return {q(0.025), q(0.975)};
 }
 
+std::pair<double, double> wilson_ci(int k, int n) {
+  if (n <= 0) return {0.0, 1.0};
+  const double z = 1.959963984540054, p = static_cast<double>(k) / n, z2 = z * z / n;
+  const double c = (p + z2 / 2) / (1 + z2), h = z * std::sqrt(p * (1 - p) / n + z2 / (4 * n)) / (1 + z2);
+  // Exact at the ends, where c - h and c + h are 0 and 1 up to rounding.
+  return {k == 0 ? 0.0 : std::max(0.0, c - h), k == n ? 1.0 : std::min(1.0, c + h)};
+}
+
 }  // namespace rlnav::exp

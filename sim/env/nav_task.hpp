@@ -51,7 +51,7 @@ struct NavTaskConfig {
   // (1 - gamma) * Phi(s) <= 0 instead of earning (1 - gamma) * scale * d as Phi = -scale * d would.
   bool shaping = false;
   double shaping_scale = 1.0;
-  double shaping_gamma = 0.99;  // the learner's discount
+  double shaping_gamma = 1.0;   // 1: Phi(s') - Phi(s), undiscounted, telescoping over each episode
 };
 
 // One step's reward terms, for logging and tests.

@@ -125,6 +125,10 @@ RobotEnv::RobotEnv(std::vector<Scenario> scenarios, RobotEnvConfig cfg) : cfg_(s
     throw InputError(rigs_.back()->sc.world->file + ": physics.control_dt differs from the other worlds'");
 
   goal_cell_ = rigs_.front()->sc.world->goal;
+  {
+    const World& w0 = *rigs_.front()->sc.world;
+    reference_m_ = rigs_.front()->world_field.at(w0.map.center_x(w0.start.x), w0.map.center_y(w0.start.y));
+  }
   spec_.tier = "physics";
   spec_.observation.names = names0;
   if (cfg_.route_hint) spec_.observation.names.insert(spec_.observation.names.end(), {"route_dist", "route_sin", "route_cos"});
@@ -249,8 +253,22 @@ void RobotEnv::update_filter_points() {
     const double a = yaw0 + s.angle_min + static_cast<double>(i) * s.angle_increment;
     const double px = ox + r * std::cos(a), py = oy + r * std::sin(a);
     auto& to = R.safety->wall_distance(px, py, 0.08) < 0.08 ? walls : moving;
+    // Beams 1 degree apart put returns millimetres apart up close: keep one every 2 cm.
+    const std::size_t n = to.size();
+    if (n >= 2 && (to[n - 2] - px) * (to[n - 2] - px) + (to[n - 1] - py) * (to[n - 1] - py) < 0.02 * 0.02) continue;
     to.push_back(px);
     to.push_back(py);
+  }
+  // The sonars see what is nearer than the lidar's 0.12 m minimum range (the chassis' front is
+  // 0.07 m ahead of the lidar): each echo is a point on its cone's axis.
+  for (const RangeReading& u : R.sensors->ultrasonic()) {
+    if (!std::isfinite(u.range) || u.range > reach) continue;
+    const Eigen::Vector3d o = R.sc.robot->X_RL.at(u.frame).translation();
+    const double sx = est.x + std::cos(est.yaw) * o.x() - std::sin(est.yaw) * o.y();
+    const double sy = est.y + std::sin(est.yaw) * o.x() + std::cos(est.yaw) * o.y();
+    const double r = std::max(u.range, 0.0), a = est.yaw + u.yaw_in_base;
+    walls.push_back(sx + r * std::cos(a));
+    walls.push_back(sy + r * std::sin(a));
   }
   R.safety->set_points(std::move(walls), std::move(moving));
 }
@@ -274,21 +292,38 @@ TimeStep RobotEnv::step(const EnvAction& a) {
     info.illegal = true;
     if (cfg_.filter) {
       // The nearest safe command on a 9 x 17 lattice of the action box (ties: lattice order).
+      // A change of speed counts 4 times a change of turn: like the grid's nearest legal move, the
+      // robot is steered past a wall rather than stopped in front of it (where a policy that
+      // keeps pushing would stand for good).
       const std::vector<float> p = action_of(v, omega);
       std::array<std::pair<float, int>, 9 * 17> order;
       for (int k = 0; k < 9 * 17; ++k) {
         const float c0 = -1.0f + 0.25f * static_cast<float>(k / 17), c1 = -1.0f + 0.125f * static_cast<float>(k % 17);
-        order[static_cast<std::size_t>(k)] = {(c0 - p[0]) * (c0 - p[0]) + (c1 - p[1]) * (c1 - p[1]), k};
+        order[static_cast<std::size_t>(k)] = {4 * (c0 - p[0]) * (c0 - p[0]) + (c1 - p[1]) * (c1 - p[1]), k};
       }
       std::sort(order.begin(), order.end());
-      double bv = 0, bw = 0;  // (0, 0) when nothing is safe
+      bool found = false;
+      double bv = 0, bw = 0;
       for (const auto& [d, k] : order) {
         double cv, cw;
         command_of({-1.0f + 0.25f * static_cast<float>(k / 17), -1.0f + 0.125f * static_cast<float>(k % 17)}, cv, cw);
         R.sim->drive().limit(cv, cw);
         if (command_safe(cv, cw)) {
           bv = cv, bw = cw;
+          found = true;
           break;
+        }
+      }
+      // Nothing safe (the moving obstacle closing in): the command that keeps the most room.
+      if (!found) {
+        double best = -1e18;
+        const PlanarPose est = R.perception->ekf().pose();
+        for (int k = 0; k < 9 * 17; ++k) {
+          double cv, cw;
+          command_of({-1.0f + 0.25f * static_cast<float>(k / 17), -1.0f + 0.125f * static_cast<float>(k % 17)}, cv, cw);
+          R.sim->drive().limit(cv, cw);
+          const double sc = R.safety->score(est, R.sim->drive().v(), R.sim->drive().omega(), cv, cw);
+          if (sc > best) best = sc, bv = cv, bw = cw;
         }
       }
       v = bv;

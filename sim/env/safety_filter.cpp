@@ -66,12 +66,13 @@ static double approach(double x, double target, double max_step) {
   return x + std::clamp(target - x, -max_step, max_step);
 }
 
-bool SafetyFilter::safe(const PlanarPose& pose, double v0, double w0, double v, double w) const {
+double SafetyFilter::score(const PlanarPose& pose, double v0, double w0, double v, double w, bool stop_early) const {
   // Already inside the margin (pushed there, or started there): an arc may not get closer than now.
   const double want = c_.radius_m + c_.margin_m;
   const double rw = std::min(want, wall_distance(pose.x, pose.y, want) - 1e-3);
-  const double rp = std::min(want, point_distance(pose.x, pose.y) - 1e-3);
+  const double rp = std::max(0.0, std::min(want, point_distance(pose.x, pose.y) - 1e-3));
   double x = pose.x, y = pose.y, th = pose.yaw, cv = v0, cw = w0;
+  double worst = 1e9;
   const int n = static_cast<int>(std::ceil(c_.horizon_s / c_.dt - 1e-9));
   for (int i = 1; i <= n; ++i) {
     cv = approach(cv, v, lim_.a_max * c_.dt);
@@ -80,18 +81,25 @@ bool SafetyFilter::safe(const PlanarPose& pose, double v0, double w0, double v, 
     x += cv * c_.dt * std::cos(mid);
     y += cv * c_.dt * std::sin(mid);
     th += cw * c_.dt;
-    if (rw > 0 && hits_wall(x, y, rw)) return false;
-    const double rs = std::max(rp, 0.0), rm = rs + c_.obstacle_speed * i * c_.dt;
+    if (rw > 0) worst = std::min(worst, wall_distance(x, y, rw + 0.01) - rw);
+    const double rm = rp + c_.obstacle_speed * i * c_.dt;
+    double ds = 1e18, dm = 1e18;
     for (std::size_t k = 0; k + 1 < still_.size(); k += 2) {
       const double dx = still_[k] - x, dy = still_[k + 1] - y;
-      if (dx * dx + dy * dy < rs * rs) return false;
+      ds = std::min(ds, dx * dx + dy * dy);
     }
     for (std::size_t k = 0; k + 1 < moving_.size(); k += 2) {
       const double dx = moving_[k] - x, dy = moving_[k + 1] - y;
-      if (dx * dx + dy * dy < rm * rm) return false;
+      dm = std::min(dm, dx * dx + dy * dy);
     }
+    worst = std::min({worst, std::sqrt(ds) - rp, std::sqrt(dm) - rm});
+    if (stop_early && worst < 0) return worst;
   }
-  return true;
+  return worst;
+}
+
+bool SafetyFilter::safe(const PlanarPose& pose, double v0, double w0, double v, double w) const {
+  return score(pose, v0, w0, v, w, true) >= 0;
 }
 
 }  // namespace rlnav

@@ -20,7 +20,7 @@ struct SafetyConfig {
   double horizon_s = 0.4;
   double dt = 0.05;                  // arc sampling
   double radius_m = 0.12;            // footprint circle about the base frame
-  double margin_m = 0.03;
+  double margin_m = 0.05;           // covers the pose estimate's drift over a long episode (a few cm)
   double obstacle_speed = 0.11;      // m/s: unmapped points may move this fast towards the arc
 };
 
@@ -33,6 +33,9 @@ class SafetyFilter {
   void set_points(std::vector<double> still, std::vector<double> moving = {});
   // Whether the arc from `pose` at velocity (v0, w0) towards command (v, w) stays clear.
   bool safe(const PlanarPose& pose, double v0, double w0, double v, double w) const;
+  // The arc's least clearance beyond the required one (m): >= 0 exactly when safe. With
+  // stop_early, returns at the first violation (any negative value).
+  double score(const PlanarPose& pose, double v0, double w0, double v, double w, bool stop_early = false) const;
   // A known wall within the footprint (plus margin) at (x, y).
   bool hits_wall(double x, double y, double r) const;
   // Distance to the nearest known wall within `reach` (reach when none), and to the nearest point.

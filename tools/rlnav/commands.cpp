@@ -329,17 +329,56 @@ int run(const RunArgs& a) {
   return 0;
 }
 
+int eval(const EvalArgs& a) {
+  auto r = exp::load_checkpoint(a.checkpoint, a.worlds, a.random_pairs);
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::string rec_dir = a.record > 0 ? (fs::path(a.checkpoint).parent_path() / "eval_recordings").string() : "";
+  const exp::EvalSummary s = exp::evaluate(*r.env, *r.learner, a.episodes, static_cast<std::uint64_t>(a.seed), r.cfg,
+                                           rec_dir, a.record);
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  nlohmann::json j;
+  j["checkpoint"] = a.checkpoint;
+  j["tier"] = r.cfg.tier;
+  j["worlds"] = r.cfg.worlds;
+  j["random_pairs"] = a.random_pairs;
+  j["seed"] = a.seed;
+  j["episodes"] = s.episodes;
+  j["successes"] = s.successes;
+  j["success_rate"] = s.success_rate;
+  j["success_ci95"] = {s.success_lo, s.success_hi};
+  j["wall_rate"] = s.rate(s.wall);
+  j["obstacle_rate"] = s.rate(s.obstacle);
+  j["time_limit_rate"] = s.rate(s.time_limit);
+  j["diverged_rate"] = s.rate(s.diverged);
+  j["spl"] = s.spl;
+  j["mean_path_m"] = finite_or_null(s.mean_path_m);
+  j["mean_time_to_goal_s"] = finite_or_null(s.mean_time_to_goal_s);
+  j["steps"] = s.steps;
+  j["wall_time_s"] = secs;
+  if (a.json) {
+    std::printf("%s\n", j.dump().c_str());
+  } else {
+    std::printf("%d episodes (%s tier%s): success %.3f [95%% CI %.3f, %.3f], wall %.3f, obstacle %.3f, time limit %.3f, "
+                "diverged %.3f\nSPL %.3f, mean path %.2f m, mean time to goal %.1f s (%.1f s wall)\n",
+                s.episodes, r.cfg.tier.c_str(), a.random_pairs ? ", random pairs" : "", s.success_rate, s.success_lo,
+                s.success_hi, s.rate(s.wall), s.rate(s.obstacle), s.rate(s.time_limit), s.rate(s.diverged), s.spl,
+                s.mean_path_m, s.mean_time_to_goal_s, secs);
+  }
+  return 0;
+}
+
 int reproduce(const ReproduceArgs& a, const std::string& self_exe) {
   exp::ReproduceOptions o;
-  o.out = a.out;
-  o.seeds = a.seeds;
+  const bool phys = a.what == "physics";
+  o.out = !a.out.empty() ? a.out : phys ? "reproduce/physics" : "reproduce/paper";
+  o.seeds = a.seeds > 0 ? a.seeds : phys ? 5 : 10;
   o.jobs = a.jobs;
   o.episodes = a.episodes;
   o.only = a.only;
   std::error_code ec;
   const auto self = fs::read_symlink("/proc/self/exe", ec);
   o.rlnav_exe = ec ? fs::absolute(self_exe).string() : self.string();
-  return exp::reproduce_paper(o);
+  return phys ? exp::reproduce_physics(o) : exp::reproduce_paper(o);
 }
 
 int render(const RenderArgs& a) {

@@ -24,9 +24,17 @@ struct RunArgs {
   bool quiet = false;
 };
 int run(const RunArgs& a);
+struct EvalArgs {
+  std::string checkpoint;
+  std::vector<std::string> worlds;
+  int episodes = 100, record = 0;
+  long long seed = 0;
+  bool random_pairs = false, json = false;
+};
+int eval(const EvalArgs& a);
 struct ReproduceArgs {
-  std::string what = "paper", out = "reproduce/paper";
-  int seeds = 10, jobs = 0, episodes = 0;
+  std::string what = "paper", out;
+  int seeds = 0, jobs = 0, episodes = 0;
   std::vector<std::string> only;
 };
 int reproduce(const ReproduceArgs& a, const std::string& self_exe);

@@ -80,11 +80,24 @@ int main(int argc, char** argv) {
   run->add_option("--set", ra.sets, "Override a config key: key.path=value (repeatable)");
   run->add_flag("--quiet", ra.quiet, "No progress on stderr");
 
+  cli::EvalArgs ea;
+  auto* evl = app.add_subcommand("eval", "Greedy episodes of a run's checkpoint on a fixed seeded test set");
+  evl->add_option("checkpoint", ea.checkpoint, "RUN_DIR/checkpoint.bin (read with the run folder's config)")->required();
+  evl->add_option("--world", ea.worlds, "Evaluate on these worlds instead of the run's (repeatable)");
+  evl->add_option("--episodes", ea.episodes, "Test episodes (default 100)")->check(CLI::Range(1, 1000000));
+  evl->add_option("--seed", ea.seed, "Test-set seed (default 0)")->check(CLI::NonNegativeNumber);
+  evl->add_flag("--random-pairs", ea.random_pairs, "Random start/goal pairs (physics tier)");
+  evl->add_option("--record", ea.record, "Record the first K episodes into RUN_DIR/eval_recordings/")
+      ->check(CLI::Range(0, 1000000));
+  evl->add_flag("--json", ea.json, "Print JSON (keys in the README)");
+
   cli::ReproduceArgs rp;
   auto* repro = app.add_subcommand("reproduce", "Regenerate a published comparison (report, table, plots)");
-  repro->add_option("what", rp.what, "Which comparison: paper")->check(CLI::IsMember({"paper"}));
-  repro->add_option("--out", rp.out, "Report folder (default reproduce/paper)");
-  repro->add_option("--seeds", rp.seeds, "Seeds per algorithm (default 10)")->check(CLI::Range(1, 1000));
+  repro->add_option("what", rp.what, "Which comparison: paper (the grid tier) or physics")
+      ->check(CLI::IsMember({"paper", "physics"}));
+  repro->add_option("--out", rp.out, "Report folder (default reproduce/paper, reproduce/physics)");
+  repro->add_option("--seeds", rp.seeds, "Seeds per algorithm (default 10 on the grid, 5 on the physics tier)")
+      ->check(CLI::Range(1, 1000));
   repro->add_option("--jobs", rp.jobs, "Parallel processes (default: the core count)")->check(CLI::Range(1, 1024));
   repro->add_option("--episodes", rp.episodes, "Override every config's train.episodes (quick looks)")
       ->check(CLI::Range(1, 100000000));
@@ -109,6 +122,7 @@ int main(int argc, char** argv) {
     else if (*drv) status = cli::drive(da);
     else if (*sns) status = cli::sense(sa);
     else if (*run) status = cli::run(ra);
+    else if (*evl) status = cli::eval(ea);
     else if (*rnd) status = cli::render(rd);
     else if (*repro) status = cli::reproduce(rp, argv[0]);
   } catch (const InputError& e) {

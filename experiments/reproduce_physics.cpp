@@ -1,0 +1,288 @@
+// `rlnav reproduce physics` (README, "The physics comparison").
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "core/fs.hpp"
+#include "experiments/config.hpp"
+#include "experiments/film.hpp"
+#include "experiments/reproduce.hpp"
+#include "experiments/run.hpp"
+#include "experiments/stats.hpp"
+#include "sim/render/video.hpp"
+
+namespace rlnav::exp {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Algo {
+  std::string name, config;
+  std::vector<std::string> overrides;
+  std::string what;
+};
+
+std::vector<Algo> physics_algorithms() {
+  const std::string imp = "physics_improved_ddpg.yaml";
+  return {
+      {"ddpg", "physics_ddpg.yaml", {}, "plain DDPG (geodesic progress reward, no a priori knowledge)"},
+      {"td3", "physics_td3.yaml", {}, "TD3, the same reward and budget"},
+      {"improved_ddpg", imp, {}, "DDPG + prioritized replay + OU noise + adaptive epsilon + a priori knowledge"},
+      {"improved_ddpg_no_per", imp, {"agent.replay.kind=uniform"}, "uniform replay"},
+      {"improved_ddpg_no_ou", imp, {"agent.noise={kind: gaussian, sigma: 0.2}"}, "Gaussian noise"},
+      {"improved_ddpg_no_adaptive_eps", imp, {"agent.epsilon={schedule: fixed, value: 0.0}"}, "no epsilon-greedy"},
+      {"improved_ddpg_no_filter", imp, {"prior.filter_illegal=false"}, "no illegal-action filter"},
+      {"improved_ddpg_no_shaping", imp, {"reward.shaping=false"}, "no shaping (sparse goal, collision and time terms)"},
+      {"improved_ddpg_no_demos", imp, {"prior.demonstrations=0"}, "no demonstrations"},
+  };
+}
+
+std::string fmt(double v, int prec = 2) {
+  if (!std::isfinite(v)) return "-";
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*f", prec, v);
+  return b;
+}
+
+nlohmann::json last_json_line(const std::string& file) {
+  std::ifstream in(file);
+  std::string line, last;
+  while (std::getline(in, line))
+    if (!line.empty() && line[0] == '{') last = line;
+  if (last.empty()) throw std::runtime_error(file + ": no JSON result in the log");
+  return nlohmann::json::parse(last);
+}
+
+double jnum(const nlohmann::json& j, const char* k) { return j.contains(k) && j[k].is_number() ? j[k].get<double>() : NAN; }
+
+}  // namespace
+
+int reproduce_physics(const ReproduceOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::string configs = o.configs_dir.empty() ? std::string(RLNAV_SOURCE_DIR) + "/experiments/paper" : o.configs_dir;
+  const std::string python = find_python();
+  const std::string plot = std::string(RLNAV_SOURCE_DIR) + "/tools/plot_physics.py";
+  if (python.empty())
+    throw std::runtime_error("no python3 with matplotlib found (install Debian's python3-matplotlib, or set RLNAV_PYTHON)");
+  if (find_ffmpeg().empty())
+    throw InputError("ffmpeg not found (install Debian's ffmpeg, or point RLNAV_FFMPEG at one): the report's video needs it");
+  std::vector<Algo> algos;
+  for (const auto& n : o.only) {
+    bool known = false;
+    for (const auto& a : physics_algorithms()) known |= a.name == n;
+    if (!known) throw InputError("--only " + n + ": unknown algorithm");
+  }
+  for (const auto& a : physics_algorithms())
+    if (o.only.empty() || std::find(o.only.begin(), o.only.end(), a.name) != o.only.end()) algos.push_back(a);
+  std::map<std::string, RunConfig> cfgs;
+  for (const auto& a : algos) {
+    std::vector<std::string> ov = a.overrides;
+    if (o.episodes > 0) ov.push_back("train.episodes=" + std::to_string(o.episodes));
+    cfgs.emplace(a.name, load_run_config(configs + "/" + a.config, ov));
+  }
+  const fs::path out = o.out;
+  std::error_code ec;
+  if (fs::exists(out) && !fs::is_empty(out, ec) && !fs::exists(out / ".rlnav-reproduce"))
+    throw InputError(o.out + ": exists and is not a reproduce folder; choose another --out");
+  if (fs::exists(out / "runs"))
+    throw InputError(o.out + ": holds runs of an earlier reproduce; choose another --out (results are never deleted)");
+  fs::create_directories(out / "runs", ec);
+  if (ec) throw InputError(o.out + ": cannot create (" + ec.message() + ")");
+  write_file_atomic(out / ".rlnav-reproduce", "written by rlnav reproduce physics\n");
+  const std::string exe = o.rlnav_exe;
+  if (exe.empty() || !fs::exists(exe)) throw std::runtime_error("the rlnav executable to run was not found: '" + exe + "'");
+
+  std::vector<Job> runs;
+  for (const auto& a : algos)
+    for (int s = 0; s < o.seeds; ++s) {
+      Job j;
+      j.label = a.name;
+      j.seed = s;
+      j.dir = (out / "runs" / a.name / ("seed" + std::to_string(s))).string();
+      fs::create_directories(fs::path(j.dir).parent_path());
+      j.argv = {exe, "run", configs + "/" + a.config, "--seed", std::to_string(s), "--out", j.dir, "--quiet"};
+      for (const auto& ov : a.overrides) j.argv.insert(j.argv.end(), {"--set", ov});
+      if (o.episodes > 0) j.argv.insert(j.argv.end(), {"--set", "train.episodes=" + std::to_string(o.episodes)});
+      runs.push_back(std::move(j));
+    }
+  const int par = o.jobs > 0 ? o.jobs : std::max(1, static_cast<int>(::sysconf(_SC_NPROCESSORS_ONLN)));
+  std::fprintf(stderr, "reproduce physics: %zu algorithms x %d seeds = %zu runs, %d at a time, into %s\n", algos.size(),
+               o.seeds, runs.size(), par, o.out.c_str());
+  auto failed = run_jobs(runs, par);
+  if (!failed.empty()) {
+    std::string msg = "runs failed:";
+    for (const auto& f : failed) msg += "\n  " + f;
+    throw std::runtime_error(msg);
+  }
+  const double train_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // Each final checkpoint on 100 episodes of the world's start and goal, and 100 random pairs.
+  const int n_eval = 100;
+  std::vector<Job> evals;
+  for (const auto& r : runs)
+    for (const char* kind : {"paper", "random"}) {
+      Job j;
+      j.label = r.label + " eval " + kind;
+      j.seed = r.seed;
+      j.dir = r.dir;
+      j.log = r.dir + "/eval_" + kind + ".json.log";
+      j.argv = {exe, "eval", r.dir + "/checkpoint.bin", "--episodes", std::to_string(n_eval), "--json"};
+      if (std::string(kind) == "random") j.argv.push_back("--random-pairs");
+      evals.push_back(std::move(j));
+    }
+  failed = run_jobs(evals, par);
+  if (!failed.empty()) {
+    std::string msg = "evaluations failed:";
+    for (const auto& f : failed) msg += "\n  " + f;
+    throw std::runtime_error(msg);
+  }
+
+  struct Line {
+    std::string name;
+    int seeds = 0, converged = 0;
+    std::vector<double> fs, etc, paper, paper_spl, paper_wall, paper_obst, random, random_spl, wall_s, sps;
+  };
+  std::vector<Line> lines;
+  std::ostringstream curves;
+  curves << "algorithm,episode,wall_time_s_mean,return_mean,return_ci_low,return_ci_high,eval_success_mean,"
+            "eval_success_ci_low,eval_success_ci_high\n";
+  std::uint64_t bseed = 777;
+  const Job* best = nullptr;
+  double best_key = -1;
+  for (const auto& a : algos) {
+    Line l;
+    l.name = a.name;
+    std::vector<std::vector<EpisodeRow>> per_seed;
+    for (const auto& r : runs) {
+      if (r.label != a.name) continue;
+      auto rows = read_episodes(r.dir + "/episodes.csv");
+      const auto sum = nlohmann::json::parse(read_text_file(r.dir + "/summary.json"));
+      const RunMetrics m = compute_metrics(rows, sum.at("reference_length_m").get<double>());
+      const auto ep = last_json_line(r.dir + "/eval_paper.json.log"), er = last_json_line(r.dir + "/eval_random.json.log");
+      ++l.seeds;
+      l.converged += m.converged;
+      l.fs.push_back(m.final_success);
+      l.etc.push_back(m.episodes_to_converge);
+      l.paper.push_back(jnum(ep, "success_rate"));
+      l.paper_spl.push_back(jnum(ep, "spl"));
+      l.paper_wall.push_back(jnum(ep, "wall_rate"));
+      l.paper_obst.push_back(jnum(ep, "obstacle_rate"));
+      l.random.push_back(jnum(er, "success_rate"));
+      l.random_spl.push_back(jnum(er, "spl"));
+      l.wall_s.push_back(sum.at("wall_time_s").get<double>());
+      l.sps.push_back(sum.at("steps_per_second").get<double>());
+      if (a.name == "improved_ddpg" && l.paper.back() + 1e-3 * l.random.back() > best_key) {
+        best_key = l.paper.back() + 1e-3 * l.random.back();
+        best = &r;
+      }
+      per_seed.push_back(std::move(rows));
+    }
+    lines.push_back(l);
+    const std::size_t n_ep = per_seed.front().size();
+    for (std::size_t e = 0; e < n_ep; ++e) {
+      std::vector<double> rv, sv, wv;
+      bool evaluated = true;
+      for (const auto& rows : per_seed) {
+        rv.push_back(rows[e].ret);
+        sv.push_back(rows[e].eval_success ? 1.0 : 0.0);
+        wv.push_back(rows[e].wall_time_s);
+        evaluated &= rows[e].evaluated;
+      }
+      const auto [rl, rh] = bootstrap_ci(rv, ++bseed, 1000);
+      curves << a.name << "," << e + 1 << "," << fmt(mean(wv), 3) << "," << fmt(mean(rv), 4) << "," << fmt(rl, 4) << ","
+             << fmt(rh, 4) << ",";
+      if (evaluated) {
+        const auto [sl, sh] = bootstrap_ci(sv, ++bseed, 1000);
+        curves << fmt(mean(sv), 4) << "," << fmt(sl, 4) << "," << fmt(sh, 4) << "\n";
+      } else {
+        curves << ",,\n";
+      }
+    }
+  }
+  std::ostringstream csv;
+  csv << "algorithm,seeds,final_success,episodes_to_converge,converged_seeds,eval_paper_success,"
+         "eval_paper_success_ci_low,eval_paper_success_ci_high,eval_paper_spl,eval_paper_wall_rate,"
+         "eval_paper_obstacle_rate,eval_random_success,eval_random_spl,wall_time_s,steps_per_second\n";
+  std::ostringstream table;
+  table << "| algorithm | seeds | paper start/goal: success [95% CI] | SPL | wall / obstacle collisions | random pairs: "
+           "success | SPL | final training-eval success | episodes to converge | converged | wall time per run (s) | "
+           "steps/s |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& l : lines) {
+    const auto [lo, hi] = bootstrap_ci(l.paper, ++bseed);
+    csv << l.name << "," << l.seeds << "," << fmt(mean(l.fs), 4) << "," << fmt(mean(l.etc), 1) << "," << l.converged << ","
+        << fmt(mean(l.paper), 4) << "," << fmt(lo, 4) << "," << fmt(hi, 4) << "," << fmt(mean(l.paper_spl), 4) << ","
+        << fmt(mean(l.paper_wall), 4) << "," << fmt(mean(l.paper_obst), 4) << "," << fmt(mean(l.random), 4) << ","
+        << fmt(mean(l.random_spl), 4) << "," << fmt(mean(l.wall_s), 1) << "," << fmt(mean(l.sps), 0) << "\n";
+    table << "| " << l.name << " | " << l.seeds << " | " << fmt(mean(l.paper)) << " [" << fmt(lo) << ", " << fmt(hi)
+          << "] | " << fmt(mean(l.paper_spl)) << " | " << fmt(mean(l.paper_wall)) << " / " << fmt(mean(l.paper_obst))
+          << " | " << fmt(mean(l.random)) << " | " << fmt(mean(l.random_spl)) << " | " << fmt(mean(l.fs)) << " | "
+          << fmt(mean(l.etc), 1) << " | " << l.converged << "/" << l.seeds << " | " << fmt(mean(l.wall_s), 0) << " | "
+          << fmt(mean(l.sps), 0) << " |\n";
+  }
+  write_file_atomic(out / "summary.csv", csv.str());
+  write_file_atomic(out / "curves.csv", curves.str());
+  {
+    std::vector<Job> p(1);
+    p[0].label = "plot";
+    p[0].dir = (out / "plot").string();
+    p[0].argv = {python, plot, (out / "curves.csv").string(), (out / "learning_curves.png").string()};
+    if (!run_jobs(p, 1).empty()) throw std::runtime_error("plotting failed (log " + p[0].dir + ".log)");
+  }
+
+  std::string video_md;
+  if (best) {
+    const auto rec = greedy_episode(best->dir + "/checkpoint.bin", "", true);
+    FilmOptions chase;
+    chase.mp4 = (out / "improved_ddpg_best_chase.mp4").string();
+    chase.render.camera = CameraKind::Chase;
+    chase.last_png = (out / "improved_ddpg_best_chase.png").string();
+    const auto fc = film(rec, chase);
+    FilmOptions top;
+    top.mp4 = (out / "improved_ddpg_best_top.mp4").string();
+    top.last_png = (out / "improved_ddpg_best_top.png").string();
+    const auto ft = film(rec, top);
+    std::ostringstream v;
+    v << "## Video\n\nThe greedy policy of the best improved-DDPG run (seed " << best->seed << ", by its success on the "
+      << "paper's start and goal) driving the Burger (drawn from its meshes), " << rec.steps() << " steps, outcome `"
+      << rec.outcome << "`: [`improved_ddpg_best_chase.mp4`](improved_ddpg_best_chase.mp4) (chase camera, lidar beams; "
+      << fc.frames << " frames) and [`improved_ddpg_best_top.mp4`](improved_ddpg_best_top.mp4) (top view; " << ft.frames
+      << " frames), rendered with " << fc.gl << " in " << fmt(fc.seconds + ft.seconds, 1) << " s.\n\n"
+      << "![last frame, top view](improved_ddpg_best_top.png)\n\n";
+    video_md = v.str();
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::ostringstream md;
+  md << "# The paper's comparison on the physics tier\n\nDDPG, TD3 and the improved DDPG (with one-off ablations) "
+        "driving the Bullet Burger through its lidar, IMU, ultrasonics, encoders and EKF in `"
+     << fs::path(cfgs.begin()->second.world).filename().string() << "`, " << o.seeds << " seeds each. Written by "
+     << "`rlnav reproduce physics` at git revision `" << git_revision() << "`: " << fmt(train_wall, 0)
+     << " s of training and " << fmt(wall, 0) << " s in all, " << par << " runs at a time.\n\n## Results\n\n"
+     << table.str()
+     << "\nEach final checkpoint is evaluated greedily (`rlnav eval`) on " << n_eval << " episodes of the world's start "
+        "and goal with the moving obstacle (sensor noise differs per episode) and on " << n_eval << " random start/goal "
+        "pairs (at least 2 m apart along the route, 0.3 m from walls). Intervals: 95% percentile bootstrap over seeds. "
+        "SPL: success weighted by path length (Anderson et al. 2018) against the route that keeps the footprint off the "
+        "walls.\n\n![learning curves](learning_curves.png)\n\nTop: greedy success (every `train.eval_every` episodes) and "
+        "training return against episodes, the paper's algorithms left and the ablations right; bottom: the same against "
+        "wall time.\n\n"
+     << video_md << "## Configs\n\n";
+  for (const auto& a : algos) {
+    md << "- `" << a.name << "`: `" << a.config << "`";
+    for (const auto& ov : a.overrides) md << " `--set " << ov << "`";
+    md << " (" << a.what << ")\n";
+  }
+  if (o.episodes > 0) md << "\nEvery config ran with `--set train.episodes=" << o.episodes << "`.\n";
+  write_file_atomic(out / "report.md", md.str());
+  std::printf("report: %s\n", (out / "report.md").string().c_str());
+  return 0;
+}
+
+}  // namespace rlnav::exp
