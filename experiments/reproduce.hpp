@@ -13,6 +13,7 @@ struct ReproduceOptions {
   int seeds = 10;
   int jobs = 0;        // 0: the core count
   int episodes = 0;    // 0: each config's own budget
+  int eval_episodes = 100;  // physics: test episodes per run and start kind
   std::vector<std::string> only;
   std::string rlnav_exe;    // the rlnav binary that runs each `rlnav run` (absolute path)
   std::string configs_dir;  // default: the source tree's experiments/paper

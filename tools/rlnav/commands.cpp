@@ -374,6 +374,7 @@ int reproduce(const ReproduceArgs& a, const std::string& self_exe) {
   o.seeds = a.seeds > 0 ? a.seeds : phys ? 5 : 10;
   o.jobs = a.jobs;
   o.episodes = a.episodes;
+  o.eval_episodes = a.eval_episodes;
   o.only = a.only;
   std::error_code ec;
   const auto self = fs::read_symlink("/proc/self/exe", ec);

@@ -34,7 +34,7 @@ struct EvalArgs {
 int eval(const EvalArgs& a);
 struct ReproduceArgs {
   std::string what = "paper", out;
-  int seeds = 0, jobs = 0, episodes = 0;
+  int seeds = 0, jobs = 0, episodes = 0, eval_episodes = 100;
   std::vector<std::string> only;
 };
 int reproduce(const ReproduceArgs& a, const std::string& self_exe);

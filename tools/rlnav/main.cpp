@@ -102,6 +102,8 @@ int main(int argc, char** argv) {
   repro->add_option("--episodes", rp.episodes, "Override every config's train.episodes (quick looks)")
       ->check(CLI::Range(1, 100000000));
   repro->add_option("--only", rp.only, "Run only these algorithms (repeatable)");
+  repro->add_option("--eval-episodes", rp.eval_episodes, "physics: test episodes per run, paper start and random pairs (default 100)")
+      ->check(CLI::Range(1, 100000));
 
   try {
     app.parse(argc, argv);
