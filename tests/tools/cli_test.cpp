@@ -31,7 +31,7 @@ const std::string src = RLNAV_SOURCE_DIR;
 
 TEST(Cli, HelpForEveryCommand) {
   EXPECT_EQ(rlnav("--help").status, 0);
-  for (const char* c : {"check", "plan", "run", "reproduce", "drive", "sense", "robot-info", "render"}) {
+  for (const char* c : {"check", "plan", "run", "eval", "reproduce", "drive", "sense", "robot-info", "render"}) {
     const auto r = rlnav(std::string(c) + " --help");
     EXPECT_EQ(r.status, 0) << c;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << c;
@@ -191,6 +191,39 @@ TEST(Cli, RunPrintsTheFolder) {
   EXPECT_EQ(r.status, 0) << r.out;
   EXPECT_NE(r.out.find("run folder"), std::string::npos);
   EXPECT_TRUE(std::filesystem::exists(d / "r" / "summary.json"));
+}
+
+TEST(Cli, EvalAGridAndAPhysicsCheckpoint) {
+  const auto d = rlnav::test::temp_dir();
+  ASSERT_EQ(rlnav("run " + src + "/experiments/paper/grid_improved_ddpg.yaml --quiet --set train.episodes=3 --out " +
+                  (d / "g").string()).status, 0);
+  const std::string ck = (d / "g" / "checkpoint.bin").string();
+  const auto r = rlnav("eval " + ck + " --episodes 4 --json --record 1");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* k : {"episodes", "success_rate", "success_ci95", "wall_rate", "obstacle_rate", "time_limit_rate",
+                        "diverged_rate", "spl", "mean_path_m", "mean_time_to_goal_s", "steps", "tier", "worlds"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_EQ(j["episodes"], 4);
+  EXPECT_EQ(j["tier"], "grid");
+  EXPECT_TRUE(std::filesystem::exists(d / "g" / "eval_recordings" / "test_000000.json"));
+  // The same test set twice: the same numbers.
+  EXPECT_EQ(nlohmann::json::parse(rlnav("eval " + ck + " --episodes 4 --json").out)["steps"], j["steps"]);
+  EXPECT_EQ(rlnav("eval " + ck + " --random-pairs").status, 2);  // no pairs on the grid
+  EXPECT_EQ(rlnav("eval " + (d / "nothing.bin").string()).status, 2);
+  EXPECT_EQ(rlnav("eval " + ck + " --world " + (d / "no.yaml").string()).status, 2);
+  // A physics run of one short episode, evaluated on random pairs.
+  ASSERT_EQ(rlnav("run " + src + "/experiments/paper/physics_improved_ddpg.yaml --quiet --set train.episodes=1 "
+                  "--set prior.demonstrations=0 --set record.last=false --out " + (d / "p").string()).status, 0);
+  const auto p = rlnav("eval " + (d / "p" / "checkpoint.bin").string() + " --episodes 2 --random-pairs --json");
+  ASSERT_EQ(p.status, 0) << p.out;
+  EXPECT_EQ(nlohmann::json::parse(p.out)["tier"], "physics");
+  // A physics checkpoint on the grid's config-less world: its sensors give another size, exit 2.
+  rlnav::test::write(d / "nosonar.yaml", "map: " + src + "/worlds/paper30.txt\ncell_size: 0.25\nrobot: " + src +
+                                            "/robots/turtlebot3_burger/turtlebot3_burger.urdf\nsensors: {ultrasonic: {frames: []}}\n");
+  const auto m = rlnav("eval " + (d / "p" / "checkpoint.bin").string() + " --episodes 1 --world " + (d / "nosonar.yaml").string());
+  EXPECT_EQ(m.status, 2);
+  EXPECT_NE(m.out.find("observation size"), std::string::npos) << m.out;
 }
 
 bool have_ffmpeg() { return std::system("command -v ffmpeg > /dev/null 2>&1 && command -v ffprobe > /dev/null 2>&1") == 0; }
