@@ -20,5 +20,5 @@ agent:
   noise: {kind: gaussian, sigma: 0.2}
 reward: {goal: 10, collision: -10, progress: 2.0, time: -0.1, shaping: false}
 prior: {filter_illegal: false, demonstrations: 0}
-train: {episodes: 300, eval_every: 10, test_every: 0}
+train: {episodes: 400, eval_every: 10, test_every: 0}
 record: {every: 0, last: true, eval: true, lidar: true}

@@ -25,5 +25,5 @@ agent:
 # progress 0: the geodesic progress signal comes from the shaping prior, Phi = 2 (D - d).
 reward: {goal: 10, collision: -10, progress: 0.0, time: -0.1, shaping: true, shaping_scale: 2.0}
 prior: {filter_illegal: true, demonstrations: 20}
-train: {episodes: 300, eval_every: 10, test_every: 0}
+train: {episodes: 400, eval_every: 10, test_every: 0}
 record: {every: 0, last: true, eval: true, lidar: true}

@@ -40,6 +40,34 @@ Scenario load_scenario(const std::string& world_file, const std::string& robot_o
   return s;
 }
 
+void footprint_box(const RobotModel& robot, double& x_min, double& x_max, double& y_min, double& y_max) {
+  x_min = y_min = 1e9;
+  x_max = y_max = -1e9;
+  auto add = [&](const Eigen::Vector3d& p) {
+    x_min = std::min(x_min, p.x()), x_max = std::max(x_max, p.x());
+    y_min = std::min(y_min, p.y()), y_max = std::max(y_max, p.y());
+  };
+  for (const RobotLink& l : robot.links) {
+    const auto it = robot.X_RL.find(l.name);
+    if (it == robot.X_RL.end()) continue;
+    for (const Shape& s : l.collision) {
+      const Eigen::Isometry3d X = it->second * s.X_LG;
+      const Geometry& g = s.geometry;
+      if (g.type == Geometry::Type::Mesh) {
+        if (g.mesh)
+          for (const Eigen::Vector3f& v : g.mesh->vertices) add(X * v.cast<double>());
+        continue;
+      }
+      // Box corners; cylinders and spheres by their bounding boxes (about z for a cylinder).
+      const Eigen::Vector3d h = g.type == Geometry::Type::Box        ? Eigen::Vector3d(g.size / 2)
+                                : g.type == Geometry::Type::Cylinder ? Eigen::Vector3d(g.radius, g.radius, g.length / 2)
+                                                                     : Eigen::Vector3d::Constant(g.radius);
+      for (int k = 0; k < 8; ++k) add(X * Eigen::Vector3d(k & 1 ? h.x() : -h.x(), k & 2 ? h.y() : -h.y(), k & 4 ? h.z() : -h.z()));
+    }
+  }
+  RLNAV_CHECK(x_max > x_min && y_max > y_min);
+}
+
 double footprint_radius(const RobotModel& robot) {
   double r = 0;
   for (const RobotLink& l : robot.links) {
@@ -109,6 +137,7 @@ RobotEnv::RobotEnv(std::vector<Scenario> scenarios, RobotEnvConfig cfg) : cfg_(s
     rig->perception = std::make_unique<Perception>(*rig->sensors, *rig->sim, cfg_.state);
     SafetyConfig sc = cfg_.safety;
     sc.radius_m = radius;
+    footprint_box(*rig->sc.robot, sc.x_min, sc.x_max, sc.y_min, sc.y_max);
     rig->safety = std::make_unique<SafetyFilter>(w.map, sc, cfg_.physics.limits);
     rig->world_field = GeodesicField(rig->plan, w.goal);
     rig->X_RS = rig->sc.robot->X_RL.at(rig->sc.sensors.lidar.frame);

@@ -52,6 +52,8 @@ struct RobotEnvConfig {
 // The Burger's footprint: the radius of the circle about the base frame that holds every
 // collision shape's horizontal extent.
 double footprint_radius(const RobotModel& robot);
+// Its horizontal bounding rectangle in the base frame.
+void footprint_box(const RobotModel& robot, double& x_min, double& x_max, double& y_min, double& y_max);
 
 class RobotEnv final : public Env {
  public:

@@ -35,14 +35,19 @@ double SafetyFilter::wall_distance(double x, double y, double reach) const {
   return std::sqrt(best);
 }
 
-double SafetyFilter::point_distance(double x, double y) const {
-  double best = 1e18;
+// Distance from a point, given relative to a pose, to the footprint rectangle (0 inside).
+static double to_rect(const SafetyConfig& c, double dx, double dy, double cth, double sth) {
+  const double lx = cth * dx + sth * dy, ly = -sth * dx + cth * dy;
+  const double ex = std::max({c.x_min - lx, 0.0, lx - c.x_max}), ey = std::max({c.y_min - ly, 0.0, ly - c.y_max});
+  return std::sqrt(ex * ex + ey * ey);
+}
+
+double SafetyFilter::point_distance(double x, double y, double yaw) const {
+  double best = 1e9;
+  const double ct = std::cos(yaw), st = std::sin(yaw);
   for (const auto* v : {&still_, &moving_})
-    for (std::size_t k = 0; k + 1 < v->size(); k += 2) {
-      const double dx = (*v)[k] - x, dy = (*v)[k + 1] - y;
-      best = std::min(best, dx * dx + dy * dy);
-    }
-  return std::sqrt(best);
+    for (std::size_t k = 0; k + 1 < v->size(); k += 2) best = std::min(best, to_rect(c_, (*v)[k] - x, (*v)[k + 1] - y, ct, st));
+  return best;
 }
 
 bool SafetyFilter::hits_wall(double x, double y, double r) const {
@@ -70,7 +75,7 @@ double SafetyFilter::score(const PlanarPose& pose, double v0, double w0, double 
   // Already inside the margin (pushed there, or started there): an arc may not get closer than now.
   const double want = c_.radius_m + c_.margin_m;
   const double rw = std::min(want, wall_distance(pose.x, pose.y, want) - 1e-3);
-  const double rp = std::max(0.0, std::min(want, point_distance(pose.x, pose.y) - 1e-3));
+  const double rp = std::max(0.0, std::min(c_.margin_m, point_distance(pose.x, pose.y, pose.yaw) - 1e-3));
   double x = pose.x, y = pose.y, th = pose.yaw, cv = v0, cw = w0;
   double worst = 1e9;
   const int n = static_cast<int>(std::ceil(c_.horizon_s / c_.dt - 1e-9));
@@ -82,17 +87,11 @@ double SafetyFilter::score(const PlanarPose& pose, double v0, double w0, double 
     y += cv * c_.dt * std::sin(mid);
     th += cw * c_.dt;
     if (rw > 0) worst = std::min(worst, wall_distance(x, y, rw + 0.01) - rw);
-    const double rm = rp + c_.obstacle_speed * i * c_.dt;
-    double ds = 1e18, dm = 1e18;
-    for (std::size_t k = 0; k + 1 < still_.size(); k += 2) {
-      const double dx = still_[k] - x, dy = still_[k + 1] - y;
-      ds = std::min(ds, dx * dx + dy * dy);
-    }
-    for (std::size_t k = 0; k + 1 < moving_.size(); k += 2) {
-      const double dx = moving_[k] - x, dy = moving_[k + 1] - y;
-      dm = std::min(dm, dx * dx + dy * dy);
-    }
-    worst = std::min({worst, std::sqrt(ds) - rp, std::sqrt(dm) - rm});
+    const double ct = std::cos(th), st = std::sin(th), rm = rp + c_.obstacle_speed * i * c_.dt;
+    for (std::size_t k = 0; k + 1 < still_.size(); k += 2)
+      worst = std::min(worst, to_rect(c_, still_[k] - x, still_[k + 1] - y, ct, st) - rp);
+    for (std::size_t k = 0; k + 1 < moving_.size(); k += 2)
+      worst = std::min(worst, to_rect(c_, moving_[k] - x, moving_[k + 1] - y, ct, st) - rm);
     if (stop_early && worst < 0) return worst;
   }
   return worst;

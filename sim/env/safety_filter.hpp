@@ -19,7 +19,10 @@ namespace rlnav {
 struct SafetyConfig {
   double horizon_s = 0.4;
   double dt = 0.05;                  // arc sampling
-  double radius_m = 0.12;            // footprint circle about the base frame
+  double radius_m = 0.12;            // footprint circle about the base frame (for the map's walls)
+  // The footprint's rectangle in the base frame (for scan points: exact under rotation, where a
+  // square chassis sweeps its corners).
+  double x_min = -0.12, x_max = 0.12, y_min = -0.12, y_max = 0.12;
   double margin_m = 0.05;           // covers the pose estimate's drift over a long episode (a few cm)
   double obstacle_speed = 0.11;      // m/s: unmapped points may move this fast towards the arc
 };
@@ -40,7 +43,8 @@ class SafetyFilter {
   bool hits_wall(double x, double y, double r) const;
   // Distance to the nearest known wall within `reach` (reach when none), and to the nearest point.
   double wall_distance(double x, double y, double reach) const;
-  double point_distance(double x, double y) const;
+  // Distance from the footprint rectangle at (x, y, yaw) to the nearest point.
+  double point_distance(double x, double y, double yaw) const;
   std::size_t num_points() const { return (still_.size() + moving_.size()) / 2; }
 
  private:

@@ -60,6 +60,19 @@ TEST(SafetyFilter, SeenObstaclePointsAreAvoidedWithTheirPossibleMotion) {
   EXPECT_FALSE(f.safe(p, 0.0, 0.0, 0.2, 0.0));
 }
 
+TEST(SafetyFilter, TurningInPlaceSweepsTheFootprintsCorners) {
+  const GridMap m = box_room();
+  SafetyConfig c = cfg();
+  c.x_min = -0.10, c.x_max = 0.04, c.y_min = -0.07, c.y_max = 0.07;  // a Burger-like chassis
+  SafetyFilter f(m, c, DiffDriveLimits{});
+  const PlanarPose p{0.9, 1.0, 0.0};
+  f.set_points({0.97, 1.0});  // 0.03 m ahead of the front face: clear
+  EXPECT_TRUE(f.safe(p, 0.0, 0.0, 0.0, 0.0));
+  // A quarter turn brings the chassis' long side, 0.07 m out, over a point 0.07 m ahead of the centre.
+  EXPECT_FALSE(f.safe(p, 0.0, 0.0, 0.0, 2.0));
+  EXPECT_NEAR(f.point_distance(p.x, p.y, p.yaw), 0.03, 1e-12);
+}
+
 TEST(SafetyFilter, InsideTheMarginOnlyArcsThatGetNoCloserAreSafe) {
   const GridMap m = box_room();
   const SafetyFilter f(m, cfg(), DiffDriveLimits{});
