@@ -35,13 +35,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Algorithm {
-  std::string name;
-  std::string config;                  // file in the configs folder
-  std::vector<std::string> overrides;  // --set for ablations
-  std::string what;                    // one line for the report
-};
-
 // The comparison. Ablations turn one improved-DDPG component off at a time.
 std::vector<Algorithm> paper_algorithms() {
   const std::string imp = "grid_improved_ddpg.yaml";
@@ -132,6 +125,25 @@ std::string fmt(double v, int prec = 3) {
 }
 
 }  // namespace
+
+std::vector<Job> training_jobs(const std::vector<Algorithm>& algos, const ReproduceOptions& o, const std::string& configs) {
+  const std::string& exe = o.rlnav_exe;
+  if (exe.empty() || !fs::exists(exe)) throw std::runtime_error("the rlnav executable to run was not found: '" + exe + "'");
+  std::vector<Job> jobs;
+  for (const auto& a : algos)
+    for (int s = 0; s < o.seeds; ++s) {
+      Job j;
+      j.label = a.name;
+      j.seed = s;
+      j.dir = (fs::path(o.out) / "runs" / a.name / ("seed" + std::to_string(s))).string();
+      fs::create_directories(fs::path(j.dir).parent_path());
+      j.argv = {exe, "run", configs + "/" + a.config, "--seed", std::to_string(s), "--out", j.dir, "--quiet"};
+      for (const auto& ov : a.overrides) j.argv.insert(j.argv.end(), {"--set", ov});
+      if (o.episodes > 0) j.argv.insert(j.argv.end(), {"--set", "train.episodes=" + std::to_string(o.episodes)});
+      jobs.push_back(std::move(j));
+    }
+  return jobs;
+}
 
 std::vector<std::string> run_jobs(std::vector<Job>& todo, int jobs) {
   std::map<pid_t, Job*> running;
@@ -229,21 +241,7 @@ int reproduce_paper(const ReproduceOptions& o) {
   if (ec) throw InputError(o.out + ": cannot create (" + ec.message() + ")");
   write_file_atomic(out / ".rlnav-reproduce", "written by rlnav reproduce paper\n");
 
-  const std::string exe = o.rlnav_exe;
-  if (exe.empty() || !fs::exists(exe)) throw std::runtime_error("the rlnav executable to run was not found: '" + exe + "'");
-  std::vector<Job> jobs;
-  for (const auto& a : algos)
-    for (int s = 0; s < o.seeds; ++s) {
-      Job j;
-      j.label = a.name;
-      j.seed = s;
-      j.dir = (out / "runs" / a.name / ("seed" + std::to_string(s))).string();
-      fs::create_directories(fs::path(j.dir).parent_path());
-      j.argv = {exe, "run", configs + "/" + a.config, "--seed", std::to_string(s), "--out", j.dir, "--quiet"};
-      for (const auto& ov : a.overrides) j.argv.insert(j.argv.end(), {"--set", ov});
-      if (o.episodes > 0) j.argv.insert(j.argv.end(), {"--set", "train.episodes=" + std::to_string(o.episodes)});
-      jobs.push_back(std::move(j));
-    }
+  std::vector<Job> jobs = training_jobs(algos, o, configs);
   const int par = o.jobs > 0 ? o.jobs : std::max(1, static_cast<int>(::sysconf(_SC_NPROCESSORS_ONLN)));
   std::fprintf(stderr, "reproduce: %zu algorithms x %d seeds = %zu runs, %d at a time, into %s\n", algos.size(), o.seeds,
                jobs.size(), par, o.out.c_str());

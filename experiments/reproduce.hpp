@@ -24,6 +24,14 @@ int reproduce_paper(const ReproduceOptions& o);
 // each run then evaluated on 100 episodes of the world's start and goal and 100 random pairs.
 int reproduce_physics(const ReproduceOptions& o);
 
+// One algorithm of a comparison: a config of the configs folder plus --set overrides.
+struct Algorithm {
+  std::string name;
+  std::string config;                  // file in the configs folder
+  std::vector<std::string> overrides;  // --set for ablations
+  std::string what;                    // one line for the report
+};
+
 // One child process of a study: argv[0] is an executable; stdout and stderr go to `log`
 // (default dir + ".log").
 struct Job {
@@ -34,6 +42,8 @@ struct Job {
 };
 // Runs the jobs, at most `jobs` at a time, with progress on stderr; returns the failures.
 std::vector<std::string> run_jobs(std::vector<Job>& todo, int jobs);
+// `rlnav run` jobs for every algorithm and seed 0..seeds-1, into out/runs/<algorithm>/seed<N>.
+std::vector<Job> training_jobs(const std::vector<Algorithm>& algos, const ReproduceOptions& o, const std::string& configs);
 std::vector<EpisodeRow> read_episodes(const std::string& file);
 // A python3 with matplotlib ($RLNAV_PYTHON, /usr/bin/python3, python3), or empty.
 std::string find_python();

@@ -25,13 +25,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Algo {
-  std::string name, config;
-  std::vector<std::string> overrides;
-  std::string what;
-};
-
-std::vector<Algo> physics_algorithms() {
+std::vector<Algorithm> physics_algorithms() {
   const std::string imp = "physics_improved_ddpg.yaml";
   return {
       {"ddpg", "physics_ddpg.yaml", {}, "plain DDPG (geodesic progress reward, no a priori knowledge)"},
@@ -75,7 +69,7 @@ int reproduce_physics(const ReproduceOptions& o) {
     throw std::runtime_error("no python3 with matplotlib found (install Debian's python3-matplotlib, or set RLNAV_PYTHON)");
   if (find_ffmpeg().empty())
     throw InputError("ffmpeg not found (install Debian's ffmpeg, or point RLNAV_FFMPEG at one): the report's video needs it");
-  std::vector<Algo> algos;
+  std::vector<Algorithm> algos;
   for (const auto& n : o.only) {
     bool known = false;
     for (const auto& a : physics_algorithms()) known |= a.name == n;
@@ -98,22 +92,8 @@ int reproduce_physics(const ReproduceOptions& o) {
   fs::create_directories(out / "runs", ec);
   if (ec) throw InputError(o.out + ": cannot create (" + ec.message() + ")");
   write_file_atomic(out / ".rlnav-reproduce", "written by rlnav reproduce physics\n");
-  const std::string exe = o.rlnav_exe;
-  if (exe.empty() || !fs::exists(exe)) throw std::runtime_error("the rlnav executable to run was not found: '" + exe + "'");
-
-  std::vector<Job> runs;
-  for (const auto& a : algos)
-    for (int s = 0; s < o.seeds; ++s) {
-      Job j;
-      j.label = a.name;
-      j.seed = s;
-      j.dir = (out / "runs" / a.name / ("seed" + std::to_string(s))).string();
-      fs::create_directories(fs::path(j.dir).parent_path());
-      j.argv = {exe, "run", configs + "/" + a.config, "--seed", std::to_string(s), "--out", j.dir, "--quiet"};
-      for (const auto& ov : a.overrides) j.argv.insert(j.argv.end(), {"--set", ov});
-      if (o.episodes > 0) j.argv.insert(j.argv.end(), {"--set", "train.episodes=" + std::to_string(o.episodes)});
-      runs.push_back(std::move(j));
-    }
+  const std::string& exe = o.rlnav_exe;
+  std::vector<Job> runs = training_jobs(algos, o, configs);
   const int par = o.jobs > 0 ? o.jobs : std::max(1, static_cast<int>(::sysconf(_SC_NPROCESSORS_ONLN)));
   std::fprintf(stderr, "reproduce physics: %zu algorithms x %d seeds = %zu runs, %d at a time, into %s\n", algos.size(),
                o.seeds, runs.size(), par, o.out.c_str());

@@ -40,13 +40,10 @@ Scenario load_scenario(const std::string& world_file, const std::string& robot_o
   return s;
 }
 
-void footprint_box(const RobotModel& robot, double& x_min, double& x_max, double& y_min, double& y_max) {
-  x_min = y_min = 1e9;
-  x_max = y_max = -1e9;
-  auto add = [&](const Eigen::Vector3d& p) {
-    x_min = std::min(x_min, p.x()), x_max = std::max(x_max, p.x());
-    y_min = std::min(y_min, p.y()), y_max = std::max(y_max, p.y());
-  };
+// Every collision shape's extreme points in the base frame: box corners, the corners of a
+// cylinder's or sphere's bounding box (conservative), mesh vertices.
+static std::vector<Eigen::Vector3d> collision_points(const RobotModel& robot) {
+  std::vector<Eigen::Vector3d> pts;
   for (const RobotLink& l : robot.links) {
     const auto it = robot.X_RL.find(l.name);
     if (it == robot.X_RL.end()) continue;
@@ -55,49 +52,31 @@ void footprint_box(const RobotModel& robot, double& x_min, double& x_max, double
       const Geometry& g = s.geometry;
       if (g.type == Geometry::Type::Mesh) {
         if (g.mesh)
-          for (const Eigen::Vector3f& v : g.mesh->vertices) add(X * v.cast<double>());
+          for (const Eigen::Vector3f& v : g.mesh->vertices) pts.push_back(X * v.cast<double>());
         continue;
       }
-      // Box corners; cylinders and spheres by their bounding boxes (about z for a cylinder).
       const Eigen::Vector3d h = g.type == Geometry::Type::Box        ? Eigen::Vector3d(g.size / 2)
                                 : g.type == Geometry::Type::Cylinder ? Eigen::Vector3d(g.radius, g.radius, g.length / 2)
                                                                      : Eigen::Vector3d::Constant(g.radius);
-      for (int k = 0; k < 8; ++k) add(X * Eigen::Vector3d(k & 1 ? h.x() : -h.x(), k & 2 ? h.y() : -h.y(), k & 4 ? h.z() : -h.z()));
+      for (int k = 0; k < 8; ++k) pts.push_back(X * Eigen::Vector3d(k & 1 ? h.x() : -h.x(), k & 2 ? h.y() : -h.y(), k & 4 ? h.z() : -h.z()));
     }
   }
-  RLNAV_CHECK(x_max > x_min && y_max > y_min);
+  RLNAV_CHECK(!pts.empty());
+  return pts;
+}
+
+void footprint_box(const RobotModel& robot, double& x_min, double& x_max, double& y_min, double& y_max) {
+  x_min = y_min = 1e9;
+  x_max = y_max = -1e9;
+  for (const Eigen::Vector3d& p : collision_points(robot)) {
+    x_min = std::min(x_min, p.x()), x_max = std::max(x_max, p.x());
+    y_min = std::min(y_min, p.y()), y_max = std::max(y_max, p.y());
+  }
 }
 
 double footprint_radius(const RobotModel& robot) {
   double r = 0;
-  for (const RobotLink& l : robot.links) {
-    const auto it = robot.X_RL.find(l.name);
-    if (it == robot.X_RL.end()) continue;
-    for (const Shape& s : l.collision) {
-      const Eigen::Isometry3d X = it->second * s.X_LG;
-      const Geometry& g = s.geometry;
-      const double c = std::hypot(X.translation().x(), X.translation().y());
-      switch (g.type) {
-        case Geometry::Type::Box:
-          for (int k = 0; k < 8; ++k) {
-            const Eigen::Vector3d p = X * Eigen::Vector3d((k & 1 ? 0.5 : -0.5) * g.size.x(), (k & 2 ? 0.5 : -0.5) * g.size.y(),
-                                                          (k & 4 ? 0.5 : -0.5) * g.size.z());
-            r = std::max(r, std::hypot(p.x(), p.y()));
-          }
-          break;
-        case Geometry::Type::Cylinder: r = std::max(r, c + std::hypot(g.radius, g.length / 2)); break;
-        case Geometry::Type::Sphere: r = std::max(r, c + g.radius); break;
-        case Geometry::Type::Mesh:
-          if (g.mesh)
-            for (const Eigen::Vector3f& v : g.mesh->vertices) {
-              const Eigen::Vector3d p = X * v.cast<double>();
-              r = std::max(r, std::hypot(p.x(), p.y()));
-            }
-          break;
-      }
-    }
-  }
-  RLNAV_CHECK(r > 0);
+  for (const Eigen::Vector3d& p : collision_points(robot)) r = std::max(r, std::hypot(p.x(), p.y()));
   return r;
 }
 

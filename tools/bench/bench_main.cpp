@@ -222,26 +222,39 @@ void BM_SenseAll(benchmark::State& st) {
 }
 BENCHMARK(BM_SenseAll)->Unit(benchmark::kMicrosecond);
 
+// The shipped improved-DDPG physics config's env and learner, stepping with resets between episodes.
+struct PhysicsAgent {
+  exp::RunConfig cfg = exp::load_run_config(src("experiments/paper/physics_improved_ddpg.yaml"));
+  std::unique_ptr<Env> env = exp::make_env(cfg);
+  std::unique_ptr<agent::Learner> learner = exp::make_learner(cfg, env->spec());
+  std::vector<float> obs = *env->reset(1).obs;
+  EnvAction a;
+  std::uint64_t ep = 1;
+  // One agent step; with learn, exploration and the transition (and its update) too.
+  void step(bool learn) {
+    const agent::Observation o{-1, obs.data(), static_cast<int>(obs.size())};
+    const agent::Action act = learner->act(o, learn);
+    a.value.assign(act.value.data(), act.value.data() + act.value.size());
+    const TimeStep ts = env->step(a);
+    if (learn)
+      learner->observe(o, act, ts.reward, {-1, ts.obs->data(), static_cast<int>(ts.obs->size())}, ts.terminated, ts.truncated);
+    obs = *ts.obs;
+  }
+  void reset_if_done() {
+    if (env->done()) obs = *env->reset(++ep).obs;
+  }
+};
+
 // One full physics-tier agent step in paper30: the actor's forward pass on the observation, the
 // a priori filter's check, physics substeps with IMU sampling, every sensor, odometry, the EKF,
 // the state vector and the task's reward. The shipped improved-DDPG config's env and sizes.
 void BM_EnvStep(benchmark::State& st) {
-  auto cfg = exp::load_run_config(src("experiments/paper/physics_improved_ddpg.yaml"));
-  auto env = exp::make_env(cfg);
-  auto learner = exp::make_learner(cfg, env->spec());
-  TimeStep ts = env->reset(1);
-  std::vector<float> obs = *ts.obs;
-  EnvAction a;
-  std::uint64_t ep = 1;
+  PhysicsAgent p;
   for (auto _ : st) {
-    const agent::Action act = learner->act({-1, obs.data(), static_cast<int>(obs.size())}, false);
-    a.value.assign(act.value.data(), act.value.data() + act.value.size());
-    ts = env->step(a);
-    obs = *ts.obs;
-    if (env->done()) {
+    p.step(false);
+    if (p.env->done()) {
       st.PauseTiming();
-      ts = env->reset(++ep);
-      obs = *ts.obs;
+      p.reset_if_done();
       st.ResumeTiming();
     }
   }
@@ -252,27 +265,15 @@ BENCHMARK(BM_EnvStep)->Unit(benchmark::kMicrosecond);
 // BM_EnvStep plus what training adds: exploration noise, storing the transition and one DDPG
 // update (prioritized replay) at the shipped config's sizes, past the warm-up.
 void BM_TrainStep(benchmark::State& st) {
-  auto cfg = exp::load_run_config(src("experiments/paper/physics_improved_ddpg.yaml"));
-  auto env = exp::make_env(cfg);
-  auto learner = exp::make_learner(cfg, env->spec());
-  TimeStep ts = env->reset(1);
-  std::vector<float> obs = *ts.obs;
-  EnvAction a;
-  std::uint64_t ep = 1;
-  auto one = [&] {
-    const agent::Observation o{-1, obs.data(), static_cast<int>(obs.size())};
-    const agent::Action act = learner->act(o, true);
-    a.value.assign(act.value.data(), act.value.data() + act.value.size());
-    ts = env->step(a);
-    learner->observe(o, act, ts.reward, {-1, ts.obs->data(), static_cast<int>(ts.obs->size())}, ts.terminated, ts.truncated);
-    obs = *ts.obs;
-    if (env->done()) {
-      ts = env->reset(++ep);
-      obs = *ts.obs;
-    }
-  };
-  for (int i = 0; i < cfg.agent.ddpg.warmup + 10; ++i) one();
-  for (auto _ : st) one();
+  PhysicsAgent p;
+  for (int i = 0; i < p.cfg.agent.ddpg.warmup + 10; ++i) {
+    p.step(true);
+    p.reset_if_done();
+  }
+  for (auto _ : st) {
+    p.step(true);
+    p.reset_if_done();
+  }
   st.counters["steps/s"] = benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_TrainStep)->Unit(benchmark::kMicrosecond);
