@@ -339,10 +339,10 @@ LoadedRun load_checkpoint(const std::string& checkpoint, const std::vector<std::
     r.cfg.worlds.clear();
     for (const auto& w : worlds) r.cfg.worlds.push_back(fs::absolute(w).lexically_normal().string());
   }
-  if (random_pairs) {
-    if (r.cfg.tier != "physics") throw InputError("--random-pairs: only for physics-tier runs (the grid tier has one start)");
-    r.cfg.robot.starts.random = true;
-  }
+  if (random_pairs && r.cfg.tier != "physics")
+    throw InputError("--random-pairs: only for physics-tier runs (the grid tier has one start)");
+  // The world's start and goal unless asked for pairs, whatever the run trained on.
+  r.cfg.robot.starts.random = random_pairs;
   r.env = make_env(r.cfg);
   r.learner = make_learner(r.cfg, r.env->spec());
   std::istringstream in(read_text_file(checkpoint));

@@ -67,7 +67,8 @@ EvalSummary evaluate(Env& env, agent::Learner& learner, int episodes, std::uint6
                      const std::string& record_dir = {}, int record = 0);
 
 // A run's checkpoint with its folder's config: the env (on `worlds` instead of the run's when
-// given; random start pairs when asked) and the learner with the checkpoint's state. InputError
+// given; the worlds' start and goal, or random start pairs when asked, whatever the run trained
+// on) and the learner with the checkpoint's state. InputError
 // when they do not fit (the sizes named).
 struct LoadedRun {
   RunConfig cfg;
