@@ -13,7 +13,7 @@ const std::vector<std::string>& episode_columns() {
       "episode",          "steps",        "return",           "success",     "collision",
       "illegal_actions",  "filtered_actions", "path_length",  "epsilon",     "eval_success",
       "eval_path_length", "eval_return",  "eval_steps",  "eval_collision", "outcome", "path_m", "time_s", "spl",
-      "eval_outcome", "eval_path_m", "eval_time_s", "eval_spl", "wall_time_s", "cpu_time_s"};
+      "eval_outcome", "eval_path_m", "eval_time_s", "eval_spl", "eval_reference_m", "wall_time_s", "cpu_time_s"};
   return c;
 }
 
@@ -56,6 +56,7 @@ std::string csv_row(const EpisodeRow& r) {
   add(r.evaluated ? num(r.eval_path_m) : "");
   add(r.evaluated ? num(r.eval_time_s) : "");
   add(r.evaluated ? num(r.eval_spl) : "");
+  add(r.evaluated ? num(r.eval_reference_m) : "");
   add(num(r.wall_time_s));
   add(num(r.cpu_time_s));
   return s + "\n";
@@ -94,7 +95,9 @@ RunMetrics compute_metrics(const std::vector<EpisodeRow>& rows, double reference
     ++evals;
     if (rows[i].eval_success) {
       ++succ;
-      path += rows[i].eval_path_m;
+      // Against the episode's own route where known (random pairs), else the run's.
+      const double ref = rows[i].eval_reference_m;
+      path += ref > 0 && ref != reference_m ? rows[i].eval_path_m / ref * reference_m : rows[i].eval_path_m;
     }
   }
   m.final_success = evals ? static_cast<double>(succ) / evals : 0.0;

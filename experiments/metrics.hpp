@@ -30,6 +30,7 @@ struct EpisodeRow {
   double eval_path_m = 0.0;
   double eval_time_s = 0.0;
   double eval_spl = 0.0;
+  double eval_reference_m = 0.0;  // the evaluated episode's reference route (random pairs differ)
   double wall_time_s = 0.0;  // timing columns: excluded from determinism checks
   double cpu_time_s = 0.0;
 };

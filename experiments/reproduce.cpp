@@ -108,6 +108,7 @@ std::vector<EpisodeRow> read_episodes(const std::string& file) {
     r.eval_path_m = num("eval_path_m");
     r.eval_time_s = num("eval_time_s");
     r.eval_spl = num("eval_spl");
+    r.eval_reference_m = num("eval_reference_m");
     r.wall_time_s = num("wall_time_s");
     r.cpu_time_s = num("cpu_time_s");
     rows.push_back(r);

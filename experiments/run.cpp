@@ -255,6 +255,7 @@ RunResult run_training(const RunConfig& cfg, const RunOptions& opt) {
       row.eval_path_m = ev.path_m;
       row.eval_time_s = ev.time_s;
       row.eval_spl = spl(ev.success(), eref, ev.path_m);
+      row.eval_reference_m = eref;
     }
     stats.clear();
     learner->drain_stats(stats);
