@@ -50,23 +50,6 @@ double SafetyFilter::point_distance(double x, double y, double yaw) const {
   return best;
 }
 
-bool SafetyFilter::hits_wall(double x, double y, double r) const {
-  const GridMap& m = map_;
-  const int x0 = static_cast<int>(std::floor((x - r - m.origin_x) / m.resolution));
-  const int x1 = static_cast<int>(std::floor((x + r - m.origin_x) / m.resolution));
-  const int y0 = static_cast<int>(std::floor((y - r - m.origin_y) / m.resolution));
-  const int y1 = static_cast<int>(std::floor((y + r - m.origin_y) / m.resolution));
-  for (int cy = y0; cy <= y1; ++cy)
-    for (int cx = x0; cx <= x1; ++cx) {
-      if (m.free(cx, cy)) continue;  // off the map counts as a wall
-      const double bx = m.origin_x + cx * m.resolution, by = m.origin_y + cy * m.resolution;
-      const double dx = std::max({bx - x, 0.0, x - (bx + m.resolution)});
-      const double dy = std::max({by - y, 0.0, y - (by + m.resolution)});
-      if (dx * dx + dy * dy < r * r) return true;
-    }
-  return false;
-}
-
 static double approach(double x, double target, double max_step) {
   return x + std::clamp(target - x, -max_step, max_step);
 }

@@ -39,8 +39,6 @@ class SafetyFilter {
   // The arc's least clearance beyond the required one (m): >= 0 exactly when safe. With
   // stop_early, returns at the first violation (any negative value).
   double score(const PlanarPose& pose, double v0, double w0, double v, double w, bool stop_early = false) const;
-  // A known wall within the footprint (plus margin) at (x, y).
-  bool hits_wall(double x, double y, double r) const;
   // Distance to the nearest known wall within `reach` (reach when none), and to the nearest point.
   double wall_distance(double x, double y, double reach) const;
   // Distance from the footprint rectangle at (x, y, yaw) to the nearest point.
