@@ -184,7 +184,8 @@ RunConfig parse_run_config(YAML::Node node, const std::string& file) {
     auto only = [&](const char* k, bool physics_key) {
       if (e.has(k) && physics_key != phys) e.fail(k, std::string("only for the ") + (physics_key ? "physics" : "grid") + " tier");
     };
-    for (const char* k : {"worlds", "starts", "reverse", "route_hint", "route_ahead_m", "lidar_sectors"}) only(k, true);
+    for (const char* k : {"worlds", "starts", "reverse", "route_hint", "route_ahead_m", "lidar_sectors", "lidar_motion"})
+      only(k, true);
     only("tabular_state", false);
     const std::string ts = e.get_string("tabular_state", "cell_phase");
     if (ts == "cell_phase") c.tabular_state = TabularState::CellPhase;
@@ -213,6 +214,7 @@ RunConfig parse_run_config(YAML::Node node, const std::string& file) {
     }
     r.reverse = e.get_bool("reverse", r.reverse);
     r.route_hint = e.get_bool("route_hint", r.route_hint);
+    r.lidar_motion = e.get_bool("lidar_motion", r.lidar_motion);
     r.route_ahead_m = positive(e, "route_ahead_m", r.route_ahead_m);
     if (r.route_ahead_m > 100) e.fail("route_ahead_m", "must be at most 100 metres");
     r.state.lidar_sectors = count(e, "lidar_sectors", r.state.lidar_sectors, 1, 360);

@@ -19,7 +19,7 @@ constexpr double kPlanClearance = 0.05;
 double wrap(double a) { return std::remainder(a, 2 * kPi); }
 
 bool unit_interval(const std::string& n) {
-  return n.rfind("lidar_", 0) == 0 || n.rfind("us_", 0) == 0 || n == "goal_dist" || n == "route_dist";
+  return n.rfind("lidar_s", 0) == 0 || n.rfind("us_", 0) == 0 || n == "goal_dist" || n == "route_dist";
 }
 
 }  // namespace
@@ -140,6 +140,14 @@ RobotEnv::RobotEnv(std::vector<Scenario> scenarios, RobotEnvConfig cfg) : cfg_(s
   spec_.tier = "physics";
   spec_.observation.names = names0;
   if (cfg_.route_hint) spec_.observation.names.insert(spec_.observation.names.end(), {"route_dist", "route_sin", "route_cos"});
+  if (cfg_.lidar_motion) {
+    if (!cfg_.state.lidar) throw InputError("env.lidar_motion: needs the lidar sectors in the state");
+    for (int k = 0; k < cfg_.state.lidar_sectors; ++k) {
+      char b[32];
+      std::snprintf(b, sizeof b, "lidar_d%02d", k);
+      spec_.observation.names.push_back(b);
+    }
+  }
   for (const auto& n : spec_.observation.names) {
     spec_.observation.low.push_back(unit_interval(n) ? 0.0f : -1.0f);
     spec_.observation.high.push_back(1.0f);
@@ -189,6 +197,8 @@ void RobotEnv::begin_episode(const PlanarPose& start, CellXY goal_cell, std::uin
   for (CellXY c : R.field.route(w.map.cell_at(start.x, start.y))) route_.push_back({w.map.center_x(c.x), w.map.center_y(c.y), 0});
   if (!route_.empty()) route_.front() = start;
   route_i_ = 0;
+  sector_history_.clear();
+  history_i_ = 0;
   steps_ = 0;
   path_m_ = 0;
   done_ = false;
@@ -410,6 +420,16 @@ TimeStep RobotEnv::observe() {
     obs_[st.size()] = static_cast<float>(std::hypot(px - e.x, py - e.y) / (cfg_.route_ahead_m + R.sc.world->map.resolution * 2));
     obs_[st.size() + 1] = static_cast<float>(std::sin(b));
     obs_[st.size() + 2] = static_cast<float>(std::cos(b));
+  }
+  if (cfg_.lidar_motion) {
+    constexpr std::size_t kSteps = 5;
+    const std::size_t K = static_cast<std::size_t>(cfg_.state.lidar_sectors), at = obs_.size() - K;
+    std::vector<float> now(obs_.begin(), obs_.begin() + static_cast<std::ptrdiff_t>(K));
+    if (sector_history_.empty()) sector_history_.assign(kSteps, now);
+    const std::vector<float>& old = sector_history_[history_i_];
+    for (std::size_t k = 0; k < K; ++k) obs_[at + k] = std::clamp(20.0f * (now[k] - old[k]), -1.0f, 1.0f);
+    sector_history_[history_i_] = std::move(now);
+    history_i_ = (history_i_ + 1) % kSteps;
   }
   for (std::size_t i = 0; i < obs_.size(); ++i) {
     // A non-finite estimate would poison a learner: clamp and keep finite.

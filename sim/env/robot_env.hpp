@@ -44,6 +44,9 @@ struct RobotEnvConfig {
   // EKF pose): its distance / ahead and bearing sin, cos in the robot frame.
   bool route_hint = true;
   double route_ahead_m = 0.75;
+  // How each lidar sector changed over the last 0.5 s (5 steps), x 20, clamped to [-1, 1]: a
+  // single scan cannot tell which way the moving obstacle goes.
+  bool lidar_motion = false;
   SafetyConfig safety;          // radius_m is set from the robot's footprint
   bool filter = false;
   PhysicsOptions physics;
@@ -102,6 +105,8 @@ class RobotEnv final : public Env {
   NavTask task_;
   int k_ = 0;  // the rig of this episode
   std::vector<float> obs_;
+  std::vector<std::vector<float>> sector_history_;  // ring of the last lidar_motion_steps sector vectors
+  std::size_t history_i_ = 0;
   CellXY goal_cell_;
   double goal_x_ = 0, goal_y_ = 0, reference_m_ = 0;
   std::vector<PlanarPose> route_;

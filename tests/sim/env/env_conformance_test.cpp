@@ -38,6 +38,13 @@ std::unique_ptr<Env> physics_random_pairs() {
   return std::make_unique<RobotEnv>(std::vector<Scenario>{load_scenario(test::source_dir() + "/worlds/paper30.yaml")}, c);
 }
 
+std::unique_ptr<Env> physics_lidar_motion() {
+  RobotEnvConfig c;
+  c.lidar_motion = true;
+  c.filter = true;
+  return std::make_unique<RobotEnv>(std::vector<Scenario>{load_scenario(test::source_dir() + "/worlds/paper30.yaml")}, c);
+}
+
 EnvAction random_action(const EnvSpec& s, Rng& rng) {
   EnvAction a;
   if (s.num_actions > 0 && rng.bernoulli(0.5)) {
@@ -163,7 +170,8 @@ TEST_P(EnvConformance, TheExpertActsInTheActionBox) {
 
 INSTANTIATE_TEST_SUITE_P(BothTiers, EnvConformance,
                          ::testing::Values(Case{"grid", grid}, Case{"physics", physics},
-                                           Case{"physics_random_pairs", physics_random_pairs}),
+                                           Case{"physics_random_pairs", physics_random_pairs},
+                                           Case{"physics_lidar_motion", physics_lidar_motion}),
                          [](const ::testing::TestParamInfo<Case>& i) { return std::string(i.param.name); });
 
 }  // namespace rlnav

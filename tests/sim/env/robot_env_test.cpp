@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "sim/sim_test_util.hpp"
@@ -149,6 +150,28 @@ TEST(RobotEnv, RewardTermsAddUpAndProgressIsGeodesic) {
   // Straight east towards a goal straight east: geodesic progress = distance driven.
   EXPECT_NEAR(t.progress, 2.0 * 0.2108 * 0.1, 0.004);
   EXPECT_GT(env.sim().pose().x, p0.x + 0.2);
+}
+
+TEST(RobotEnv, LidarMotionIsTheSectorsChangeOverHalfASecond) {
+  const auto s = room();
+  RobotEnvConfig c;
+  c.lidar_motion = true;
+  RobotEnv env({s}, c);
+  const auto& names = env.spec().observation.names;
+  ASSERT_EQ(names.back(), "lidar_d23");
+  const std::size_t d0 = names.size() - 24;
+  env.reset(0);
+  TimeStep ts = env.place({8.0, 1.625, 0.0});  // 1.75 m from the east wall's face
+  for (std::size_t k = 0; k < 24; ++k) EXPECT_EQ((*ts.obs)[d0 + k], 0.0f);  // at rest: no change
+  std::vector<std::vector<float>> sectors;
+  for (int i = 0; i < 8; ++i) {
+    ts = env.step({-1, act(1, 0)});
+    sectors.emplace_back(ts.obs->begin(), ts.obs->begin() + 24);
+  }
+  // Driving east at the east wall: sector 0 (straight ahead) shrinks; its change over 5 steps, x 20.
+  const float expect = std::clamp(20.0f * (sectors[7][0] - sectors[2][0]), -1.0f, 1.0f);
+  EXPECT_NEAR((*ts.obs)[d0], expect, 1e-6);
+  EXPECT_LT((*ts.obs)[d0], 0.0f);
 }
 
 TEST(RobotEnv, DivergedPhysicsEndsTheEpisodeAsAnOutcome) {
