@@ -15,9 +15,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Distance from (px, py) to the axis-aligned square of cell (cx, cy).
 double to_cell(const GridMap& m, double px, double py, int cx, int cy) {
-  const double x0 = m.origin_x + cx * m.resolution, y0 = m.origin_y + cy * m.resolution;
-  const double dx = std::max({x0 - px, 0.0, px - (x0 + m.resolution)});
-  const double dy = std::max({y0 - py, 0.0, py - (y0 + m.resolution)});
+  double dx, dy;
+  m.offset_to_cell(px, py, cx, cy, dx, dy);
   return std::hypot(dx, dy);
 }
 }  // namespace

@@ -18,6 +18,18 @@ constexpr double kPlanClearance = 0.05;
 
 double wrap(double a) { return std::remainder(a, 2 * kPi); }
 
+// The filter's lattice over the action box: 9 speeds x 17 turn rates, k = speed * 17 + turn.
+constexpr int kLattice = 9 * 17;
+std::vector<float> lattice_action(int k) {
+  return {-1.0f + 0.25f * static_cast<float>(k / 17), -1.0f + 0.125f * static_cast<float>(k % 17)};
+}
+
+// A point given in the robot frame, in the world frame of the robot's pose p.
+void robot_to_world(const PlanarPose& p, double rx, double ry, double& wx, double& wy) {
+  wx = p.x + std::cos(p.yaw) * rx - std::sin(p.yaw) * ry;
+  wy = p.y + std::sin(p.yaw) * rx + std::cos(p.yaw) * ry;
+}
+
 bool unit_interval(const std::string& n) {
   return n.rfind("lidar_s", 0) == 0 || n.rfind("us_", 0) == 0 || n == "goal_dist" || n == "route_dist";
 }
@@ -215,7 +227,7 @@ TimeStep RobotEnv::reset(std::uint64_t episode_seed) {
   PlanarPose start{m.center_x(w.start.x), m.center_y(w.start.y), w.start_yaw};
   CellXY goal = w.goal;
   if (cfg_.starts.random) {
-    const double keep_off = footprint_radius(*R.sc.robot) + 0.2;
+    const double keep_off = R.safety->config().radius_m + 0.2;
     bool found = false;
     for (int attempt = 0; attempt < 1000 && !found; ++attempt) {
       const CellXY s = m.cell_of(R.candidates[rng.below(R.candidates.size())]);
@@ -258,8 +270,8 @@ void RobotEnv::update_filter_points() {
   const PlanarPose est = R.perception->ekf().pose();
   const SafetyConfig& c = R.safety->config();
   const double reach = cfg_.physics.limits.v_max * c.horizon_s + c.radius_m + c.margin_m + c.obstacle_speed * c.horizon_s + 0.1;
-  const double ox = est.x + std::cos(est.yaw) * R.X_RS.translation().x() - std::sin(est.yaw) * R.X_RS.translation().y();
-  const double oy = est.y + std::sin(est.yaw) * R.X_RS.translation().x() + std::cos(est.yaw) * R.X_RS.translation().y();
+  double ox, oy;
+  robot_to_world(est, R.X_RS.translation().x(), R.X_RS.translation().y(), ox, oy);
   const double yaw0 = est.yaw + std::atan2(R.X_RS.linear()(1, 0), R.X_RS.linear()(0, 0));
   // Every return counts: the scan is measured from the robot, so it stays right where the pose
   // estimate has drifted from the map (centimetres over a long episode). Returns no known wall
@@ -282,8 +294,8 @@ void RobotEnv::update_filter_points() {
   for (const RangeReading& u : R.sensors->ultrasonic()) {
     if (!std::isfinite(u.range) || u.range > reach) continue;
     const Eigen::Vector3d o = R.sc.robot->X_RL.at(u.frame).translation();
-    const double sx = est.x + std::cos(est.yaw) * o.x() - std::sin(est.yaw) * o.y();
-    const double sy = est.y + std::sin(est.yaw) * o.x() + std::cos(est.yaw) * o.y();
+    double sx, sy;
+    robot_to_world(est, o.x(), o.y(), sx, sy);
     const double r = std::max(u.range, 0.0), a = est.yaw + u.yaw_in_base;
     walls.push_back(sx + r * std::cos(a));
     walls.push_back(sy + r * std::sin(a));
@@ -314,17 +326,17 @@ TimeStep RobotEnv::step(const EnvAction& a) {
       // robot is steered past a wall rather than stopped in front of it (where a policy that
       // keeps pushing would stand for good).
       const std::vector<float> p = action_of(v, omega);
-      std::array<std::pair<float, int>, 9 * 17> order;
-      for (int k = 0; k < 9 * 17; ++k) {
-        const float c0 = -1.0f + 0.25f * static_cast<float>(k / 17), c1 = -1.0f + 0.125f * static_cast<float>(k % 17);
-        order[static_cast<std::size_t>(k)] = {4 * (c0 - p[0]) * (c0 - p[0]) + (c1 - p[1]) * (c1 - p[1]), k};
+      std::array<std::pair<float, int>, kLattice> order;
+      for (int k = 0; k < kLattice; ++k) {
+        const std::vector<float> c = lattice_action(k);
+        order[static_cast<std::size_t>(k)] = {4 * (c[0] - p[0]) * (c[0] - p[0]) + (c[1] - p[1]) * (c[1] - p[1]), k};
       }
       std::sort(order.begin(), order.end());
       bool found = false;
       double bv = 0, bw = 0;
       for (const auto& [d, k] : order) {
         double cv, cw;
-        command_of({-1.0f + 0.25f * static_cast<float>(k / 17), -1.0f + 0.125f * static_cast<float>(k % 17)}, cv, cw);
+        command_of(lattice_action(k), cv, cw);
         R.sim->drive().limit(cv, cw);
         if (command_safe(cv, cw)) {
           bv = cv, bw = cw;
@@ -336,9 +348,9 @@ TimeStep RobotEnv::step(const EnvAction& a) {
       if (!found) {
         double best = -1e18;
         const PlanarPose est = R.perception->ekf().pose();
-        for (int k = 0; k < 9 * 17; ++k) {
+        for (int k = 0; k < kLattice; ++k) {
           double cv, cw;
-          command_of({-1.0f + 0.25f * static_cast<float>(k / 17), -1.0f + 0.125f * static_cast<float>(k % 17)}, cv, cw);
+          command_of(lattice_action(k), cv, cw);
           R.sim->drive().limit(cv, cw);
           const double sc = R.safety->score(est, R.sim->drive().v(), R.sim->drive().omega(), cv, cw);
           if (sc > best) best = sc, bv = cv, bw = cw;
@@ -352,17 +364,13 @@ TimeStep RobotEnv::step(const EnvAction& a) {
   const PlanarPose from = R.sim->pose();
   R.sim->step(v, omega, R.sensors.get());
   ++steps_;
-  bool terminated = false, truncated = false;
-  Outcome outcome = Outcome::None;
   if (R.sim->diverged()) {
     // The last good observation stands; nothing non-finite reaches a learner.
-    outcome = Outcome::Diverged;
-    truncated = true;
     done_ = true;
     TimeStep ts;
     ts.obs = &obs_;
     ts.truncated = true;
-    info.outcome = outcome;
+    info.outcome = Outcome::Diverged;
     info.steps = steps_;
     info.path_m = path_m_;
     info.time_s = steps_ * w.control_dt;
@@ -376,6 +384,8 @@ TimeStep RobotEnv::step(const EnvAction& a) {
   update_filter_points();
   const PlanarPose to = R.sim->pose();
   path_m_ += std::hypot(to.x - from.x, to.y - from.y);
+  bool terminated = false, truncated = false;
+  Outcome outcome = Outcome::None;
   const ContactKind contact = R.sim->contacts().kind();
   if (contact == ContactKind::Obstacle) outcome = Outcome::Obstacle;
   else if (contact == ContactKind::Wall) outcome = Outcome::Wall;

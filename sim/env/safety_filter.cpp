@@ -27,9 +27,8 @@ double SafetyFilter::wall_distance(double x, double y, double reach) const {
   for (int cy = y0; cy <= y1; ++cy)
     for (int cx = x0; cx <= x1; ++cx) {
       if (m.free(cx, cy)) continue;
-      const double bx = m.origin_x + cx * m.resolution, by = m.origin_y + cy * m.resolution;
-      const double dx = std::max({bx - x, 0.0, x - (bx + m.resolution)});
-      const double dy = std::max({by - y, 0.0, y - (by + m.resolution)});
+      double dx, dy;
+      m.offset_to_cell(x, y, cx, cy, dx, dy);
       best = std::min(best, dx * dx + dy * dy);
     }
   return std::sqrt(best);
@@ -48,10 +47,6 @@ double SafetyFilter::point_distance(double x, double y, double yaw) const {
   for (const auto* v : {&still_, &moving_})
     for (std::size_t k = 0; k + 1 < v->size(); k += 2) best = std::min(best, to_rect(c_, (*v)[k] - x, (*v)[k + 1] - y, ct, st));
   return best;
-}
-
-static double approach(double x, double target, double max_step) {
-  return x + std::clamp(target - x, -max_step, max_step);
 }
 
 double SafetyFilter::score(const PlanarPose& pose, double v0, double w0, double v, double w, bool stop_early) const {

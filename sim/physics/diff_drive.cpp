@@ -31,10 +31,6 @@ void DiffDrive::command(double v, double omega) {
   tw_ = omega;
 }
 
-static double approach(double x, double target, double max_step) {
-  return x + std::clamp(target - x, -max_step, max_step);
-}
-
 WheelSpeeds DiffDrive::step(double dt) {
   RLNAV_CHECK(dt > 0);
   v_ = approach(v_, tv_, lim_.a_max * dt);

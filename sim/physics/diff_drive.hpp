@@ -1,6 +1,8 @@
 #pragma once
 // The differential-drive controller: (v, omega) commands to wheel speeds, with the Burger's
 // limits. Pure kinematics, shared by the physics tier and its tests.
+#include <algorithm>
+
 namespace rlnav {
 
 struct DiffDriveLimits {
@@ -16,6 +18,11 @@ struct DiffDriveLimits {
   // by the box above. With the Burger's 0.033 m wheels: 0.211 m/s straight, 2.63 rad/s in place.
   double wheel_speed_max = 61.0 * 2 * 3.14159265358979323846 / 60;  // rad/s
 };
+
+// x moved towards target by at most max_step (a rate limit over one step).
+inline double approach(double x, double target, double max_step) {
+  return x + std::clamp(target - x, -max_step, max_step);
+}
 
 struct WheelSpeeds {
   double left = 0.0, right = 0.0;  // rad/s, positive drives forward

@@ -1,6 +1,7 @@
 #pragma once
 // Occupancy grids from ASCII or ROS map_server files (README, "Map formats").
 // Cell (x, y): x = column from the left, y = row from the bottom; the last text line / image row is y = 0.
+#include <algorithm>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -42,6 +43,12 @@ struct GridMap {
   double center_y(int y) const { return origin_y + (y + 0.5) * resolution; }
   // Cell containing a world point; may be out of bounds.
   CellXY cell_at(double wx, double wy) const;
+  // The offset (>= 0 per axis) from a world point to the square of cell (cx, cy); 0 inside it.
+  void offset_to_cell(double wx, double wy, int cx, int cy, double& dx, double& dy) const {
+    const double x0 = origin_x + cx * resolution, y0 = origin_y + cy * resolution;
+    dx = std::max({x0 - wx, 0.0, wx - (x0 + resolution)});
+    dy = std::max({y0 - wy, 0.0, wy - (y0 + resolution)});
+  }
 };
 
 // ASCII grid: '#' occupied, '.' free, 'S' start, 'G' goal; ';' comment lines. Resolution 1, origin 0.
