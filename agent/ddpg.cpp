@@ -8,6 +8,7 @@
 
 #include "agent/ddpg_learner.hpp"
 #include "core/error.hpp"
+#include "core/serial.hpp"
 
 namespace rlnav::agent {
 
@@ -79,6 +80,10 @@ void DdpgLearner::critic_step(Mlp& critic, Adam& opt, const Batch& b) {
   const int B = static_cast<int>(b.r.size());
   const Mat& q = critic.forward(sa_);
   td_ = q.row(0).transpose() - y_;
+  // A NaN would otherwise spread silently through the priorities and every weight.
+  if (!td_.allFinite())
+    throw std::runtime_error("update " + std::to_string(updates_ + 1) + ": critic loss is not finite (TD error " +
+                             std::to_string(td_.cwiseAbs().maxCoeff()) + ")");
   if (stats_every_ > 0 && &critic == &critic_) {
     sum_closs_ += static_cast<double>(b.weight.cwiseProduct(td_.cwiseProduct(td_)).mean());
     sum_q_ += static_cast<double>(q.row(0).mean());
@@ -216,6 +221,55 @@ void DdpgLearner::load(std::istream& in) {
     critic2_t_.load(in);
     critic2_opt_.load(in);
   }
+}
+
+namespace {
+constexpr std::uint32_t kStateMagic = 0x44445331;  // "DDS1"
+}
+
+void DdpgLearner::save_state(std::ostream& out) const {
+  save(out);
+  put(out, kStateMagic);
+  rng_.save(out);
+  eps_.save(out);
+  ou_.save(out);
+  put(out, updates_);
+  put(out, sum_closs_);
+  put(out, sum_aloss_);
+  put(out, sum_q_);
+  put(out, n_closs_);
+  put(out, n_aloss_);
+  put_vector(out, stats_);
+  put<std::uint8_t>(out, per_ != nullptr);
+  replay_->save(out);
+}
+
+void DdpgLearner::load_state(std::istream& in) {
+  load(in);
+  if (get<std::uint32_t>(in) != kStateMagic) throw std::runtime_error("not a DDPG/TD3 training state");
+  rng_.load(in);
+  eps_.load(in);
+  ou_.load(in);
+  get(in, updates_);
+  get(in, sum_closs_);
+  get(in, sum_aloss_);
+  get(in, sum_q_);
+  get(in, n_closs_);
+  get(in, n_aloss_);
+  get_vector(in, stats_, 1u << 30);
+  if ((get<std::uint8_t>(in) != 0) != (per_ != nullptr))
+    throw std::runtime_error("training state has a different replay kind (uniform vs prioritized)");
+  replay_->load(in);
+}
+
+void DdpgLearner::check_finite() const {
+  const std::pair<const char*, const Mlp*> nets[] = {{"actor", &actor_}, {"critic", &critic_}, {"target actor", &actor_t_},
+                                                     {"target critic", &critic_t_}};
+  for (const auto& [name, net] : nets)
+    if (!net->params().allFinite())
+      throw std::runtime_error(std::string(name) + " weights are not finite after update " + std::to_string(updates_));
+  if (c_.td3 && !critic2_.params().allFinite())
+    throw std::runtime_error("second critic weights are not finite after update " + std::to_string(updates_));
 }
 
 std::unique_ptr<Learner> make_ddpg(int obs_dim, int act_dim, const DdpgConfig& cfg, std::uint64_t seed) {

@@ -21,6 +21,9 @@ class DdpgLearner final : public Learner {
   void drain_stats(std::vector<LearnerStats>& out) override;
   void save(std::ostream& out) const override;
   void load(std::istream& in) override;
+  void save_state(std::ostream& out) const override;
+  void load_state(std::istream& in) override;
+  void check_finite() const override;
 
   void update();                     // sample a batch, then update_on it
   void update_on(const Batch& b);    // one critic step (two for TD3), maybe an actor step, soft updates

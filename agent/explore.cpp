@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "core/serial.hpp"
 
 namespace rlnav::agent {
 
@@ -38,6 +39,29 @@ const Eigen::VectorXf& OuNoise::sample(Rng& rng) {
 const Eigen::VectorXf& GaussianNoise::sample(Rng& rng) {
   for (Eigen::Index i = 0; i < x_.size(); ++i) x_[i] = static_cast<float>(sigma_ * rng.normal());
   return x_;
+}
+
+void EpsilonSchedule::save(std::ostream& out) const {
+  put(out, episodes_);
+  put(out, success_avg_);
+  put(out, value_);
+}
+
+void EpsilonSchedule::load(std::istream& in) {
+  get(in, episodes_);
+  get(in, success_avg_);
+  get(in, value_);
+  if (!(value_ >= 0.0 && value_ <= 1.0)) throw std::runtime_error("epsilon state out of [0, 1] (corrupted)");
+}
+
+void OuNoise::save(std::ostream& out) const {
+  put<std::int32_t>(out, static_cast<std::int32_t>(x_.size()));
+  put_bytes(out, x_.data(), static_cast<std::size_t>(x_.size()) * sizeof(float));
+}
+
+void OuNoise::load(std::istream& in) {
+  if (get<std::int32_t>(in) != x_.size()) throw std::runtime_error("noise state has a different action size");
+  get_bytes(in, x_.data(), static_cast<std::size_t>(x_.size()) * sizeof(float));
 }
 
 }  // namespace rlnav::agent

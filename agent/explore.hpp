@@ -1,6 +1,7 @@
 #pragma once
 // Exploration: epsilon schedules (fixed, linear, adaptive) and action noise (OU, Gaussian).
 #include <Eigen/Core>
+#include <iosfwd>
 
 #include "core/rng.hpp"
 
@@ -26,6 +27,8 @@ class EpsilonSchedule {
   double value() const { return value_; }
   void end_episode(bool success);
   double success_average() const { return success_avg_; }
+  void save(std::ostream& out) const;
+  void load(std::istream& in);
 
  private:
   EpsilonConfig c_;
@@ -48,6 +51,9 @@ class OuNoise {
   OuNoise(int dim, OuConfig c) : c_(c), x_(Eigen::VectorXf::Constant(dim, static_cast<float>(c.mu))) {}
   void reset() { x_.setConstant(static_cast<float>(c_.mu)); }
   const Eigen::VectorXf& sample(Rng& rng);
+  const Eigen::VectorXf& state() const { return x_; }
+  void save(std::ostream& out) const;
+  void load(std::istream& in);
 
  private:
   OuConfig c_;

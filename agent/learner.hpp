@@ -50,9 +50,15 @@ class Learner {
   // Statistics every `every` updates: windows completed since the last call are appended.
   virtual void set_stats_every(int every) { (void)every; }
   virtual void drain_stats(std::vector<LearnerStats>& out) { (void)out; }
-  // Checkpoints: a versioned binary blob; load throws std::runtime_error on a mismatch.
+  // The policy: a versioned binary blob; load throws std::runtime_error on a mismatch.
   virtual void save(std::ostream& out) const = 0;
   virtual void load(std::istream& in) = 0;
+  // Everything a resumed run needs to continue as if never stopped: the policy plus replay,
+  // RNG streams, schedules, noise, counters and pending updates (a prefix that load() reads).
+  virtual void save_state(std::ostream& out) const = 0;
+  virtual void load_state(std::istream& in) = 0;
+  // Throws std::runtime_error naming the quantity when a weight or table entry is not finite.
+  virtual void check_finite() const = 0;
 };
 
 }  // namespace rlnav::agent

@@ -3,7 +3,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include <istream>
+#include <ostream>
+#include <stdexcept>
+
 #include "core/error.hpp"
+#include "core/serial.hpp"
 
 namespace rlnav::agent {
 
@@ -129,6 +134,83 @@ void PrioritizedReplay::update_priorities(const std::vector<int>& idx, const Eig
     tree_.set(idx[k], p);
     max_priority_ = std::max(max_priority_, p);
   }
+}
+
+namespace {
+constexpr std::uint32_t kReplayMagic = 0x52504c31;  // "RPL1"
+}
+
+void ReplayBuffer::save(std::ostream& out) const {
+  put(out, kReplayMagic);
+  const std::int32_t h[5] = {cap_, obs_, act_, size_, next_};
+  put(out, h);
+  const auto n = static_cast<std::size_t>(size_);
+  // Columns 0..size-1 are contiguous (column-major), so each array is one write.
+  put_bytes(out, s_.data(), n * obs_ * sizeof(float));
+  put_bytes(out, a_.data(), n * act_ * sizeof(float));
+  put_bytes(out, s2_.data(), n * obs_ * sizeof(float));
+  put_bytes(out, r_.data(), n * sizeof(float));
+  put_bytes(out, term_.data(), n);
+  put_bytes(out, trunc_.data(), n);
+}
+
+void ReplayBuffer::load(std::istream& in) {
+  if (get<std::uint32_t>(in) != kReplayMagic) throw std::runtime_error("not a replay buffer state");
+  std::int32_t h[5];
+  get(in, h);
+  if (h[0] != cap_ || h[1] != obs_ || h[2] != act_)
+    throw std::runtime_error("replay state has capacity " + std::to_string(h[0]) + " for sizes " + std::to_string(h[1]) +
+                             "/" + std::to_string(h[2]) + "; this learner has " + std::to_string(cap_) + " for " +
+                             std::to_string(obs_) + "/" + std::to_string(act_));
+  if (h[3] < 0 || h[3] > cap_ || h[4] < 0 || h[4] >= cap_ || (h[3] < cap_ && h[4] != h[3]))
+    throw std::runtime_error("replay state has an inconsistent size and ring position (corrupted)");
+  size_ = h[3];
+  next_ = h[4];
+  const auto n = static_cast<std::size_t>(size_);
+  get_bytes(in, s_.data(), n * obs_ * sizeof(float));
+  get_bytes(in, a_.data(), n * act_ * sizeof(float));
+  get_bytes(in, s2_.data(), n * obs_ * sizeof(float));
+  get_bytes(in, r_.data(), n * sizeof(float));
+  get_bytes(in, term_.data(), n);
+  get_bytes(in, trunc_.data(), n);
+}
+
+void SumTree::assign(const double* p, int n) {
+  RLNAV_CHECK(n >= 0 && n <= base_);
+  std::fill(tree_.begin(), tree_.end(), 0.0);
+  std::fill(min_.begin(), min_.end(), INFINITY);
+  for (int i = 0; i < n; ++i) {
+    RLNAV_CHECK(p[i] >= 0 && std::isfinite(p[i]));
+    tree_[static_cast<std::size_t>(base_ + i)] = min_[static_cast<std::size_t>(base_ + i)] = p[i];
+  }
+  // Each inner node is the sum (min) of its children's current values, exactly what the last
+  // set() below it computed.
+  for (std::size_t k = static_cast<std::size_t>(base_) - 1; k >= 1; --k) {
+    tree_[k] = tree_[2 * k] + tree_[2 * k + 1];
+    min_[k] = std::min(min_[2 * k], min_[2 * k + 1]);
+  }
+}
+
+void PrioritizedReplay::save(std::ostream& out) const {
+  ReplayBuffer::save(out);
+  std::vector<double> leaves(static_cast<std::size_t>(size_));
+  for (int i = 0; i < size_; ++i) leaves[static_cast<std::size_t>(i)] = tree_.get(i);
+  put_bytes(out, leaves.data(), leaves.size() * sizeof(double));
+  put(out, max_priority_);
+  put(out, samples_);
+}
+
+void PrioritizedReplay::load(std::istream& in) {
+  ReplayBuffer::load(in);
+  std::vector<double> leaves(static_cast<std::size_t>(size_));
+  get_bytes(in, leaves.data(), leaves.size() * sizeof(double));
+  for (double p : leaves)
+    if (!(p >= 0 && std::isfinite(p))) throw std::runtime_error("replay state has an invalid priority (corrupted)");
+  tree_.assign(leaves.data(), size_);
+  get(in, max_priority_);
+  get(in, samples_);
+  if (!(max_priority_ > 0 && std::isfinite(max_priority_)) || samples_ < 0)
+    throw std::runtime_error("replay state has an invalid max priority or sample count (corrupted)");
 }
 
 }  // namespace rlnav::agent

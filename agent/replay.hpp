@@ -1,6 +1,7 @@
 #pragma once
 // Replay buffers: preallocated column-major storage, one column per transition, with separate
 // terminated and truncated flags. Uniform, and proportional prioritized (Schaul et al. 2016).
+#include <iosfwd>
 #include <vector>
 
 #include "agent/nn.hpp"
@@ -30,6 +31,10 @@ class ReplayBuffer {
   bool terminated(int i) const { return term_[i] != 0; }
   bool truncated(int i) const { return trunc_[i] != 0; }
   float reward(int i) const { return r_[i]; }
+  int next() const { return next_; }
+  // Filled slots, ring position and (prioritized) priorities, max priority and sample count.
+  virtual void save(std::ostream& out) const;
+  virtual void load(std::istream& in);
 
  protected:
   void gather(Batch& out) const;
@@ -50,6 +55,8 @@ class SumTree {
   // The leaf i where the prefix sum of priorities first exceeds u (0 <= u < total).
   int find(double u) const;
   double min() const { return min_[1]; }  // smallest priority among set leaves
+  // Leaves 0..n-1 set to p[0..n-1], the rest empty; the inner nodes as set() leaves them.
+  void assign(const double* p, int n);
 
  private:
   int base_;
@@ -73,6 +80,9 @@ class PrioritizedReplay final : public ReplayBuffer {
   void update_priorities(const std::vector<int>& idx, const Eigen::Ref<const Vec>& td_abs);
   double beta() const;
   const SumTree& tree() const { return tree_; }
+  double max_priority() const { return max_priority_; }
+  void save(std::ostream& out) const override;
+  void load(std::istream& in) override;
 
  private:
   PrioritizedConfig c_;

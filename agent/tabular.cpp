@@ -4,7 +4,10 @@
 #include <ostream>
 #include <stdexcept>
 
+#include <cmath>
+
 #include "core/error.hpp"
+#include "core/serial.hpp"
 
 namespace rlnav::agent {
 
@@ -117,6 +120,61 @@ void TabularLearner::load(std::istream& in) {
     throw std::runtime_error("tabular checkpoint has a different state or action count");
   in.read(reinterpret_cast<char*>(q_.data()), static_cast<std::streamsize>(q_.size() * sizeof(float)));
   if (!in) throw std::runtime_error("tabular checkpoint truncated");
+}
+
+namespace {
+constexpr std::uint32_t kStateMagic = 0x524c5331;  // "RLS1"
+}
+
+void TabularLearner::save_state(std::ostream& out) const {
+  save(out);
+  put(out, kStateMagic);
+  rng_.save(out);
+  eps_.save(out);
+  put<std::uint64_t>(out, model_.size());
+  for (const Model& m : model_) {  // field by field: the struct's padding is not state
+    put(out, m.r);
+    put(out, m.s2);
+    put<std::uint8_t>(out, m.terminated);
+  }
+  put_vector(out, seen_);
+  put<std::uint8_t>(out, pending_);
+  put(out, ps_);
+  put(out, pa_);
+  put(out, ps2_);
+  put(out, pr_);
+}
+
+void TabularLearner::load_state(std::istream& in) {
+  load(in);
+  if (get<std::uint32_t>(in) != kStateMagic) throw std::runtime_error("not a tabular training state");
+  rng_.load(in);
+  eps_.load(in);
+  if (get<std::uint64_t>(in) != model_.size())
+    throw std::runtime_error("tabular training state has a model of a different size");
+  for (Model& m : model_) {
+    get(in, m.r);
+    get(in, m.s2);
+    m.terminated = get<std::uint8_t>(in) != 0;
+    if (m.s2 < -1 || m.s2 >= ns_) throw std::runtime_error("tabular training state has an invalid model entry (corrupted)");
+  }
+  get_vector(in, seen_, q_.size() * sizeof(int));
+  for (int k : seen_)
+    if (k < 0 || static_cast<std::size_t>(k) >= model_.size() || model_[static_cast<std::size_t>(k)].s2 < 0)
+      throw std::runtime_error("tabular training state has an invalid model entry (corrupted)");
+  pending_ = get<std::uint8_t>(in) != 0;
+  get(in, ps_);
+  get(in, pa_);
+  get(in, ps2_);
+  get(in, pr_);
+  if (pending_ && (ps_ < 0 || ps_ >= ns_ || pa_ < 0 || pa_ >= na_ || ps2_ < 0 || ps2_ >= ns_))
+    throw std::runtime_error("tabular training state has an invalid pending update (corrupted)");
+}
+
+void TabularLearner::check_finite() const {
+  for (std::size_t k = 0; k < q_.size(); ++k)
+    if (!std::isfinite(q_[k]))
+      throw std::runtime_error("Q(" + std::to_string(k / na_) + ", " + std::to_string(k % na_) + ") is not finite");
 }
 
 }  // namespace rlnav::agent

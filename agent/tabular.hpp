@@ -30,6 +30,9 @@ class TabularLearner final : public Learner {
   double epsilon() const override { return eps_.value(); }
   void save(std::ostream& out) const override;
   void load(std::istream& in) override;
+  void save_state(std::ostream& out) const override;
+  void load_state(std::istream& in) override;
+  void check_finite() const override;
 
   float q(int s, int a) const { return q_[static_cast<std::size_t>(s) * na_ + a]; }
   int greedy(int s) const;  // lowest index among ties

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "core/serial.hpp"
 
 namespace rlnav {
 
@@ -70,6 +71,18 @@ double Rng::normal() {
   spare_ = v * f;
   has_spare_ = true;
   return u * f;
+}
+
+void Rng::save(std::ostream& out) const {
+  for (auto w : s_) put(out, w);
+  put(out, spare_);
+  put<std::uint8_t>(out, has_spare_);
+}
+
+void Rng::load(std::istream& in) {
+  for (auto& w : s_) get(in, w);
+  get(in, spare_);
+  has_spare_ = get<std::uint8_t>(in) != 0;
 }
 
 }  // namespace rlnav

@@ -2,6 +2,7 @@
 // Seeded random streams with our own distributions, so the same seed gives the same numbers
 // with any standard library (std:: distributions are implementation-defined).
 #include <cstdint>
+#include <iosfwd>
 #include <string_view>
 
 namespace rlnav {
@@ -33,6 +34,10 @@ class Rng {
   double normal();
   double normal(double mean, double sigma) { return mean + sigma * normal(); }
   bool bernoulli(double p) { return uniform() < p; }
+  // The full state, the cached normal included, for checkpoints.
+  void save(std::ostream& out) const;
+  void load(std::istream& in);
+  bool operator==(const Rng&) const = default;
 
  private:
   std::uint64_t s_[4];

@@ -4,7 +4,7 @@ add_custom_target(rlnav_git_revision
   BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/rlnav_git_revision.hpp
   COMMENT "git revision")
 
-add_library(rlnav_experiments STATIC config.cpp metrics.cpp run.cpp progress.cpp reproduce.cpp reproduce_physics.cpp stats.cpp
+add_library(rlnav_experiments STATIC config.cpp metrics.cpp checkpoint.cpp run.cpp progress.cpp reproduce.cpp reproduce_physics.cpp stats.cpp
   recording.cpp film.cpp)
 add_library(rlnav::experiments ALIAS rlnav_experiments)
 add_dependencies(rlnav_experiments rlnav_git_revision)

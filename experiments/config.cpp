@@ -1,6 +1,9 @@
 #include "experiments/config.hpp"
 
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
+#include <map>
 
 #include "core/error.hpp"
 #include "sim/world/yaml_reader.hpp"
@@ -276,6 +279,7 @@ RunConfig parse_run_config(YAML::Node node, const std::string& file) {
     c.train.test_every = count(t, "test_every", c.train.test_every, 0, 100000000);
     c.train.test_episodes = count(t, "test_episodes", c.train.test_episodes, 1, 100000);
     c.train.stats_every = count(t, "stats_every", c.train.stats_every, 1, 100000000);
+    c.train.checkpoint_every = count(t, "checkpoint_every", c.train.checkpoint_every, 1, 100000000);
     t.finish();
   }
   if (y.has("record")) {
@@ -300,6 +304,189 @@ RunConfig load_run_config(const std::string& file, const std::vector<std::string
   if (!node.IsMap()) throw InputError(file + ": expected a mapping of keys");
   for (const auto& o : overrides) apply_override(node, o);
   return parse_run_config(node, file);
+}
+
+namespace {
+
+// Shortest text that reads back to the same double.
+YAML::Node real(double v) {
+  char b[40];
+  for (int prec : {15, 16, 17}) {
+    std::snprintf(b, sizeof b, "%.*g", prec, v);
+    if (std::strtod(b, nullptr) == v) break;
+  }
+  YAML::Node n(b);
+  return n;
+}
+
+YAML::Node epsilon_yaml(const agent::EpsilonConfig& e) {
+  YAML::Node n;
+  switch (e.kind) {
+    case agent::EpsilonConfig::Kind::Fixed:
+      n["schedule"] = "fixed";
+      n["value"] = real(e.start);
+      break;
+    case agent::EpsilonConfig::Kind::Linear:
+      n["schedule"] = "linear";
+      n["start"] = real(e.start);
+      n["end"] = real(e.end);
+      n["decay_episodes"] = e.decay_episodes;
+      break;
+    case agent::EpsilonConfig::Kind::Adaptive:
+      n["schedule"] = "adaptive";
+      n["min"] = real(e.min);
+      n["max"] = real(e.max);
+      n["adapt_rate"] = real(e.adapt_rate);
+      break;
+  }
+  return n;
+}
+
+}  // namespace
+
+YAML::Node to_yaml(const RunConfig& c) {
+  YAML::Node y;
+  y["world"] = c.world;
+  y["seed"] = c.seed;
+  YAML::Node a;
+  a["type"] = c.agent.type;
+  if (c.agent.is_tabular()) {
+    const auto& t = c.agent.tabular;
+    a["alpha"] = real(t.alpha);
+    a["gamma"] = real(t.gamma);
+    if (t.kind == agent::TabularConfig::Kind::DynaQ) a["planning_steps"] = t.planning_steps;
+    a["q_init"] = real(t.q_init);
+    a["epsilon"] = epsilon_yaml(t.epsilon);
+  } else {
+    const auto& d = c.agent.ddpg;
+    a["hidden"] = d.hidden;
+    a["actor_lr"] = real(d.actor_lr);
+    a["critic_lr"] = real(d.critic_lr);
+    a["gamma"] = real(d.gamma);
+    a["tau"] = real(d.tau);
+    a["batch"] = d.batch;
+    a["buffer"] = d.buffer;
+    a["warmup"] = d.warmup;
+    a["updates_per_step"] = d.updates_per_step;
+    a["action_l2"] = real(d.action_l2);
+    YAML::Node r;
+    r["kind"] = d.prioritized ? "prioritized" : "uniform";
+    r["alpha"] = real(d.per_alpha);
+    r["beta0"] = real(d.per_beta0);
+    r["beta_steps"] = d.per_beta_steps;
+    r["eps"] = real(d.per_eps);
+    a["replay"] = r;
+    YAML::Node n;
+    n["kind"] = d.ou_noise ? "ou" : "gaussian";
+    n["sigma"] = real(d.noise_sigma);
+    if (d.ou_noise) {
+      n["theta"] = real(d.ou.theta);
+      n["mu"] = real(d.ou.mu);
+      n["dt"] = real(d.ou.dt);
+    }
+    a["noise"] = n;
+    a["epsilon"] = epsilon_yaml(d.epsilon);
+    if (d.td3) {
+      a["policy_noise"] = real(d.policy_noise);
+      a["noise_clip"] = real(d.noise_clip);
+      a["policy_delay"] = d.policy_delay;
+    }
+  }
+  y["agent"] = a;
+  const bool phys = c.tier == "physics";
+  YAML::Node e;
+  e["tier"] = c.tier;
+  if (phys) {
+    for (const auto& w : c.worlds) e["worlds"].push_back(w);
+    const RobotEnvConfig& r = c.robot;
+    e["starts"]["random"] = r.starts.random;
+    e["starts"]["min_geodesic_m"] = real(r.starts.min_geodesic_m);
+    e["starts"]["clearance_m"] = real(r.starts.clearance_m);
+    e["reverse"] = r.reverse;
+    e["route_hint"] = r.route_hint;
+    e["route_ahead_m"] = real(r.route_ahead_m);
+    e["lidar_sectors"] = r.state.lidar_sectors;
+    e["lidar_motion"] = r.lidar_motion;
+  } else {
+    e["tabular_state"] = c.tabular_state == TabularState::CellPhase ? "cell_phase" : "cell";
+  }
+  y["env"] = e;
+  YAML::Node rw;
+  if (phys) {
+    const NavTaskConfig& t = c.robot.task;
+    rw["goal"] = real(t.goal);
+    rw["collision"] = real(t.collision);
+    rw["progress"] = real(t.progress);
+    rw["time"] = real(t.time);
+    rw["proximity"] = real(t.proximity);
+    rw["proximity_m"] = real(t.proximity_m);
+    rw["heading"] = real(t.heading);
+    rw["shaping"] = t.shaping;
+    rw["shaping_scale"] = real(t.shaping_scale);
+  } else {
+    rw["goal"] = real(c.reward.goal);
+    rw["collision"] = real(c.reward.collision);
+    rw["step"] = real(c.reward.step);
+    rw["shaping"] = c.reward.shaping;
+    rw["shaping_scale"] = real(c.reward.shaping_scale);
+  }
+  y["reward"] = rw;
+  y["prior"]["filter_illegal"] = c.prior.filter_illegal;
+  if (phys) y["prior"]["filter_horizon_s"] = real(c.prior.filter_horizon_s);
+  y["prior"]["demonstrations"] = c.prior.demonstrations;
+  const TrainConfig& t = c.train;
+  y["train"]["episodes"] = t.episodes;
+  y["train"]["eval_every"] = t.eval_every;
+  y["train"]["test_every"] = t.test_every;
+  y["train"]["test_episodes"] = t.test_episodes;
+  y["train"]["stats_every"] = t.stats_every;
+  y["train"]["progress_every"] = t.progress_every;
+  y["train"]["checkpoint_every"] = t.checkpoint_every;
+  y["record"]["every"] = c.record.every;
+  y["record"]["last"] = c.record.last;
+  y["record"]["eval"] = c.record.eval;
+  y["record"]["lidar"] = c.record.lidar;
+  return y;
+}
+
+namespace {
+// key=value lines of a YAML tree, for naming what differs between two configs.
+void flatten(const YAML::Node& n, const std::string& prefix, std::map<std::string, std::string>& out) {
+  if (n.IsMap()) {
+    for (const auto& kv : n) flatten(kv.second, prefix.empty() ? kv.first.as<std::string>() : prefix + "." + kv.first.as<std::string>(), out);
+  } else if (n.IsSequence()) {
+    for (std::size_t k = 0; k < n.size(); ++k) flatten(n[k], prefix + "[" + std::to_string(k) + "]", out);
+  } else {
+    out[prefix] = n.IsNull() ? "null" : n.Scalar();
+  }
+}
+
+}  // namespace
+
+std::vector<std::string> config_diff(const std::string& was, const std::string& now) {
+  std::map<std::string, std::string> a, b;
+  flatten(YAML::Load(was), "", a);
+  flatten(YAML::Load(now), "", b);
+  std::vector<std::string> d;
+  for (const auto& [k, v] : a) {
+    const auto it = b.find(k);
+    if (it == b.end()) d.push_back(k + ": " + v + " -> (absent)");
+    else if (it->second != v) d.push_back(k + ": " + v + " -> " + it->second);
+  }
+  for (const auto& [k, v] : b)
+    if (!a.count(k)) d.push_back(k + ": (absent) -> " + v);
+  return d;
+}
+
+
+bool is_operational_key(const std::string& key) {
+  return key == "train.checkpoint_every" || key == "train.progress_every";
+}
+
+std::string canonical_yaml(const RunConfig& c) {
+  YAML::Emitter em;
+  em << to_yaml(c);
+  return std::string(em.c_str()) + "\n";
 }
 
 }  // namespace rlnav::exp

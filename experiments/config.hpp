@@ -37,6 +37,7 @@ struct TrainConfig {
   int test_episodes = 10;
   int stats_every = 100;    // train.csv: learner statistics every N updates
   int progress_every = 0;   // plain progress line every N episodes when stderr is not a terminal; 0: 10%
+  int checkpoint_every = 25;  // full checkpoint every N episodes (and at the end, and on SIGINT/SIGTERM)
 };
 
 struct RunConfig {
@@ -59,6 +60,16 @@ struct RunConfig {
 void apply_override(YAML::Node& root, const std::string& assignment);
 
 RunConfig load_run_config(const std::string& file, const std::vector<std::string>& overrides = {});
+// Every key the parser reads, defaults included, written from the structs (not from the user's
+// YAML), so a run re-run or resumed later uses the values it started with even when a default
+// changes. parse_run_config(to_yaml(c)) gives c back; doubles are written to round-trip exactly.
+YAML::Node to_yaml(const RunConfig& c);
+// to_yaml as text (the config part of config.resolved.yaml and of checkpoints).
+std::string canonical_yaml(const RunConfig& c);
+// "key: old -> new" for every key that differs between two canonical configs.
+std::vector<std::string> config_diff(const std::string& was, const std::string& now);
+// Keys that change how a run is run but not its results (checkpoint and progress frequency).
+bool is_operational_key(const std::string& key);
 RunConfig parse_run_config(YAML::Node node, const std::string& file);
 
 }  // namespace rlnav::exp

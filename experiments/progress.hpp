@@ -7,7 +7,8 @@ namespace rlnav::exp {
 
 class Progress {
  public:
-  Progress(std::string label, int total, bool quiet, int every = 0);
+  // first: episodes already done before this process (a resumed run), for the rate and ETA.
+  Progress(std::string label, int total, bool quiet, int every = 0, int first = 0);
   void update(int done, double success_rate);
   void finish(int done, double success_rate);
 
@@ -16,7 +17,7 @@ class Progress {
   std::string label_;
   int total_;
   bool quiet_, tty_;
-  int every_;
+  int every_, first_;
   std::chrono::steady_clock::time_point start_, last_;
 };
 

@@ -138,9 +138,36 @@ std::vector<Job> training_jobs(const std::vector<Algorithm>& algos, const Reprod
       j.seed = s;
       j.dir = (fs::path(o.out) / "runs" / a.name / ("seed" + std::to_string(s))).string();
       fs::create_directories(fs::path(j.dir).parent_path());
-      j.argv = {exe, "run", configs + "/" + a.config, "--seed", std::to_string(s), "--out", j.dir, "--quiet"};
-      for (const auto& ov : a.overrides) j.argv.insert(j.argv.end(), {"--set", ov});
-      if (o.episodes > 0) j.argv.insert(j.argv.end(), {"--set", "train.episodes=" + std::to_string(o.episodes)});
+      std::vector<std::string> sets = a.overrides;
+      if (o.episodes > 0) sets.push_back("train.episodes=" + std::to_string(o.episodes));
+      const fs::path d = j.dir;
+      std::error_code ec;
+      if (fs::exists(d / "checkpoint.bin", ec)) {
+        // Started before: it must be this study's run, or resuming would mix two studies.
+        std::vector<std::string> with_seed = sets;
+        with_seed.push_back("seed=" + std::to_string(s));
+        const std::string want = canonical_yaml(load_run_config(configs + "/" + a.config, with_seed));
+        const std::string have = canonical_yaml(load_run_config((d / "config.resolved.yaml").string()));
+        const auto diff = config_diff(have, want);
+        std::string list;
+        for (const auto& k : diff)
+          if (!is_operational_key(k.substr(0, k.find(':')))) list += "\n  " + k;
+        if (!list.empty())
+          throw InputError(j.dir + ": holds a run started with another config (run -> now):" + list +
+                           "\nrerun with the same arguments, or choose another --out (results are never deleted)");
+        j.skip = fs::exists(d / "summary.json", ec);
+        j.argv = {exe, "run", "--resume", j.dir, "--quiet"};
+      } else {
+        if (fs::exists(d, ec)) {
+          // Killed before its first checkpoint: nothing to resume; kept aside, never deleted.
+          fs::path aside = d.string() + ".incomplete";
+          for (int k = 2; fs::exists(aside, ec); ++k) aside = d.string() + ".incomplete" + std::to_string(k);
+          fs::rename(d, aside, ec);
+          if (ec) throw std::runtime_error(j.dir + ": cannot move an unfinished start aside (" + ec.message() + ")");
+        }
+        j.argv = {exe, "run", configs + "/" + a.config, "--seed", std::to_string(s), "--out", j.dir, "--quiet"};
+        for (const auto& ov : sets) j.argv.insert(j.argv.end(), {"--set", ov});
+      }
       jobs.push_back(std::move(j));
     }
   return jobs;
@@ -154,13 +181,18 @@ std::vector<std::string> run_jobs(std::vector<Job>& todo, int jobs) {
   while (done < todo.size()) {
     while (next < todo.size() && static_cast<int>(running.size()) < jobs) {
       Job& j = todo[next++];
+      if (j.skip) {
+        ++done;
+        continue;
+      }
       std::vector<char*> av;
       for (auto& a : j.argv) av.push_back(a.data());
       av.push_back(nullptr);
       posix_spawn_file_actions_t fa;
       posix_spawn_file_actions_init(&fa);
       const std::string log = j.log.empty() ? j.dir + ".log" : j.log;
-      posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      // Appended: a resumed run's log follows its first part.
+      posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | (j.truncate_log ? O_TRUNC : O_APPEND), 0644);
       posix_spawn_file_actions_adddup2(&fa, 1, 2);
       pid_t pid;
       const int rc = posix_spawn(&pid, av[0], &fa, nullptr, av.data(), environ);
@@ -168,6 +200,7 @@ std::vector<std::string> run_jobs(std::vector<Job>& todo, int jobs) {
       if (rc != 0) throw std::runtime_error(std::string("cannot start ") + av[0] + ": " + std::strerror(rc));
       running[pid] = &j;
     }
+    if (running.empty()) continue;  // the rest were skipped
     int status = 0;
     const pid_t pid = ::waitpid(-1, &status, 0);
     if (pid < 0) throw std::runtime_error("waitpid failed");
@@ -233,11 +266,8 @@ int reproduce_paper(const ReproduceOptions& o) {
 
   const fs::path out = o.out;
   std::error_code ec;
-  if (fs::exists(out) && !fs::is_empty(out, ec)) {
-    if (!fs::exists(out / ".rlnav-reproduce"))
-      throw InputError(o.out + ": exists and is not a reproduce folder; choose another --out");
-    fs::remove_all(out / "runs", ec);
-  }
+  if (fs::exists(out) && !fs::is_empty(out, ec) && !fs::exists(out / ".rlnav-reproduce"))
+    throw InputError(o.out + ": exists and is not a reproduce folder; choose another --out");
   fs::create_directories(out / "runs", ec);
   if (ec) throw InputError(o.out + ": cannot create (" + ec.message() + ")");
   write_file_atomic(out / ".rlnav-reproduce", "written by rlnav reproduce paper\n");

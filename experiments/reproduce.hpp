@@ -39,10 +39,14 @@ struct Job {
   int seed = 0;
   std::string dir, log;
   std::vector<std::string> argv;
+  bool skip = false;  // already finished (a rerun of an interrupted study)
+  bool truncate_log = false;  // the log is the job's whole output (an eval's JSON), not appended to
 };
 // Runs the jobs, at most `jobs` at a time, with progress on stderr; returns the failures.
 std::vector<std::string> run_jobs(std::vector<Job>& todo, int jobs);
-// `rlnav run` jobs for every algorithm and seed 0..seeds-1, into out/runs/<algorithm>/seed<N>.
+// `rlnav run` jobs for every algorithm and seed 0..seeds-1, into out/runs/<algorithm>/seed<N>:
+// finished runs (summary.json) are skipped, interrupted ones resumed from their checkpoints.
+// InputError when a run there was started with another config.
 std::vector<Job> training_jobs(const std::vector<Algorithm>& algos, const ReproduceOptions& o, const std::string& configs);
 std::vector<EpisodeRow> read_episodes(const std::string& file);
 // A python3 with matplotlib ($RLNAV_PYTHON, /usr/bin/python3, python3), or empty.

@@ -60,6 +60,20 @@ double jnum(const nlohmann::json& j, const char* k) { return j.contains(k) && j[
 
 }  // namespace
 
+namespace {
+// An evaluation of an earlier, interrupted reproduce that finished: its whole JSON is there.
+bool finished_eval(const std::string& log, int episodes) {
+  std::error_code ec;
+  if (!fs::exists(log, ec)) return false;
+  try {
+    const auto j = last_json_line(log);
+    return j.value("episodes", -1) == episodes;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+}  // namespace
+
 int reproduce_physics(const ReproduceOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::string configs = o.configs_dir.empty() ? std::string(RLNAV_SOURCE_DIR) + "/experiments/paper" : o.configs_dir;
@@ -87,8 +101,6 @@ int reproduce_physics(const ReproduceOptions& o) {
   std::error_code ec;
   if (fs::exists(out) && !fs::is_empty(out, ec) && !fs::exists(out / ".rlnav-reproduce"))
     throw InputError(o.out + ": exists and is not a reproduce folder; choose another --out");
-  if (fs::exists(out / "runs"))
-    throw InputError(o.out + ": holds runs of an earlier reproduce; choose another --out (results are never deleted)");
   fs::create_directories(out / "runs", ec);
   if (ec) throw InputError(o.out + ": cannot create (" + ec.message() + ")");
   write_file_atomic(out / ".rlnav-reproduce", "written by rlnav reproduce physics\n");
@@ -116,6 +128,8 @@ int reproduce_physics(const ReproduceOptions& o) {
       j.log = r.dir + "/eval_" + kind + ".json.log";
       j.argv = {exe, "eval", r.dir + "/checkpoint.bin", "--episodes", std::to_string(n_eval), "--json"};
       if (std::string(kind) == "random") j.argv.push_back("--random-pairs");
+      j.truncate_log = true;
+      j.skip = finished_eval(j.log, n_eval);
       evals.push_back(std::move(j));
     }
   failed = run_jobs(evals, par);

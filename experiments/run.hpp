@@ -1,5 +1,6 @@
 #pragma once
 // The run loop: one env, one learner, one run folder (README, "Run folders").
+#include <csignal>
 #include <memory>
 #include <string>
 #include <vector>
@@ -16,6 +17,16 @@ struct RunOptions {
   std::string out_dir;      // empty: runs/<config>__seed<N>__<time>
   bool quiet = false;       // no progress on stderr
   std::string label;        // progress label; default the config's stem
+  // Polled after every env step: non-zero (the signal's number) makes the run finish the step,
+  // write a checkpoint and return with `interrupted` set.
+  const volatile std::sig_atomic_t* stop = nullptr;
+};
+
+// `rlnav run --resume`: the run folder's own config, plus overrides only when allowed (and then
+// recorded in the folder's resume_changes.log).
+struct ResumeOptions {
+  std::vector<std::string> overrides;
+  bool allow_config_change = false;
 };
 
 struct RunResult {
@@ -24,6 +35,12 @@ struct RunResult {
   RunMetrics metrics;
   double reference_m = 0.0;  // the static map's shortest route from the start (m)
   std::vector<EpisodeRow> rows;
+  int interrupted = 0;            // the signal that stopped the run, 0 when it finished
+  bool already_finished = false;  // resume of a finished run: nothing done
+  int episodes_done = 0;
+  std::string stopped_at;         // where an interrupted run stopped ("episode 12, step 340")
+  double checkpoint_seconds = 0;  // the last checkpoint's write time and size
+  std::uint64_t checkpoint_bytes = 0;
 };
 
 // The env a run config describes (grid or physics tier), built once and reset per episode.
@@ -49,8 +66,21 @@ struct EpisodeStats {
   bool success() const { return outcome == Outcome::Goal; }
 };
 // One episode; with a recorder, it is recorded (as `kind` number `episode`).
+// Resumable episodes: `replay` holds the steps an episode took before a checkpoint (replayed on
+// the env alone, which is deterministic given its seed and actions; the learner's state is the
+// checkpoint's), `log` collects the steps taken, and `stop` ends the episode early between steps
+// with `interrupted` set.
+struct EpisodeControl {
+  const std::vector<EnvAction>* replay = nullptr;
+  std::vector<EnvAction>* log = nullptr;
+  const volatile std::sig_atomic_t* stop = nullptr;
+  long long kill_after_steps = 0;  // fault injection for tests: SIGKILL after this many steps
+  long long* step_counter = nullptr;
+  bool interrupted = false;
+};
 EpisodeStats run_episode(Env& env, agent::Learner& learner, EpisodeMode mode, std::uint64_t seed,
-                         Recorder* recorder = nullptr, int episode = 0, const char* kind = "train");
+                         Recorder* recorder = nullptr, int episode = 0, const char* kind = "train",
+                         EpisodeControl* ctl = nullptr);
 
 // Greedy episodes on a fixed, seeded test set: episode i has seed derive_seed(seed, "test") + i.
 struct EvalSummary {
@@ -61,10 +91,12 @@ struct EvalSummary {
   double mean_path_m = 0;         // successful episodes; NaN when none
   double mean_time_to_goal_s = 0; // successful episodes; NaN when none
   double rate(int k) const { return episodes ? static_cast<double>(k) / episodes : 0.0; }
+  bool interrupted = false;
 };
 // With record_dir, the first `record` episodes are saved as test_NNNNNN.json there.
+// With `stop`, returns early (interrupted = true) when it is set.
 EvalSummary evaluate(Env& env, agent::Learner& learner, int episodes, std::uint64_t seed, const RunConfig& cfg,
-                     const std::string& record_dir = {}, int record = 0);
+                     const std::string& record_dir = {}, int record = 0, EpisodeControl* ctl = nullptr);
 
 // A run's checkpoint with its folder's config: the env (on `worlds` instead of the run's when
 // given; the worlds' start and goal, or random start pairs when asked, whatever the run trained
@@ -79,6 +111,10 @@ LoadedRun load_checkpoint(const std::string& checkpoint, const std::vector<std::
                           bool random_pairs = false);
 
 RunResult run_training(const RunConfig& cfg, const RunOptions& opt);
+// Continues a run from its last checkpoint as if it had never stopped: the CSVs are cut back to
+// the checkpoint and the rest is recomputed. InputError (exit 2) when the folder, checkpoint or
+// config does not fit, naming what differs.
+RunResult resume_training(const std::string& dir, const ResumeOptions& r, const RunOptions& opt);
 
 // One greedy episode of a run's checkpoint (its folder's config.resolved.yaml rebuilds the
 // learner), recorded; on `world_file` instead of the run's world when not empty.

@@ -151,4 +151,51 @@ TEST(Ddpg, GreedyActionsStayInBounds) {
   }
 }
 
+// A learner restored from save_state continues exactly like the one that never stopped:
+// actions (exploration RNG, OU state, epsilon), updates (replay, priorities, Adam) and stats.
+TEST(Ddpg, TrainingStateRestoresEverything) {
+  for (bool td3 : {false, true}) {
+    DdpgConfig c = small();
+    c.td3 = td3;
+    c.prioritized = true;
+    c.ou_noise = true;
+    c.epsilon = {EpsilonConfig::Kind::Adaptive, 0.0, 0.0, 0, 0.05, 0.3, 0.1};
+    DdpgLearner a(2, 1, c, 7), b(2, 1, c, 99);
+    a.set_stats_every(10);
+    b.set_stats_every(10);
+    bandit_error(a, 150, 1);
+    std::stringstream st;
+    a.save_state(st);
+    b.load_state(st);
+    EXPECT_EQ(st.peek(), std::char_traits<char>::eof());
+    std::vector<LearnerStats> sa, sb;
+    EXPECT_EQ(bandit_error(a, 100, 2), bandit_error(b, 100, 2)) << td3;
+    EXPECT_EQ(a.actor().params(), b.actor().params());
+    EXPECT_EQ(a.critic_target().params(), b.critic_target().params());
+    a.drain_stats(sa);
+    b.drain_stats(sb);
+    ASSERT_EQ(sa.size(), sb.size());
+    for (std::size_t i = 0; i < sa.size(); ++i) EXPECT_EQ(sa[i].critic_loss, sb[i].critic_loss);
+    std::ostringstream ea, eb;
+    a.save_state(ea);
+    b.save_state(eb);
+    EXPECT_EQ(ea.str(), eb.str());
+  }
+}
+
+TEST(Ddpg, NonFiniteLossAndWeightsAreNamed) {
+  DdpgConfig c = small();
+  c.critic_lr = 1e30;
+  c.actor_lr = 1e30;
+  DdpgLearner l(2, 1, c, 3);
+  try {
+    bandit_error(l, 2000, 1);
+    l.check_finite();
+    FAIL() << "expected a non-finite failure";
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    EXPECT_TRUE(m.find("not finite") != std::string::npos) << m;
+  }
+}
+
 }  // namespace rlnav::agent

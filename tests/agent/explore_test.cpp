@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <sstream>
+
 #include <cmath>
 
 namespace rlnav::agent {
@@ -75,6 +77,37 @@ TEST(GaussianNoise, Moments) {
   }
   EXPECT_NEAR(s / N, 0.0, 0.005);
   EXPECT_NEAR(std::sqrt(sq / N), 0.3, 0.003);
+}
+
+TEST(Epsilon, SavedScheduleContinuesIdentically) {
+  EpsilonConfig c;
+  c.kind = EpsilonConfig::Kind::Adaptive;
+  c.min = 0.05;
+  c.max = 0.5;
+  EpsilonSchedule a(c), b(c);
+  for (int i = 0; i < 7; ++i) a.end_episode(i % 3 == 0);
+  std::stringstream st;
+  a.save(st);
+  b.load(st);
+  EXPECT_EQ(b.value(), a.value());
+  EXPECT_EQ(b.success_average(), a.success_average());
+  a.end_episode(true);
+  b.end_episode(true);
+  EXPECT_EQ(b.value(), a.value());
+}
+
+TEST(OuNoise, SavedStateContinuesIdentically) {
+  OuNoise a(2, OuConfig{}), b(2, OuConfig{});
+  Rng ra(5);
+  for (int i = 0; i < 10; ++i) a.sample(ra);
+  std::stringstream st;
+  a.save(st);
+  b.load(st);
+  Rng rb = ra;
+  for (int i = 0; i < 10; ++i) ASSERT_EQ(a.sample(ra), b.sample(rb));
+  OuNoise c(3, OuConfig{});
+  std::stringstream st2(st.str());
+  EXPECT_THROW(c.load(st2), std::runtime_error);
 }
 
 }  // namespace rlnav::agent

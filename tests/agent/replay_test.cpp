@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <sstream>
+
 #include <cmath>
 
 namespace rlnav::agent {
@@ -112,6 +114,49 @@ TEST(Prioritized, NewTransitionsGetMaxPriorityAndWrapUpdatesTheTree) {
   EXPECT_NEAR(r.tree().get(1), pmax, 1e-5);
   EXPECT_NEAR(r.tree().total(), 2 * pmax + std::pow(0.01, 0.5), 1e-5);
   EXPECT_FLOAT_EQ(r.reward(1), 6.0f);
+}
+
+TEST(Prioritized, SavedBufferSamplesAndUpdatesIdentically) {
+  PrioritizedConfig pc;
+  PrioritizedReplay a(50, 3, 2, pc), b(50, 3, 2, pc);
+  Rng fill(1);
+  Vec s(3), act(2), s2(3);
+  for (int i = 0; i < 73; ++i) {  // wraps the ring
+    for (int k = 0; k < 3; ++k) s[k] = static_cast<float>(fill.uniform()), s2[k] = static_cast<float>(fill.uniform());
+    act.setConstant(static_cast<float>(i));
+    a.add(s, act, static_cast<float>(i), s2, i % 5 == 0, i % 7 == 0);
+  }
+  Rng ra(2);
+  Batch ba, bb;
+  for (int i = 0; i < 5; ++i) {
+    a.sample(8, ra, ba);
+    a.update_priorities(ba.idx, ba.r.cwiseAbs());
+  }
+  std::stringstream st;
+  a.save(st);
+  b.load(st);
+  EXPECT_EQ(b.size(), a.size());
+  EXPECT_EQ(b.next(), a.next());
+  EXPECT_EQ(b.tree().total(), a.tree().total());
+  EXPECT_EQ(b.tree().min(), a.tree().min());
+  EXPECT_EQ(b.max_priority(), a.max_priority());
+  EXPECT_EQ(b.beta(), a.beta());
+  Rng rb = ra;
+  for (int i = 0; i < 20; ++i) {
+    a.sample(8, ra, ba);
+    b.sample(8, rb, bb);
+    ASSERT_EQ(ba.idx, bb.idx);
+    ASSERT_EQ(ba.weight, bb.weight);
+    ASSERT_EQ(ba.s, bb.s);
+    ASSERT_EQ(ba.not_terminated, bb.not_terminated);
+    a.update_priorities(ba.idx, ba.r.cwiseAbs());
+    b.update_priorities(bb.idx, bb.r.cwiseAbs());
+  }
+  PrioritizedReplay other(40, 3, 2, pc);
+  std::stringstream st2(st.str());
+  EXPECT_THROW(other.load(st2), std::runtime_error);
+  std::stringstream cut(st.str().substr(0, st.str().size() / 2));
+  EXPECT_THROW(b.load(cut), std::runtime_error);
 }
 
 }  // namespace rlnav::agent

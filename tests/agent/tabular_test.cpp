@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <sstream>
 
 namespace rlnav::agent {
@@ -117,6 +119,39 @@ TEST(Tabular, SameSeedSameLearning) {
   train(a, e1, 30);
   train(b, e2, 30);
   for (int s = 0; s < e1.n; ++s) EXPECT_EQ(a.q(s, 0), b.q(s, 0));
+}
+
+TEST(Tabular, TrainingStateRestoresModelRngAndPendingSarsaUpdate) {
+  for (auto kind : {TabularConfig::Kind::DynaQ, TabularConfig::Kind::Sarsa}) {
+    TabularConfig c;
+    c.kind = kind;
+    c.planning_steps = 5;
+    c.epsilon.start = 0.3;
+    TabularLearner a(10, 2, c, 1), b(10, 2, c, 2);
+    auto drive = [](TabularLearner& l, int steps, int s0) {
+      int s = s0;
+      for (int t = 0; t < steps; ++t) {
+        const Observation o{s, nullptr, 0};
+        const Action act = l.act(o, true);
+        const int s2 = std::clamp(s + (act.index == 0 ? -1 : 1), 0, 9);
+        l.observe(o, act, s2 == 9 ? 1.0 : -0.1, Observation{s2, nullptr, 0}, false, false);
+        s = s2;
+      }
+      return s;
+    };
+    const int s = drive(a, 37, 0);  // mid-episode: SARSA has an update waiting for a'
+    std::stringstream st;
+    a.save_state(st);
+    b.load_state(st);
+    drive(a, 50, s);
+    drive(b, 50, s);
+    for (int i = 0; i < 10; ++i)
+      for (int k = 0; k < 2; ++k) ASSERT_EQ(a.q(i, k), b.q(i, k));
+    std::ostringstream ea, eb;
+    a.save_state(ea);
+    b.save_state(eb);
+    EXPECT_EQ(ea.str(), eb.str());
+  }
 }
 
 }  // namespace rlnav::agent

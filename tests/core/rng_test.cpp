@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <sstream>
+
 #include <cmath>
 #include <vector>
 
@@ -72,6 +74,22 @@ TEST(Rng, NormalMoments) {
   EXPECT_NEAR(sum / n, 0.0, 0.01);
   EXPECT_NEAR(sq / n, 1.0, 0.01);
   EXPECT_NEAR(quart / n, 3.0, 0.05);
+}
+
+TEST(Rng, SavedStateContinuesTheStreamIncludingTheCachedNormal) {
+  Rng a(11);
+  a.normal();  // leaves a spare normal cached
+  std::stringstream st;
+  a.save(st);
+  Rng b(999);
+  b.load(st);
+  EXPECT_TRUE(a == b);
+  for (int i = 0; i < 100; ++i) {
+    ASSERT_EQ(a.normal(), b.normal());
+    ASSERT_EQ(a.next_u64(), b.next_u64());
+  }
+  std::stringstream cut(st.str().substr(0, 10));
+  EXPECT_THROW(b.load(cut), std::runtime_error);
 }
 
 }  // namespace rlnav

@@ -1,6 +1,11 @@
 #include "tools/rlnav/commands.hpp"
 
+#include <signal.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <chrono>
+#include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -314,14 +319,63 @@ int drive(const DriveArgs& a) {
   return 0;
 }
 
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+
+// First SIGINT/SIGTERM: finish the step, checkpoint, exit 128 + signal. A second one: at once.
+extern "C" void on_stop_signal(int sig) {
+  if (g_stop != 0) ::_exit(128 + sig);
+  g_stop = sig;
+}
+
+struct StopSignals {
+  StopSignals() {
+    struct sigaction sa {};
+    sa.sa_handler = on_stop_signal;
+    sigemptyset(&sa.sa_mask);
+    ::sigaction(SIGINT, &sa, &old_int);
+    ::sigaction(SIGTERM, &sa, &old_term);
+  }
+  ~StopSignals() {
+    ::sigaction(SIGINT, &old_int, nullptr);
+    ::sigaction(SIGTERM, &old_term, nullptr);
+  }
+  struct sigaction old_int {}, old_term {};
+};
+
+}  // namespace
+
 int run(const RunArgs& a) {
-  std::vector<std::string> sets = a.sets;
-  if (a.seed >= 0) sets.push_back("seed=" + std::to_string(a.seed));
-  const auto cfg = exp::load_run_config(a.config, sets);
+  if (a.config.empty() == a.resume.empty()) throw InputError("run: give a config file or --resume RUN_DIR");
+  if (a.allow_config_change && a.resume.empty()) throw InputError("--allow-config-change: only with --resume");
   exp::RunOptions opt;
-  opt.out_dir = a.out;
   opt.quiet = a.quiet;
-  const auto r = exp::run_training(cfg, opt);
+  opt.stop = &g_stop;
+  const StopSignals signals;
+  exp::RunResult r;
+  if (!a.resume.empty()) {
+    exp::ResumeOptions ro;
+    ro.overrides = a.sets;
+    ro.allow_config_change = a.allow_config_change;
+    r = exp::resume_training(a.resume, ro, opt);
+    if (r.already_finished) {
+      std::printf("run folder: %s\nalready finished (%d episodes): nothing to do\n", r.dir.c_str(), r.episodes_done);
+      return 0;
+    }
+  } else {
+    std::vector<std::string> sets = a.sets;
+    if (a.seed >= 0) sets.push_back("seed=" + std::to_string(a.seed));
+    const auto cfg = exp::load_run_config(a.config, sets);
+    opt.out_dir = a.out;
+    r = exp::run_training(cfg, opt);
+  }
+  if (r.interrupted) {
+    std::fprintf(stderr, "\nrlnav: %s at %s: checkpoint written (%.1f MB in %.3f s); continue with: rlnav run --resume %s\n",
+                 r.interrupted == SIGINT ? "interrupted (SIGINT)" : r.interrupted == SIGTERM ? "terminated (SIGTERM)" : "stopped",
+                 r.stopped_at.c_str(), static_cast<double>(r.checkpoint_bytes) / 1e6, r.checkpoint_seconds, r.dir.c_str());
+    return 128 + r.interrupted;
+  }
   const auto& m = r.metrics;
   std::printf("run folder: %s\n", r.dir.c_str());
   std::printf("final_success %.3f  converged %s at episode %d  path_ratio %.4f  cpu %.3fs\n", m.final_success,

@@ -18,10 +18,10 @@ struct PlanArgs {
 };
 int plan(const PlanArgs& a);
 struct RunArgs {
-  std::string config, out;
+  std::string config, out, resume;
   long long seed = -1;
   std::vector<std::string> sets;
-  bool quiet = false;
+  bool quiet = false, allow_config_change = false;
 };
 int run(const RunArgs& a);
 struct EvalArgs {

@@ -74,10 +74,16 @@ int main(int argc, char** argv) {
 
   cli::RunArgs ra;
   auto* run = app.add_subcommand("run", "Train one agent on one world and write a run folder");
-  run->add_option("config", ra.config, "Run config (YAML)")->required();
-  run->add_option("--out", ra.out, "Run folder (default runs/<config>__seed<N>__<time>)");
-  run->add_option("--seed", ra.seed, "Seed (overrides the config's seed)")->check(CLI::NonNegativeNumber);
+  auto* run_config = run->add_option("config", ra.config, "Run config (YAML)");
+  auto* run_resume = run->add_option("--resume", ra.resume,
+                                     "Continue the run in this folder from its last checkpoint (after a kill, a signal or "
+                                     "an error) exactly as if it had not stopped");
+  run_config->excludes(run_resume);
+  run->add_option("--out", ra.out, "Run folder (default runs/<config>__seed<N>__<time>)")->excludes(run_resume);
+  run->add_option("--seed", ra.seed, "Seed (overrides the config's seed)")->check(CLI::NonNegativeNumber)->excludes(run_resume);
   run->add_option("--set", ra.sets, "Override a config key: key.path=value (repeatable)");
+  run->add_flag("--allow-config-change", ra.allow_config_change,
+                "With --resume and --set: continue with changed settings (recorded in resume_changes.log)");
   run->add_flag("--quiet", ra.quiet, "No progress on stderr");
 
   cli::EvalArgs ea;
