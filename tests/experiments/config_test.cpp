@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include "core/error.hpp"
 #include "test_util.hpp"
 
@@ -63,6 +65,47 @@ TEST(RunConfig, MissingWorldAndBadFile) {
   const std::string g = test::write(d / "g.yaml", "world: [unclosed\n");
   EXPECT_NE(error_of(g, {}).find("g.yaml"), std::string::npos);
   EXPECT_NE(error_of((d / "absent.yaml").string(), {}).find("absent.yaml"), std::string::npos);
+}
+
+// config.resolved.yaml is written from the structs: reading it back gives the same config, for
+// every shipped config and for values that need all 17 digits.
+TEST(RunConfig, ResolvedYamlRoundTripsEveryShippedConfig) {
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(test::source_dir() + "/experiments/paper")) {
+    if (e.path().extension() != ".yaml") continue;
+    for (const std::vector<std::string>& sets : {std::vector<std::string>{}, std::vector<std::string>{"seed=7"}}) {
+      const RunConfig c = load_run_config(e.path().string(), sets);
+      const std::string text = canonical_yaml(c);
+      const auto d = test::temp_dir();
+      const RunConfig back = load_run_config(test::write(d / "resolved.yaml", text));
+      EXPECT_EQ(canonical_yaml(back), text) << e.path();
+      EXPECT_EQ(back.seed, c.seed);
+      EXPECT_EQ(back.agent.ddpg.actor_lr, c.agent.ddpg.actor_lr);
+      EXPECT_EQ(back.robot.task.shaping_scale, c.robot.task.shaping_scale);
+      EXPECT_EQ(back.worlds, c.worlds);
+      ++n;
+    }
+  }
+  EXPECT_GE(n, 20);
+  const RunConfig c = load_run_config(paper("grid_improved_ddpg.yaml"), {"agent.actor_lr=0.1", "agent.tau=0.30000000000000004"});
+  const auto d = test::temp_dir();
+  const RunConfig back = load_run_config(test::write(d / "r.yaml", canonical_yaml(c)));
+  EXPECT_EQ(back.agent.ddpg.actor_lr, 0.1);
+  EXPECT_EQ(back.agent.ddpg.tau, 0.30000000000000004);
+  // Defaults the user never wrote are spelled out.
+  const std::string text = canonical_yaml(load_run_config(paper("grid_q_learning.yaml")));
+  for (const char* k : {"checkpoint_every:", "stats_every:", "tabular_state:", "shaping_scale:", "lidar:"})
+    EXPECT_NE(text.find(k), std::string::npos) << k;
+}
+
+TEST(RunConfig, DiffNamesChangedAddedAndRemovedKeys) {
+  const auto d = config_diff("a: 1\nb: {c: 2, d: 3}\n", "a: 1\nb: {c: 5}\ne: [1]\n");
+  ASSERT_EQ(d.size(), 3u);
+  EXPECT_EQ(d[0], "b.c: 2 -> 5");
+  EXPECT_EQ(d[1], "b.d: 3 -> (absent)");
+  EXPECT_EQ(d[2], "e[0]: (absent) -> 1");
+  EXPECT_TRUE(is_operational_key("train.checkpoint_every"));
+  EXPECT_FALSE(is_operational_key("train.episodes"));
 }
 
 }  // namespace rlnav::exp

@@ -1,6 +1,14 @@
 #include "experiments/run.hpp"
 
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <functional>
+#include <thread>
 
 #include <algorithm>
 #include <fstream>
@@ -9,6 +17,7 @@
 
 #include "core/error.hpp"
 #include "core/fs.hpp"
+#include "experiments/checkpoint.hpp"
 #include "test_util.hpp"
 
 namespace rlnav::exp {
@@ -202,6 +211,273 @@ TEST_F(PhysicsRunTest, EvaluatesACheckpointAndRefusesAMismatchedOne) {
     ADD_FAILURE() << "no error";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("observation size"), std::string::npos) << e.what();
+  }
+}
+
+// ---- Resume: a run stopped anywhere and resumed ends exactly like the run that never stopped.
+
+namespace {
+
+// Runs `body` in a child process (with `var`=value in its environment when given) and returns
+// its wait status; SIGKILL from a fault-injection hook ends the child like a real kill.
+int in_child(const std::function<void()>& body, const char* var = nullptr, long long value = 0) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    if (var) ::setenv(var, std::to_string(value).c_str(), 1);
+    try {
+      body();
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "child: %s\n", e.what());
+      ::_exit(1);
+    }
+    ::_exit(0);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return status;
+}
+
+bool killed(int status) { return WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL; }
+
+std::string file_or_empty(const fs::path& p) { return fs::exists(p) ? read_text_file(p) : std::string(); }
+
+// Everything a resumed run must reproduce: the CSVs (timing columns aside), every recording and
+// the final checkpoint's config, loop and learner state.
+void expect_same_run(const fs::path& a, const fs::path& b) {
+  EXPECT_EQ(without_timing(read_text_file(a / "episodes.csv")), without_timing(read_text_file(b / "episodes.csv")));
+  EXPECT_EQ(read_text_file(a / "train.csv"), read_text_file(b / "train.csv"));
+  EXPECT_EQ(file_or_empty(a / "eval.csv"), file_or_empty(b / "eval.csv"));
+  int recordings = 0;
+  if (fs::exists(a / "recordings"))
+    for (const auto& e : fs::directory_iterator(a / "recordings")) {
+      ++recordings;
+      EXPECT_EQ(read_text_file(e.path()), file_or_empty(b / "recordings" / e.path().filename())) << e.path();
+    }
+  if (fs::exists(b / "recordings")) {
+    EXPECT_EQ(std::distance(fs::directory_iterator(b / "recordings"), fs::directory_iterator{}), recordings);
+  }
+  const Checkpoint ca = read_checkpoint((a / "checkpoint.bin").string()), cb = read_checkpoint((b / "checkpoint.bin").string());
+  EXPECT_EQ(ca.sections.config, cb.sections.config);
+  EXPECT_EQ(ca.sections.loop, cb.sections.loop);
+  EXPECT_TRUE(ca.learner() == cb.learner());
+  EXPECT_EQ(ca.state_hash, cb.state_hash);
+  EXPECT_TRUE(fs::exists(b / "summary.json"));
+  for (const auto& e : fs::directory_iterator(b)) EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos);
+}
+
+RunOptions quiet_to(const fs::path& dir) {
+  RunOptions o;
+  o.quiet = true;
+  o.out_dir = dir.string();
+  return o;
+}
+
+// The uninterrupted run into `ref`, then the same run killed at `kills` (after N env steps, or
+// inside the Nth checkpoint write of a process) and resumed after each kill, into `dir`.
+struct Kill {
+  const char* var;
+  double at;  // steps: a fraction of the uninterrupted run's env steps; checkpoints: which one
+};
+const char* const kSteps = "RLNAV_FAULT_KILL_AFTER_STEPS";
+const char* const kInCheckpoint = "RLNAV_FAULT_KILL_IN_CHECKPOINT";
+
+void kill_and_resume(const std::string& config_file, const fs::path& ref, const fs::path& dir, const std::vector<Kill>& kills) {
+  const RunConfig cfg = load_run_config(config_file);
+  run_training(cfg, quiet_to(ref));
+  const auto steps = nlohmann::json::parse(read_text_file(ref / "summary.json"))["env_steps"].get<double>();
+  bool started = false;
+  double done = 0;  // steps before the current process's start, roughly: kills must land ahead
+  for (const Kill& k : kills) {
+    const bool by_steps = std::string(k.var) == kSteps;
+    const long long at = by_steps ? std::max(1LL, static_cast<long long>(k.at * steps - done)) : static_cast<long long>(k.at);
+    const int st = in_child(
+        [&] {
+          if (!started) run_training(cfg, quiet_to(dir));
+          else resume_training(dir.string(), {}, quiet_to(dir));
+        },
+        k.var, at);
+    ASSERT_TRUE(killed(st)) << k.var << "=" << at << ": the run ended before the kill point (status " << st << ")";
+    if (by_steps) done = k.at * steps * 0.5;
+    started = true;
+  }
+  const RunResult r = resume_training(dir.string(), {}, quiet_to(dir));
+  EXPECT_FALSE(r.already_finished);
+  EXPECT_EQ(r.rows.size(), static_cast<std::size_t>(cfg.train.episodes));
+  expect_same_run(ref, dir);
+}
+
+const char* kDdpgGrid =
+    "  type: ddpg\n  hidden: 16\n  warmup: 50\n  batch: 16\n  buffer: 5000\n  replay: {kind: prioritized}\n"
+    "  noise: {kind: ou, sigma: 0.3}\n  epsilon: {schedule: adaptive, min: 0.05, max: 0.3}\n";
+
+}  // namespace
+
+TEST_F(RunTest, ResumeAfterKillsIsBitExactTabular) {
+  const char* dyna = "  type: dyna_q\n  alpha: 0.5\n  gamma: 0.95\n  planning_steps: 5\n  epsilon: {schedule: fixed, value: 0.2}\n";
+  kill_and_resume(config(dyna, 30, "  checkpoint_every: 4\nrecord: {every: 7}\n"), d / "ref", d / "run",
+                  {{kSteps, 0.3}, {kInCheckpoint, 2}, {kSteps, 0.5}});
+}
+
+TEST_F(RunTest, ResumeAfterKillsIsBitExactSarsaMidEpisode) {
+  const char* sarsa = "  type: sarsa\n  alpha: 0.5\n  gamma: 0.95\n  epsilon: {schedule: fixed, value: 0.2}\n";
+  kill_and_resume(config(sarsa, 20, "  checkpoint_every: 3\n"), d / "ref", d / "run", {{kSteps, 0.37}, {kSteps, 0.3}});
+}
+
+TEST_F(RunTest, ResumeAfterKillsIsBitExactGridDdpgPrioritized) {
+  kill_and_resume(config(kDdpgGrid, 24, "  checkpoint_every: 5\n  test_every: 6\n  test_episodes: 2\nrecord: {every: 5}\n"),
+                  d / "ref", d / "run", {{kSteps, 0.2}, {kInCheckpoint, 2}, {kSteps, 0.3}, {kInCheckpoint, 1}});
+}
+
+TEST_F(PhysicsRunTest, ResumeAfterKillsIsBitExactImprovedDdpg) {
+  // Demonstration, training episodes, the greedy and test evaluations: kills in each.
+  std::string c = read_text_file(config(4, "record: {every: 2}\n"));
+  c.replace(c.find("stats_every: 50}"), 16, "stats_every: 50, checkpoint_every: 1}");
+  kill_and_resume(test::write(d / "p.yaml", c), d / "ref", d / "run",
+                  {{kSteps, 0.05}, {kSteps, 0.2}, {kInCheckpoint, 2}, {kSteps, 0.3}});
+}
+
+TEST_F(RunTest, ResumingAFinishedRunDoesNothing) {
+  const auto cfg = load_run_config(config(kQ, 5));
+  run_training(cfg, quiet_to(d / "run"));
+  const std::string before = read_text_file(d / "run" / "episodes.csv");
+  const auto r = resume_training((d / "run").string(), {}, quiet_to(d / "run"));
+  EXPECT_TRUE(r.already_finished);
+  EXPECT_EQ(r.episodes_done, 5);
+  EXPECT_EQ(read_text_file(d / "run" / "episodes.csv"), before);
+}
+
+TEST_F(RunTest, RefusesFoldersHoldingRunFilesAndBadResumes) {
+  const auto cfg = load_run_config(config(kQ, 5));
+  run_training(cfg, quiet_to(d / "run"));
+  EXPECT_THROW(run_training(cfg, quiet_to(d / "run")), InputError);
+  test::write(d / "other" / "summary.json", "{}");  // any run file, not only episodes.csv
+  EXPECT_THROW(run_training(cfg, quiet_to(d / "other")), InputError);
+  EXPECT_THROW(resume_training((d / "nowhere").string(), {}, quiet_to(d / "nowhere")), InputError);
+  test::write(d / "half" / "config.resolved.yaml", read_text_file(d / "run" / "config.resolved.yaml"));
+  try {
+    resume_training((d / "half").string(), {}, quiet_to(d / "half"));
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no checkpoint.bin"), std::string::npos) << e.what();
+  }
+  // A cut CSV means the folder changed under the checkpoint.
+  const std::string csv = read_text_file(d / "run" / "episodes.csv");
+  test::write(d / "run" / "episodes.csv", csv.substr(0, csv.size() / 2));
+  EXPECT_THROW(resume_training((d / "run").string(), {}, quiet_to(d / "run")), InputError);
+}
+
+TEST_F(RunTest, ChangedConfigNeedsTheFlagAndIsRecorded) {
+  const auto cfg = load_run_config(config(kDdpgGrid, 40, "  checkpoint_every: 3\n"));
+  const int st = in_child([&] { run_training(cfg, quiet_to(d / "run")); }, kSteps, 60);
+  ASSERT_TRUE(killed(st));
+  ResumeOptions ro;
+  ro.overrides = {"agent.critic_lr=0.0005"};
+  try {
+    resume_training((d / "run").string(), ro, quiet_to(d / "run"));
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("agent.critic_lr: 0.001 -> 0.0005"), std::string::npos) << m;
+    EXPECT_NE(m.find("--allow-config-change"), std::string::npos) << m;
+  }
+  // How often to checkpoint does not change results: no flag needed.
+  ResumeOptions op;
+  op.overrides = {"train.checkpoint_every=2"};
+  const int st2 = in_child([&] { resume_training((d / "run").string(), op, quiet_to(d / "run")); }, kSteps, 20);
+  ASSERT_TRUE(killed(st2));
+  ro.allow_config_change = true;
+  const auto r = resume_training((d / "run").string(), ro, quiet_to(d / "run"));
+  EXPECT_EQ(r.rows.size(), 40u);
+  const std::string log = read_text_file(d / "run" / "resume_changes.log");
+  EXPECT_NE(log.find("agent.critic_lr: 0.001 -> 0.0005"), std::string::npos) << log;
+  EXPECT_NE(read_text_file(d / "run" / "config.resolved.yaml").find("critic_lr: 0.0005"), std::string::npos);
+}
+
+TEST_F(RunTest, NonFiniteLearningStopsNamingItAndKeepsTheLastCheckpoint) {
+  const auto cfg = load_run_config(config(kDdpgGrid, 40, "  checkpoint_every: 1\n"), {"agent.critic_lr=1e30", "agent.actor_lr=1e30"});
+  try {
+    run_training(cfg, quiet_to(d / "run"));
+    FAIL() << "expected divergence";
+  } catch (const InputError&) {
+    FAIL() << "a divergence is not bad input";
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("episode "), std::string::npos) << m;
+    EXPECT_NE(m.find("not finite"), std::string::npos) << m;
+    EXPECT_NE(m.find("is intact"), std::string::npos) << m;
+  }
+  const Checkpoint c = read_checkpoint((d / "run" / "checkpoint.bin").string());  // intact and valid
+  EXPECT_GT(c.data.size(), 0u);
+  ResumeOptions ro;
+  ro.overrides = {"agent.critic_lr=0.001", "agent.actor_lr=0.001"};
+  ro.allow_config_change = true;
+  EXPECT_NO_THROW(resume_training((d / "run").string(), ro, quiet_to(d / "run")));
+}
+
+TEST_F(RunTest, AFullDiskStopsTheRunAndItResumesExactly) {
+  const std::string file = config(kDdpgGrid, 16, "  checkpoint_every: 1\n");
+  const auto cfg = load_run_config(file);
+  run_training(cfg, quiet_to(d / "ref"));
+  RunConfig one = cfg;
+  one.train.episodes = 1;
+  run_training(one, quiet_to(d / "one"));
+  const auto small = fs::file_size(d / "one" / "checkpoint.bin"), big = fs::file_size(d / "ref" / "checkpoint.bin");
+  ASSERT_LT(small + 1000, big);
+  // The file-size limit acts like a full disk for every file the run writes.
+  const int st = in_child([&] {
+    ::signal(SIGXFSZ, SIG_IGN);
+    const rlim_t lim = (small + big) / 2;
+    const rlimit r{lim, lim};
+    ::setrlimit(RLIMIT_FSIZE, &r);
+    try {
+      run_training(cfg, quiet_to(d / "run"));
+    } catch (const std::runtime_error& e) {
+      const std::string m = e.what();
+      ::_exit(m.find("is intact") != std::string::npos ? 42 : 43);
+    }
+    ::_exit(44);
+  });
+  ASSERT_TRUE(WIFEXITED(st));
+  ASSERT_EQ(WEXITSTATUS(st), 42);
+  EXPECT_NO_THROW(read_checkpoint((d / "run" / "checkpoint.bin").string()));
+  resume_training((d / "run").string(), {}, quiet_to(d / "run"));
+  expect_same_run(d / "ref", d / "run");
+}
+
+TEST_F(RunTest, OneWriterPerFolderAndAStaleLockDoesNotBlockResume) {
+  const auto cfg = load_run_config(config(kDdpgGrid, 100000));
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    try {
+      run_training(cfg, quiet_to(d / "run"));
+    } catch (...) {
+    }
+    ::_exit(0);
+  }
+  // The child holds the lock once its first checkpoint exists.
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!fs::exists(d / "run" / "checkpoint.bin") && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60))
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_TRUE(fs::exists(d / "run" / "checkpoint.bin"));
+  try {
+    resume_training((d / "run").string(), {}, quiet_to(d / "run"));
+    ADD_FAILURE() << "a second writer was let in";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("in use by another rlnav process (pid " + std::to_string(pid)), std::string::npos)
+        << e.what();
+  }
+  ::kill(pid, SIGKILL);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ResumeOptions ro;
+  ro.overrides = {"train.episodes=3"};
+  ro.allow_config_change = true;
+  // The dead process's lock file is still there; it does not block.
+  EXPECT_TRUE(fs::exists(d / "run" / ".rlnav.lock"));
+  try {
+    resume_training((d / "run").string(), ro, quiet_to(d / "run"));
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()).find("in use"), std::string::npos) << e.what();
   }
 }
 

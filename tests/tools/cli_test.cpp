@@ -1,11 +1,20 @@
 // The rlnav binary end to end: exit codes and outputs (README, "Exit status").
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <cstdlib>
 #include <nlohmann/json.hpp>
+#include <fcntl.h>
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <thread>
 
 #include "core/fs.hpp"
 #include "test_util.hpp"
@@ -280,6 +289,131 @@ TEST(Cli, RenderBadInputExitsTwo) {
   ::unsetenv("RLNAV_FFMPEG");
   EXPECT_EQ(m.status, 2);
   EXPECT_NE(m.out.find("ffmpeg not found"), std::string::npos) << m.out;
+}
+
+// ---- Signals and resume through the binary.
+
+// A background rlnav process with its output in a file.
+struct Child {
+  pid_t pid = -1;
+  std::string log;
+};
+
+Child spawn(const std::vector<std::string>& args, const std::string& log) {
+  Child c;
+  c.log = log;
+  c.pid = ::fork();
+  if (c.pid == 0) {
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    ::dup2(fd, 1);
+    ::dup2(fd, 2);
+    std::vector<std::string> a = args;
+    a.insert(a.begin(), std::string(RLNAV_BINARY_DIR) + "/bin/rlnav");
+    std::vector<char*> av;
+    for (auto& s : a) av.push_back(s.data());
+    av.push_back(nullptr);
+    ::execv(av[0], av.data());
+    ::_exit(127);
+  }
+  return c;
+}
+
+int wait_exit(const Child& c) {
+  int st = 0;
+  ::waitpid(c.pid, &st, 0);
+  return WIFEXITED(st) ? WEXITSTATUS(st) : 1000 + WTERMSIG(st);
+}
+
+long lines(const std::string& file) {
+  std::ifstream in(file);
+  return std::count(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>(), '\n');
+}
+
+// Waits (bounded) until a file has at least n lines.
+bool wait_lines(const std::string& file, long n) {
+  const auto t0 = std::chrono::steady_clock::now();
+  while (lines(file) < n) {
+    if (std::chrono::steady_clock::now() - t0 > std::chrono::seconds(120)) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return true;
+}
+
+// episodes.csv without its last two (timing) columns.
+std::string untimed(const std::string& file) {
+  std::ifstream in(file);
+  std::string line, out;
+  while (std::getline(in, line)) {
+    for (int k = 0; k < 2; ++k) line = line.substr(0, line.rfind(','));
+    out += line + "\n";
+  }
+  return out;
+}
+
+TEST(Cli, SigintAndSigtermCheckpointAndTheRunResumesExactly) {
+  const auto d = rlnav::test::temp_dir();
+  const std::string cfg = src + "/experiments/paper/grid_improved_ddpg.yaml", ref = (d / "ref").string(),
+                    run = (d / "run").string();
+  const std::vector<std::string> common = {"--set", "train.episodes=150", "--set", "train.checkpoint_every=50", "--quiet"};
+  auto args = [&](std::vector<std::string> a) {
+    a.insert(a.end(), common.begin(), common.end());
+    return a;
+  };
+  ASSERT_EQ(rlnav("run " + cfg + " --out " + ref + " --set train.episodes=150 --set train.checkpoint_every=50 --quiet").status, 0);
+
+  Child c = spawn(args({"run", cfg, "--out", run}), (d / "1.log").string());
+  ASSERT_TRUE(wait_lines(run + "/episodes.csv", 12));
+  ::kill(c.pid, SIGINT);
+  EXPECT_EQ(wait_exit(c), 130);
+  const std::string log1 = rlnav::read_text_file(d / "1.log");
+  EXPECT_NE(log1.find("interrupted (SIGINT)"), std::string::npos) << log1;
+  EXPECT_NE(log1.find("rlnav run --resume " + run), std::string::npos) << log1;
+
+  const long before = lines(run + "/episodes.csv");
+  c = spawn({"run", "--resume", run, "--quiet"}, (d / "2.log").string());
+  ASSERT_TRUE(wait_lines(run + "/episodes.csv", before + 20));
+  ::kill(c.pid, SIGTERM);
+  EXPECT_EQ(wait_exit(c), 143);
+  EXPECT_NE(rlnav::read_text_file(d / "2.log").find("terminated (SIGTERM)"), std::string::npos);
+
+  // Two SIGINTs: the second exits at once; the run still resumes from its last checkpoint.
+  const long before2 = lines(run + "/episodes.csv");
+  c = spawn({"run", "--resume", run, "--quiet"}, (d / "3.log").string());
+  ASSERT_TRUE(wait_lines(run + "/episodes.csv", before2 + 5));
+  ::kill(c.pid, SIGINT);
+  ::kill(c.pid, SIGINT);
+  EXPECT_EQ(wait_exit(c), 130);
+
+  const auto r = rlnav("run --resume " + run + " --quiet");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_EQ(untimed(run + "/episodes.csv"), untimed(ref + "/episodes.csv"));
+  EXPECT_EQ(rlnav::read_text_file(run + "/train.csv"), rlnav::read_text_file(ref + "/train.csv"));
+  const auto again = rlnav("run --resume " + run);
+  EXPECT_EQ(again.status, 0);
+  EXPECT_NE(again.out.find("nothing to do"), std::string::npos) << again.out;
+}
+
+TEST(Cli, ResumeRefusesCorruptedCheckpointsAndBadArguments) {
+  const auto d = rlnav::test::temp_dir();
+  const std::string run = (d / "run").string();
+  ASSERT_EQ(rlnav("run " + src + "/experiments/paper/grid_q_learning.yaml --set train.episodes=5 --out " + run + " --quiet").status, 0);
+  EXPECT_EQ(rlnav("run").status, 2);
+  EXPECT_EQ(rlnav("run " + src + "/experiments/paper/grid_q_learning.yaml --resume " + run).status, 2);
+  EXPECT_EQ(rlnav("run " + src + "/experiments/paper/grid_q_learning.yaml --allow-config-change").status, 2);
+  EXPECT_EQ(rlnav("run --resume " + (d / "nowhere").string()).status, 2);
+  // A fresh run into a folder that holds a run.
+  const auto again = rlnav("run " + src + "/experiments/paper/grid_q_learning.yaml --out " + run + " --quiet");
+  EXPECT_EQ(again.status, 2);
+  EXPECT_NE(again.out.find("already holds run files"), std::string::npos) << again.out;
+  const auto changed = rlnav("run --resume " + run + " --set agent.alpha=0.5");
+  EXPECT_EQ(changed.status, 2);
+  EXPECT_NE(changed.out.find("agent.alpha: 0.85 -> 0.5"), std::string::npos) << changed.out;
+  std::string ck = rlnav::read_text_file(run + "/checkpoint.bin");
+  ck[ck.size() / 2] = static_cast<char>(ck[ck.size() / 2] ^ 1);
+  rlnav::test::write(run + "/checkpoint.bin", ck);
+  const auto bad = rlnav("run --resume " + run);
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.out.find("checksum mismatch"), std::string::npos) << bad.out;
 }
 
 }  // namespace
