@@ -27,8 +27,8 @@ constexpr std::size_t kHeader = 40;  // magic, version, endian, payload length, 
 // An output buffer onto a file descriptor that hashes what passes through it.
 class HashingFdBuf final : public std::streambuf {
  public:
-  HashingFdBuf(int fd, Hash64* payload, Hash64* state, std::uint64_t kill_after)
-      : fd_(fd), payload_(payload), state_(state), kill_after_(kill_after), buf_(1 << 20) {
+  HashingFdBuf(int fd, Hash64* hash, std::uint64_t kill_after)
+      : fd_(fd), hash_(hash), kill_after_(kill_after), buf_(1 << 20) {
     setp(buf_.data(), buf_.data() + buf_.size());
   }
   int error() const { return errno_; }
@@ -45,13 +45,27 @@ class HashingFdBuf final : public std::streambuf {
     return traits_type::not_eof(c);
   }
   int sync() override { return drain() ? 0 : -1; }
+  // Large blocks (a replay buffer's arrays) go from the caller's memory to the file directly.
+  std::streamsize xsputn(const char* p, std::streamsize n) override {
+    if (n < static_cast<std::streamsize>(buf_.size() / 4)) return std::streambuf::xsputn(p, n);
+    if (!drain()) return 0;
+    // In cache-sized pieces: each is hashed, then written while still in cache.
+    for (std::streamsize done = 0; done < n;) {
+      const auto k = std::min<std::streamsize>(n - done, static_cast<std::streamsize>(buf_.size()));
+      if (!put_direct(p + done, static_cast<std::size_t>(k))) return done;
+      done += k;
+    }
+    return n;
+  }
 
  private:
   bool drain() {
-    const char* p = pbase();
-    std::size_t n = static_cast<std::size_t>(pptr() - pbase());
-    payload_->update(p, n);
-    if (state_) state_->update(p, n);
+    const bool ok = put_direct(pbase(), static_cast<std::size_t>(pptr() - pbase()));
+    setp(buf_.data(), buf_.data() + buf_.size());
+    return ok;
+  }
+  bool put_direct(const char* p, std::size_t n) {
+    hash_->update(p, n);
     while (n > 0) {
       if (kill_after_ > 0 && written_ >= kill_after_) ::raise(SIGKILL);
       std::size_t chunk = n;
@@ -60,24 +74,30 @@ class HashingFdBuf final : public std::streambuf {
       if (w < 0) {
         if (errno == EINTR) continue;
         errno_ = errno;
-        setp(buf_.data(), buf_.data() + buf_.size());
         return false;
       }
       p += w;
       n -= static_cast<std::size_t>(w);
       written_ += static_cast<std::uint64_t>(w);
     }
-    setp(buf_.data(), buf_.data() + buf_.size());
     return true;
   }
   int fd_;
-  Hash64 *payload_, *state_;
+  Hash64* hash_;
   std::uint64_t kill_after_, written_ = 0;
   int errno_ = 0;
   std::vector<char> buf_;
 };
 
 void put_section(std::ostream& o, const std::string& s) { put_string(o, s); }
+
+std::uint64_t payload_checksum(std::uint64_t state_hash, std::uint64_t len, const std::string& times) {
+  Hash64 h(0x726c6e6176ULL);
+  h.update(&state_hash, 8);
+  h.update(&len, 8);
+  h.update(times.data(), times.size());
+  return h.digest();
+}
 
 }  // namespace
 
@@ -95,30 +115,29 @@ CheckpointWriteStats write_checkpoint(const std::string& file, const CheckpointS
   };
   std::vector<char> header(kHeader, 0);
   if (::write(fd, header.data(), header.size()) != static_cast<ssize_t>(header.size())) fail("write failed", errno);
-  Hash64 payload, state;
+  // One pass over the bytes: the state hash covers config, loop and learner (equal for identical
+  // runs); the payload checksum covers the state hash, the lengths and `times`.
+  Hash64 state;
   {
-    // Sections' own bytes enter the state hash except `times`, which differs between identical runs.
-    HashingFdBuf buf(fd, &payload, nullptr, kill_after_bytes);
+    HashingFdBuf buf(fd, &state, kill_after_bytes);
     std::ostream out(&buf);
     put_section(out, s.config);
     put_section(out, s.loop);
-    put_section(out, s.times);
     out.flush();
-    if (!out || !buf.flush_all()) fail("write failed", buf.error() ? buf.error() : EIO);
-    std::uint64_t n = s.config.size();
-    state.update(&n, 8);
-    state.update(s.config.data(), s.config.size());
-    n = s.loop.size();
-    state.update(&n, 8);
-    state.update(s.loop.data(), s.loop.size());
-    const std::uint64_t done = buf.written();
-    HashingFdBuf lbuf(fd, &payload, &state, kill_after_bytes > done ? kill_after_bytes - done : 0);
+    Hash64 skip;  // `times` bypasses the state hash
+    HashingFdBuf tbuf(fd, &skip, 0);
+    std::ostream tout(&tbuf);
+    put_section(tout, s.times);
+    tout.flush();
+    if (!out || !tout || !buf.flush_all() || !tbuf.flush_all()) fail("write failed", buf.error() ? buf.error() : tbuf.error() ? tbuf.error() : EIO);
+    const std::uint64_t done = buf.written() + tbuf.written();
+    HashingFdBuf lbuf(fd, &state, kill_after_bytes > done ? kill_after_bytes - done : 0);
     std::ostream lout(&lbuf);
     learner.save_state(lout);
     lout.flush();
     if (!lout || !lbuf.flush_all()) fail("write failed", lbuf.error() ? lbuf.error() : EIO);
     const std::uint64_t len = done + lbuf.written();
-    const std::uint64_t ph = payload.digest(), sh = state.digest();
+    const std::uint64_t sh = state.digest(), ph = payload_checksum(sh, len, s.times);
     std::memcpy(header.data(), kMagic, 8);
     std::memcpy(header.data() + 8, &kCheckpointVersion, 4);
     std::memcpy(header.data() + 12, &kEndian, 4);
@@ -185,22 +204,26 @@ Checkpoint read_checkpoint(const std::string& file) {
   if (len != d.size() - kHeader)
     throw InputError(file + ": checkpoint truncated or extended: the header says " + std::to_string(len) +
                      " payload bytes, the file has " + std::to_string(d.size() - kHeader));
-  if (hash64(d.data() + kHeader, len) != ph)
-    throw InputError(file + ": checkpoint checksum mismatch (the file is corrupted)");
   std::size_t off = kHeader;
   auto section = [&](std::string& out) {
     std::uint64_t n = 0;
-    if (d.size() - off < 8) throw InputError(file + ": checkpoint section header truncated");
+    if (d.size() - off < 8) throw InputError(file + ": checkpoint corrupted (a section header is cut off)");
     std::memcpy(&n, d.data() + off, 8);
     off += 8;
-    if (n > d.size() - off) throw InputError(file + ": checkpoint section overruns the file");
+    if (n > d.size() - off) throw InputError(file + ": checkpoint corrupted (a section overruns the file)");
     out.assign(d, off, n);
     off += n;
   };
   section(c.sections.config);
   section(c.sections.loop);
+  const std::size_t times_at = off;
   section(c.sections.times);
   c.learner_offset = off;
+  Hash64 state;
+  state.update(d.data() + kHeader, times_at - kHeader);
+  state.update(d.data() + off, d.size() - off);
+  if (state.digest() != sh || payload_checksum(sh, len, c.sections.times) != ph)
+    throw InputError(file + ": checkpoint corrupted (checksum mismatch)");
   c.state_hash = sh;
   return c;
 }

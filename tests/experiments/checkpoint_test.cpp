@@ -86,7 +86,7 @@ TEST(Checkpoint, RefusesMissingTruncatedCorruptedAndOtherVersions) {
     std::string flipped = good;
     flipped[at] = static_cast<char>(flipped[at] ^ 0x10);
     test::write(f, flipped);
-    expect_input_error(f, "checksum");
+    expect_input_error(f, "corrupted");
   }
   std::string v2 = good;
   v2[8] = 2;

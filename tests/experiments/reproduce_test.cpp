@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <sstream>
 
 #include "core/error.hpp"
 #include "core/fs.hpp"
@@ -40,8 +41,59 @@ TEST(Reproduce, SmallComparisonWritesTableReportAndPlot) {
   EXPECT_NE(md.find("learning_curves.png"), std::string::npos);
   EXPECT_GT(fs::file_size(d / "rep" / "learning_curves.png"), 1000u);
   EXPECT_TRUE(fs::exists(d / "rep" / "runs" / "q_learning" / "seed1" / "episodes.csv"));
-  // Running again into the same report folder replaces it.
+  // Running again into the same report folder reuses the finished runs (never deletes them)
+  // and writes the same table.
+  const std::string summary = read_text_file(d / "rep" / "summary.csv");
+  const auto stamp = fs::last_write_time(d / "rep" / "runs" / "q_learning" / "seed1" / "summary.json");
   ASSERT_EQ(reproduce_paper(o), 0);
+  EXPECT_EQ(read_text_file(d / "rep" / "summary.csv"), summary);
+  EXPECT_EQ(fs::last_write_time(d / "rep" / "runs" / "q_learning" / "seed1" / "summary.json"), stamp);
+  // Other arguments would mix two studies in one folder: refused.
+  o.episodes = 30;
+  EXPECT_THROW(reproduce_paper(o), InputError);
+}
+
+// summary.csv without its CPU-time columns, which differ between any two runs.
+static std::string without_cpu(const std::string& csv) {
+  std::istringstream in(csv);
+  std::string line, out;
+  std::vector<bool> keep;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    std::string c;
+    while (std::getline(ss, c, ',')) f.push_back(c);
+    if (keep.empty())
+      for (const auto& h : f) keep.push_back(h.rfind("cpu_s", 0) != 0);
+    for (std::size_t i = 0; i < f.size(); ++i)
+      if (i < keep.size() && keep[i]) out += f[i] + ",";
+    out += "\n";
+  }
+  return out;
+}
+
+TEST(Reproduce, AnInterruptedStudyResumesItsRunsToTheSameReport) {
+  if (!have_matplotlib()) GTEST_SKIP() << "python3-matplotlib not installed";
+  const auto d = test::temp_dir();
+  ReproduceOptions o;
+  o.seeds = 2;
+  o.jobs = 2;
+  o.episodes = 30;
+  o.only = {"sarsa", "improved_ddpg"};
+  o.rlnav_exe = std::string(RLNAV_BINARY_DIR) + "/bin/rlnav";
+  o.out = (d / "clean").string();
+  ASSERT_EQ(reproduce_paper(o), 0);
+  // Every run killed part way (SIGKILL from the fault-injection hook): the study fails...
+  o.out = (d / "cut").string();
+  ::setenv("RLNAV_FAULT_KILL_AFTER_STEPS", "400", 1);
+  EXPECT_THROW(reproduce_paper(o), std::runtime_error);
+  ::unsetenv("RLNAV_FAULT_KILL_AFTER_STEPS");
+  EXPECT_FALSE(fs::exists(d / "cut" / "runs" / "improved_ddpg" / "seed0" / "summary.json"));
+  EXPECT_TRUE(fs::exists(d / "cut" / "runs" / "improved_ddpg" / "seed0" / "checkpoint.bin"));
+  // ...and started again with the same arguments resumes them to the same table and curves.
+  ASSERT_EQ(reproduce_paper(o), 0);
+  EXPECT_EQ(without_cpu(read_text_file(d / "cut" / "summary.csv")), without_cpu(read_text_file(d / "clean" / "summary.csv")));
+  EXPECT_EQ(read_text_file(d / "cut" / "curves.csv"), read_text_file(d / "clean" / "curves.csv"));
 }
 
 TEST(Reproduce, RefusesAForeignFolderAndUnknownAlgorithms) {

@@ -413,7 +413,7 @@ TEST(Cli, ResumeRefusesCorruptedCheckpointsAndBadArguments) {
   rlnav::test::write(run + "/checkpoint.bin", ck);
   const auto bad = rlnav("run --resume " + run);
   EXPECT_EQ(bad.status, 2);
-  EXPECT_NE(bad.out.find("checksum mismatch"), std::string::npos) << bad.out;
+  EXPECT_NE(bad.out.find("checkpoint corrupted"), std::string::npos) << bad.out;
 }
 
 }  // namespace

@@ -3,10 +3,12 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 
 #include "agent/ddpg_learner.hpp"
 #include "agent/replay.hpp"
 #include "agent/tabular.hpp"
+#include "experiments/checkpoint.hpp"
 #include "experiments/config.hpp"
 #include "experiments/run.hpp"
 #include "sim/env/grid_env.hpp"
@@ -277,6 +279,33 @@ void BM_TrainStep(benchmark::State& st) {
   st.counters["steps/s"] = benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_TrainStep)->Unit(benchmark::kMicrosecond);
+
+// A full checkpoint of a learner whose prioritized replay is full of physics transitions (the
+// shipped observation: 37 floats, 2 actions): header, loop state, networks, Adam moments,
+// buffer and priorities, streamed to a temp file, fsync, rename. Wall time, the file's size.
+// Arg: buffer size (the shipped physics configs hold 200000).
+void BM_Checkpoint(benchmark::State& st) {
+  agent::DdpgConfig c;
+  c.prioritized = true;
+  c.buffer = static_cast<int>(st.range(0));
+  c.hidden = 256;
+  const int obs = 37, act = 2;
+  agent::DdpgLearner l(obs, act, c, 1);
+  agent::Vec s = agent::Vec::Constant(obs, 0.5f), a = agent::Vec::Constant(act, 0.1f);
+  for (int i = 0; i < c.buffer; ++i) {
+    s[0] = static_cast<float>(i);
+    l.replay().add(s, a, -0.1f, s, false, false);
+  }
+  const std::string file = (std::filesystem::temp_directory_path() / "rlnav_bench_checkpoint.bin").string();
+  const exp::CheckpointSections sec{"config", std::string(1000, 'l'), "times"};
+  std::uint64_t bytes = 0;
+  for (auto _ : st) bytes = exp::write_checkpoint(file, sec, l).bytes;
+  std::filesystem::remove(file);
+  st.counters["MB"] = static_cast<double>(bytes) / 1e6;
+  st.counters["MB/s"] = benchmark::Counter(static_cast<double>(bytes) / 1e6 * static_cast<double>(st.iterations()),
+                                           benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_Checkpoint)->Arg(200000)->Arg(1000000)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(5);
 
 // One top-down frame of paper30 with the Burger from its meshes, the moving obstacle and a trail,
 // read back into an RGB image (what a video frame costs before encoding).
