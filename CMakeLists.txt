@@ -26,6 +26,18 @@ endif()
 option(RLNAV_AVX2 "Build for x86-64-v3 (AVX2, FMA)" ${_rlnav_avx2})
 option(RLNAV_BUILD_TESTS "Build the unit tests" ON)
 option(RLNAV_BUILD_BENCH "Build rlnav_bench" ON)
+option(RLNAV_BUILD_PYTHON "Build the Python module rlnav (pybind11)" ON)
+if(RLNAV_BUILD_PYTHON)
+  # The extension links the static libraries, so they are position independent.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  # Debian's interpreter, whose numpy and pytest the install script provides, unless told
+  # otherwise: these machines have other python3s earlier on PATH.
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 CONFIG REQUIRED)
+endif()
 
 # Release keeps asserts: invariants are checked in every build (see README, "Checks").
 set(CMAKE_CXX_FLAGS_RELEASE "-O2")

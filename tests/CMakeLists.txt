@@ -66,3 +66,10 @@ rlnav_test(sim/render/renderer_test rlnav::render)
 rlnav_test(sim/render/video_test rlnav::render)
 rlnav_test(experiments/recording_test rlnav::experiments)
 rlnav_test(experiments/film_test rlnav::experiments)
+
+# The Python module (README, "Python"), with Debian's interpreter and pytest.
+if(RLNAV_BUILD_PYTHON)
+  add_test(NAME python_rlnav COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python_rlnav PROPERTIES TIMEOUT 600
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;RLNAV_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
+endif()

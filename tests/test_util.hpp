@@ -42,6 +42,16 @@ inline std::string probe_video(const std::string& file) {
 }
 
 inline std::string source_dir() { return RLNAV_SOURCE_DIR; }
+
+// Under AddressSanitizer everything runs about ten times slower: tests that train several
+// whole runs in child processes run in the Release pass only.
+inline bool under_sanitizer() {
+#if defined(__SANITIZE_ADDRESS__)
+  return true;
+#else
+  return false;
+#endif
+}
 inline std::string testdata_dir() { return std::string(RLNAV_SOURCE_DIR) + "/../shared/testdata"; }
 
 }  // namespace rlnav::test

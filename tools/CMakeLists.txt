@@ -8,3 +8,7 @@ if(RLNAV_BUILD_BENCH)
   target_link_libraries(rlnav_bench PRIVATE rlnav::experiments benchmark::benchmark)
   target_compile_definitions(rlnav_bench PRIVATE RLNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+
+if(RLNAV_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()

@@ -10,7 +10,7 @@ cmake --build build -j2
 ctest --test-dir build -j2 --output-on-failure
 # -O1 -g1: half the compile time of -O2 -g, line numbers in reports, tests still quick.
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
-  -DRLNAV_WERROR=ON -DRLNAV_SANITIZE=ON -DRLNAV_BUILD_BENCH=OFF
+  -DRLNAV_WERROR=ON -DRLNAV_SANITIZE=ON -DRLNAV_BUILD_BENCH=OFF -DRLNAV_BUILD_PYTHON=OFF
 cmake --build build-asan -j2
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   LSAN_OPTIONS=suppressions="$PWD/tools/lsan.supp" \

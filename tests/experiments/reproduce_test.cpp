@@ -73,6 +73,7 @@ static std::string without_cpu(const std::string& csv) {
 }
 
 TEST(Reproduce, AnInterruptedStudyResumesItsRunsToTheSameReport) {
+  if (test::under_sanitizer()) GTEST_SKIP() << "two whole studies: in the Release pass only";
   if (!have_matplotlib()) GTEST_SKIP() << "python3-matplotlib not installed";
   const auto d = test::temp_dir();
   ReproduceOptions o;

@@ -351,6 +351,7 @@ std::string untimed(const std::string& file) {
 }
 
 TEST(Cli, SigintAndSigtermCheckpointAndTheRunResumesExactly) {
+  if (rlnav::test::under_sanitizer()) GTEST_SKIP() << "four whole runs: in the Release pass only";
   const auto d = rlnav::test::temp_dir();
   const std::string cfg = src + "/experiments/paper/grid_improved_ddpg.yaml", ref = (d / "ref").string(),
                     run = (d / "run").string();

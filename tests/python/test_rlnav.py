@@ -1,0 +1,231 @@
+"""The Python module: Gymnasium-API checks on both tiers, trajectories equal to C++, VectorEnv,
+sensors, runs, bad input (tools/python/rlnav_core.cpp, tools/python/rlnav/__init__.py)."""
+import json
+import math
+import os
+
+import numpy as np
+import pytest
+
+import rlnav
+
+SRC = os.environ.get("RLNAV_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
+PAPER = os.path.join(SRC, "worlds", "paper30.yaml")
+BURGER = os.path.join(SRC, "robots", "turtlebot3_burger", "turtlebot3_burger.urdf")
+TIERS = ["grid", "physics"]
+
+
+def room(tmp_path, obstacle=False):
+    rows = ["#" * 14] + ["#" + "." * 12 + "#" for _ in range(8)] + ["#" * 14]
+    (tmp_path / "room.txt").write_text("\n".join(rows) + "\n")
+    (tmp_path / "room.yaml").write_text(
+        "map: room.txt\ncell_size: 0.25\nstart: {cell: [2, 4], yaw: 0}\ngoal: {cell: [11, 5]}\n"
+        f"time_limit_s: 30\nrobot: {BURGER}\n")
+    return str(tmp_path / "room.yaml")
+
+
+def rollout(env, seed, steps, action_seed=1):
+    rng = np.random.default_rng(action_seed)
+    obs, info = env.reset(seed=seed)
+    out = [obs]
+    rewards = []
+    for _ in range(steps):
+        if env.tier == "grid":
+            a = int(rng.integers(8))
+        else:
+            a = rng.uniform(-1, 1, 2).astype(np.float32)
+        obs, r, term, trunc, info = env.step(a)
+        out.append(obs)
+        rewards.append(r)
+        if term or trunc:
+            break
+    return np.array(out), np.array(rewards)
+
+
+# ---- what gymnasium.utils.env_checker.check_env verifies, on both tiers
+
+@pytest.mark.parametrize("tier", TIERS)
+def test_spaces_and_signatures(tier):
+    env = rlnav.make(PAPER, tier=tier)
+    assert env.observation_space.shape == (len(env.observation_names),)
+    assert env.observation_space.dtype == np.float32
+    if tier == "grid":
+        assert env.action_space.n == 8
+    else:
+        assert env.action_space.shape == (2,)
+        assert np.all(env.action_space.low == -1) and np.all(env.action_space.high == 1)
+    obs, info = env.reset(seed=3)
+    assert isinstance(obs, np.ndarray) and obs.dtype == np.float32 and obs.shape == env.observation_space.shape
+    assert isinstance(info, dict)
+    a = env.action_space.sample(seed=5) if tier == "physics" else 2
+    obs, reward, terminated, truncated, info = env.step(a)
+    assert isinstance(reward, float)
+    assert isinstance(terminated, bool) and isinstance(truncated, bool)
+    for k in ("outcome", "filtered", "path_m", "time_s", "steps", "executed_action"):
+        assert k in info
+    assert info["steps"] == 1
+
+
+@pytest.mark.parametrize("tier", TIERS)
+def test_same_seed_same_trajectory_inside_the_space_no_nan(tier):
+    env = rlnav.make(PAPER, tier=tier)
+    a, ra = rollout(env, 7, 60)
+    b, rb = rollout(env, 7, 60)
+    np.testing.assert_array_equal(a, b)
+    np.testing.assert_array_equal(ra, rb)
+    c, _ = rollout(env, 8, 60)
+    assert not np.array_equal(a[: len(c)], c[: len(a)]) or tier == "grid"
+    assert np.all(np.isfinite(a)) and np.all(np.isfinite(ra))
+    for o in a:
+        assert env.observation_space.contains(o), (o, env.observation_space)
+
+
+def test_unseeded_resets_continue_a_reproducible_stream():
+    e1, e2 = rlnav.make(PAPER, tier="physics"), rlnav.make(PAPER, tier="physics")
+    e1.reset(seed=4)
+    e2.reset(seed=4)
+    o1, _ = e1.reset()
+    o2, _ = e2.reset()
+    np.testing.assert_array_equal(o1, o2)
+
+
+def test_grid_trajectory_equals_cpp_rollout():
+    env = rlnav.make(PAPER, tier="grid")
+    actions = [int(x) for x in np.random.default_rng(2).integers(8, size=40)]
+    cpp_obs, cpp_rew = env._core.rollout(11, actions)
+    obs, _ = env.reset(seed=11)
+    py_obs, py_rew = [obs], []
+    for a in actions:
+        obs, r, term, trunc, _ = env.step(a)
+        py_obs.append(obs)
+        py_rew.append(r)
+        if term or trunc:
+            break
+    n = len(py_obs)
+    np.testing.assert_array_equal(np.array(py_obs), cpp_obs[:n])
+    np.testing.assert_array_equal(np.array(py_rew), cpp_rew[: n - 1])
+
+
+def test_a_scripted_controller_reaches_the_goal_of_an_empty_room(tmp_path):
+    env = rlnav.make(room(tmp_path), tier="physics")
+    names = env.observation_names
+    i_sin, i_cos = names.index("goal_bearing_sin"), names.index("goal_bearing_cos")
+    obs, info = env.reset(seed=0)
+    for _ in range(400):
+        bearing = math.atan2(obs[i_sin], obs[i_cos])
+        # Turn towards the goal, drive when roughly facing it (actions in [-1, 1]: v, omega).
+        action = np.array([1.0 if abs(bearing) < 0.5 else -1.0, np.clip(2.0 * bearing, -1, 1)], dtype=np.float32)
+        obs, reward, terminated, truncated, info = env.step(action)
+        if terminated or truncated:
+            break
+    assert info["outcome"] == "goal", info
+    assert info["path_m"] > 2.0
+
+
+def test_vector_env_matches_single_envs_and_autoresets():
+    n = 3
+    venv = rlnav.VectorEnv(PAPER, num_envs=n, tier="physics", threads=2)
+    singles = [rlnav.make(PAPER, tier="physics") for _ in range(n)]
+    obs, _ = venv.reset(seed=20)
+    assert obs.shape == (n, len(venv.observation_names)) and obs.dtype == np.float32
+    for i, e in enumerate(singles):
+        o, _ = e.reset(seed=20 + i)
+        np.testing.assert_array_equal(obs[i], o)
+    rng = np.random.default_rng(0)
+    ended = 0
+    for _ in range(300):
+        acts = rng.uniform(-1, 1, (n, 2)).astype(np.float32)
+        vo, vr, vt, vtr, vinfo = venv.step(acts)
+        for i, e in enumerate(singles):
+            o, r, t, tr, info = e.step(acts[i])
+            assert vr[i] == r and vt[i] == t and vtr[i] == tr
+            if t or tr:
+                ended += 1
+                assert vinfo["_final_observation"][i]
+                np.testing.assert_array_equal(vinfo["final_observation"][i], o)
+                assert vinfo["outcome"][i] == info["outcome"]
+                o, _ = e.reset()  # the stream's next episode, as the vector env's autoreset
+            np.testing.assert_array_equal(vo[i], o)
+    assert ended > 0
+    grid = rlnav.VectorEnv(PAPER, num_envs=2, tier="grid", threads=1)
+    grid.reset(seed=[1, 2])
+    obs, r, t, tr, info = grid.step(np.array([0, 3]))
+    assert obs.shape[0] == 2
+
+
+def test_sensors_at_a_placed_pose(tmp_path):
+    env = rlnav.make(room(tmp_path), tier="physics")
+    env.reset(seed=0)
+    obs, info = env.place(1.0, 1.125, 0.0)
+    s = env.sense()
+    assert s["pose"]["x"] == pytest.approx(1.0) and s["pose"]["yaw"] == pytest.approx(0.0)
+    ranges = s["lidar"]["ranges"]
+    assert ranges.dtype == np.float64 and len(ranges) >= 90
+    # At rest the IMU reads gravity (specific force, +z up) within noise.
+    assert s["imu"]["linear_acceleration"][2] == pytest.approx(9.81, abs=0.5)
+    # The beam straight ahead sees the east wall: x = 13 * 0.25 = 3.25 m, minus the lidar's offset.
+    ahead = ranges[int(round((0.0 - s["lidar"]["angle_min"]) / s["lidar"]["angle_increment"])) % len(ranges)]
+    assert ahead == pytest.approx(3.25 - s["lidar"]["origin"][0], abs=0.05)
+    assert len(s["state"]) == len(s["state_names"])
+    assert s["ultrasonic"]["ranges"].shape == (len(s["ultrasonic"]["frames"]),)
+
+
+def test_render_returns_an_rgb_frame():
+    env = rlnav.make(PAPER, tier="physics", render_mode="rgb_array", width=160, height=120)
+    env.reset(seed=0)
+    img = env.render()
+    assert img.shape == (120, 160, 3) and img.dtype == np.uint8
+    assert img.std() > 5  # a picture, not a blank
+    assert rlnav.make(PAPER, tier="grid").render() is None
+
+
+def test_bad_input_raises_with_the_clis_messages(tmp_path):
+    with pytest.raises(rlnav.InputError, match="nowhere.yaml"):
+        rlnav.make(str(tmp_path / "nowhere.yaml"))
+    assert issubclass(rlnav.InputError, ValueError)
+    with pytest.raises(rlnav.InputError, match="tier"):
+        rlnav.make(PAPER, tier="quantum")
+    with pytest.raises(rlnav.InputError, match="reward.nonsense|nonsense"):
+        rlnav.make(PAPER, tier="physics", overrides={"reward.nonsense": 1})
+    env = rlnav.make(PAPER, tier="physics")
+    with pytest.raises(RuntimeError, match="reset"):
+        env.step(np.zeros(2, np.float32))
+    env.reset(seed=0)
+    with pytest.raises(rlnav.InputError, match="size 3"):
+        env.step(np.zeros(3, np.float32))
+    with pytest.raises(rlnav.InputError, match="not finite"):
+        env.step(np.array([np.nan, 0], np.float32))
+    with pytest.raises(rlnav.InputError, match="free cell"):
+        env.place(-5.0, 0.0)
+    g = rlnav.make(PAPER, tier="grid")
+    g.reset(seed=0)
+    with pytest.raises(rlnav.InputError, match="out of range"):
+        g.step(8)
+    with pytest.raises(rlnav.InputError, match="physics"):
+        g.sense()
+    # A finished episode refuses further steps.
+    while True:
+        _, _, t, tr, _ = g.step(4)
+        if t or tr:
+            break
+    with pytest.raises(RuntimeError, match="finished"):
+        g.step(0)
+    with pytest.raises(rlnav.InputError, match="shape"):
+        rlnav.VectorEnv(PAPER, num_envs=2, tier="physics").step(np.zeros((3, 2), np.float32))
+
+
+def test_run_load_run_and_eval(tmp_path):
+    cfg = os.path.join(SRC, "experiments", "paper", "grid_q_learning.yaml")
+    s = rlnav.run(cfg, seed=1, overrides={"train.episodes": 15}, out=tmp_path / "run")
+    assert s["episodes"] == 15 and s["seed"] == 1
+    r = rlnav.load_run(s["run_dir"])
+    ep = r["episodes"]
+    assert ep["episode"].dtype == np.int64 and list(ep["episode"]) == list(range(1, 16))
+    assert ep["return"].dtype == np.float64
+    assert r["summary"]["final_success"] == s["final_success"]
+    e = rlnav.eval(os.path.join(s["run_dir"], "checkpoint.bin"), episodes=3)
+    assert e["episodes"] == 3 and 0 <= e["success_rate"] <= 1
+    with pytest.raises(rlnav.InputError, match="already holds run files"):
+        rlnav.run(cfg, overrides={"train.episodes": 5}, out=tmp_path / "run")
+    with pytest.raises(rlnav.InputError):
+        rlnav.load_run(tmp_path / "nothing")

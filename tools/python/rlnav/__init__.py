@@ -1,0 +1,320 @@
+"""rlnav from Python: the grid and physics environments with the Gymnasium API, a vectorized
+env stepped in C++ threads, the sensors, and runs (README, "Python").
+
+    import rlnav
+    env = rlnav.make("worlds/paper30.yaml", tier="physics")
+    obs, info = env.reset(seed=0)
+    obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
+"""
+import csv
+import json
+import math
+import os
+
+import numpy as np
+
+from . import _core, _paths
+from ._core import InputError, NoAnswer
+
+__all__ = ["make", "Env", "VectorEnv", "run", "load_run", "eval", "InputError", "NoAnswer", "spaces"]
+
+try:  # real Gymnasium spaces and registration when it is installed; our own small ones otherwise
+    import gymnasium as _gym
+    from gymnasium import spaces as _gym_spaces
+except ImportError:  # pragma: no cover - depends on the machine
+    _gym = None
+    _gym_spaces = None
+
+
+class _Box:
+    """A box of float32 values (the subset of gymnasium.spaces.Box rlnav needs)."""
+
+    def __init__(self, low, high, dtype=np.float32):
+        self.low = np.asarray(low, dtype=dtype)
+        self.high = np.asarray(high, dtype=dtype)
+        self.shape = self.low.shape
+        self.dtype = np.dtype(dtype)
+        self._rng = np.random.default_rng()
+
+    def seed(self, seed=None):
+        self._rng = np.random.default_rng(seed)
+
+    def sample(self, seed=None):
+        rng = np.random.default_rng(seed) if seed is not None else self._rng
+        lo = np.where(np.isfinite(self.low), self.low, -1e6)
+        hi = np.where(np.isfinite(self.high), self.high, 1e6)
+        return rng.uniform(lo, hi).astype(self.dtype)
+
+    def contains(self, x):
+        x = np.asarray(x)
+        return x.shape == self.shape and bool(np.all(x >= self.low) and np.all(x <= self.high))
+
+    def __contains__(self, x):
+        return self.contains(x)
+
+    def __repr__(self):
+        return f"Box({self.low.min()}, {self.high.max()}, {self.shape}, {self.dtype})"
+
+
+class _Discrete:
+    """n actions 0..n-1 (the subset of gymnasium.spaces.Discrete rlnav needs)."""
+
+    def __init__(self, n):
+        self.n = int(n)
+        self.shape = ()
+        self.dtype = np.dtype(np.int64)
+        self._rng = np.random.default_rng()
+
+    def seed(self, seed=None):
+        self._rng = np.random.default_rng(seed)
+
+    def sample(self, seed=None):
+        rng = np.random.default_rng(seed) if seed is not None else self._rng
+        return int(rng.integers(self.n))
+
+    def contains(self, x):
+        try:
+            return 0 <= int(x) < self.n and float(x) == int(x)
+        except (TypeError, ValueError):
+            return False
+
+    def __contains__(self, x):
+        return self.contains(x)
+
+    def __repr__(self):
+        return f"Discrete({self.n})"
+
+
+class spaces:  # noqa: N801 - a namespace like gymnasium.spaces
+    Box = _gym_spaces.Box if _gym_spaces else _Box
+    Discrete = _gym_spaces.Discrete if _gym_spaces else _Discrete
+
+
+def _overrides(overrides):
+    """{"agent.alpha": 0.5} or ["agent.alpha=0.5"] as the CLI's --set strings (values as YAML)."""
+    if overrides is None:
+        return []
+    if isinstance(overrides, dict):
+        # JSON is YAML: numbers, booleans, strings, lists and mappings keep their types.
+        return [f"{k}={json.dumps(v)}" for k, v in overrides.items()]
+    if isinstance(overrides, (list, tuple)):
+        return [str(o) for o in overrides]
+    raise InputError("overrides: expected a dict or a list of 'key=value' strings")
+
+
+def _path(p):
+    return "" if p is None else os.fspath(p)
+
+
+def _spaces_of(spec):
+    obs = spaces.Box(spec["observation_low"], spec["observation_high"], dtype=np.float32)
+    if spec["num_actions"] > 0:
+        act = spaces.Discrete(spec["num_actions"])
+    else:
+        act = spaces.Box(spec["action_low"], spec["action_high"], dtype=np.float32)
+    return obs, act
+
+
+_EnvBase = _gym.Env if _gym else object
+
+
+class Env(_EnvBase):
+    """One environment with the Gymnasium API. Grid tier: Discrete(8) moves; physics tier: a
+    Box(-1, 1, (2,)) action mapped to (v, omega). Observations are float32 vectors whose element
+    names are `observation_names`.
+
+    Seeding: reset(seed=s) starts a stream of episode seeds, reset() takes the stream's next one;
+    an env never reset with a seed starts from the stream of seed 0, so unseeded runs are
+    reproducible too (Gymnasium draws OS entropy there instead).
+    """
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
+
+    def __init__(self, world=None, tier="grid", config=None, overrides=None, render_mode=None,
+                 width=640, height=480, camera="top"):
+        if render_mode not in (None, "rgb_array"):
+            raise InputError(f"render_mode {render_mode!r}: only 'rgb_array'")
+        self._core = _core.Env(_path(world), tier or "", _path(config), _overrides(overrides))
+        self._spec = self._core.spec
+        self.observation_space, self.action_space = _spaces_of(self._spec)
+        self.observation_names = list(self._spec["observation_names"])
+        self.action_names = list(self._spec["action_names"])
+        self.tier = self._spec["tier"]
+        self.render_mode = render_mode
+        self._size = (width, height, camera)
+        self.metadata = dict(self.metadata, render_fps=round(1.0 / self._spec["control_dt"]))
+
+    @property
+    def world(self):
+        return self._core.world
+
+    @property
+    def control_dt(self):
+        return self._spec["control_dt"]
+
+    def reset(self, seed=None, options=None):
+        if options:
+            raise InputError(f"reset: options {sorted(options)} are not supported")
+        if seed is not None and (not isinstance(seed, (int, np.integer)) or seed < 0):
+            raise InputError(f"reset: seed {seed!r} must be a non-negative int")
+        if _gym:
+            super().reset(seed=seed)
+        return self._core.reset(None if seed is None else int(seed))
+
+    def step(self, action):
+        if isinstance(action, (int, np.integer)) and not isinstance(action, (bool, np.bool_)):
+            return self._core.step(int(action))
+        a = np.asarray(action)
+        if a.dtype.kind in "iu" and a.ndim == 0:
+            return self._core.step(int(a))
+        return self._core.step(np.asarray(a, dtype=np.float32))
+
+    def render(self):
+        if self.render_mode != "rgb_array":
+            return None
+        w, h, cam = self._size
+        return self._core.render(w, h, cam)
+
+    def render_rgb(self, width=640, height=480, camera="top"):
+        """An RGB frame (height x width x 3, uint8) of the current state, whatever render_mode."""
+        return self._core.render(width, height, camera)
+
+    def sense(self):
+        """Every sensor's reading at the current state (physics tier): lidar (LaserScan fields,
+        ranges with +inf for no return), ultrasonic ranges, IMU, encoders, true pose and the
+        state vector with its names."""
+        return self._core.sense()
+
+    def place(self, x, y, yaw=0.0):
+        """Put the robot at rest at a pose (metres, radians) without stepping time; returns
+        (obs, info) there. Physics tier."""
+        return self._core.place(float(x), float(y), float(yaw))
+
+    @property
+    def reference_length_m(self):
+        return self._core.reference_length_m
+
+    def close(self):
+        self._core = None
+
+
+def make(world=None, tier="grid", config=None, overrides=None, **kwargs):
+    """An env for a world file (tier "grid" or "physics"), or for a run config (its env: section,
+    reward and prior), with CLI-style overrides: {"reward.shaping": True}."""
+    return Env(world=world, tier=tier, config=config, overrides=overrides, **kwargs)
+
+
+class VectorEnv:
+    """num_envs envs stepped together in C++ on `threads` threads with the GIL released.
+
+    reset(seed=None | int | list): an int seeds env i with seed + i, a list one seed per env,
+    None continues each env's seed stream. Autoreset is same-step (as Gymnasium < 1.0's vector
+    envs and Stable-Baselines3): when env i's episode ends, step() returns the first observation
+    of its next episode and infos["final_observation"][i] (with infos["_final_observation"][i]
+    True) holds the last one of the episode that ended; rewards, terminated and truncated are
+    the ended episode's."""
+
+    def __init__(self, world=None, num_envs=2, tier="grid", config=None, overrides=None, threads=0):
+        self._core = _core.VectorEnv(_path(world), int(num_envs), tier or "", _path(config), _overrides(overrides),
+                                     int(threads))
+        spec = self._core.spec
+        self.num_envs = self._core.num_envs
+        self.threads = self._core.threads
+        self.single_observation_space, self.single_action_space = _spaces_of(spec)
+        self.observation_names = list(spec["observation_names"])
+        self.tier = spec["tier"]
+
+    def reset(self, seed=None, options=None):
+        if options:
+            raise InputError(f"reset: options {sorted(options)} are not supported")
+        if seed is None:
+            seeds = []
+        elif isinstance(seed, (int, np.integer)):
+            seeds = [int(seed) + i for i in range(self.num_envs)]
+        else:
+            seeds = [int(s) for s in seed]
+        if any(s < 0 for s in seeds):
+            raise InputError("reset: seeds must be non-negative")
+        return self._core.reset(seeds)
+
+    def step(self, actions):
+        a = np.asarray(actions)
+        if a.dtype.kind not in "iu":
+            a = np.asarray(a, dtype=np.float32)
+        return self._core.step(a)
+
+    def render(self, index=0, width=640, height=480, camera="top"):
+        return self._core.render(int(index), width, height, camera)
+
+    def close(self):
+        self._core = None
+
+
+def run(config, seed=None, overrides=None, out=None, quiet=True):
+    """Trains in C++ (as `rlnav run`) and returns the run's summary.json as a dict, with the
+    run folder under "run_dir"."""
+    sets = _overrides(overrides)
+    if seed is not None:
+        sets.append(f"seed={int(seed)}")
+    d = _core.run(_path(config), sets, _path(out), bool(quiet))
+    with open(os.path.join(d, "summary.json")) as f:
+        s = json.load(f)
+    s["run_dir"] = d
+    return s
+
+
+def _column(values):
+    """A CSV column as a numpy array: floats where every value is a number or empty (NaN),
+    ints where they are all integers, else strings."""
+    try:
+        floats = np.array([float(v) if v != "" else math.nan for v in values], dtype=np.float64)
+    except ValueError:
+        return np.array(values, dtype=str)
+    if values and all(v != "" and float(v).is_integer() and "." not in v and "e" not in v.lower() for v in values):
+        return floats.astype(np.int64)
+    return floats
+
+
+def load_run(run_dir):
+    """A run folder as {"episodes": {column: array}, "summary": dict, "config": text, and
+    "train"/"eval" tables when present}; no pandas needed."""
+    run_dir = os.fspath(run_dir)
+    if not os.path.isfile(os.path.join(run_dir, "episodes.csv")):
+        raise InputError(f"{run_dir}: not a run folder (no episodes.csv)")
+
+    def table(name):
+        path = os.path.join(run_dir, name)
+        if not os.path.isfile(path):
+            return None
+        with open(path, newline="") as f:
+            rows = list(csv.reader(f))
+        head, body = rows[0], rows[1:]
+        return {h: _column([r[i] if i < len(r) else "" for r in body]) for i, h in enumerate(head)}
+
+    out = {"episodes": table("episodes.csv"), "train": table("train.csv"), "eval": table("eval.csv")}
+    summary = os.path.join(run_dir, "summary.json")
+    out["summary"] = json.load(open(summary)) if os.path.isfile(summary) else None
+    cfg = os.path.join(run_dir, "config.resolved.yaml")
+    out["config"] = open(cfg).read() if os.path.isfile(cfg) else None
+    return out
+
+
+def eval(checkpoint, episodes=100, seed=0, worlds=None, random_pairs=False):  # noqa: A001 - as the CLI's
+    """Greedy episodes of a checkpoint on a fixed seeded test set, as `rlnav eval --json`."""
+    ws = [] if worlds is None else [_path(w) for w in ([worlds] if isinstance(worlds, (str, os.PathLike)) else worlds)]
+    return _core.eval(_path(checkpoint), ws, int(episodes), int(seed), bool(random_pairs))
+
+
+def _register():
+    # The source tree's worlds (baked in at configure time), or RLNAV_WORLDS.
+    worlds = os.environ.get("RLNAV_WORLDS", _paths.WORLDS)
+    paper = os.path.normpath(os.path.join(worlds, "paper30.yaml"))
+    if _gym is None:
+        return
+    for tier in ("grid", "physics"):
+        env_id = f"rlnav/Paper30-{tier}-v0"
+        if env_id not in _gym.registry:
+            _gym.register(id=env_id, entry_point="rlnav:make", kwargs={"world": paper, "tier": tier})
+
+
+_register()

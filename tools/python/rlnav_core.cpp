@@ -1,0 +1,578 @@
+// rlnav._core: the C++ environments, sensors and runs for Python (README, "Python"). The
+// Gymnasium-facing classes are in rlnav/__init__.py; this file keeps the GIL-free hot paths.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <atomic>
+#include <cmath>
+#include <condition_variable>
+#include <exception>
+#include <filesystem>
+#include <mutex>
+#include <optional>
+#include <cstring>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "core/error.hpp"
+#include "core/fs.hpp"
+#include "core/rng.hpp"
+#include "experiments/config.hpp"
+#include "experiments/run.hpp"
+#include "sim/env/robot_env.hpp"
+#include "sim/fusion/pipeline.hpp"
+#include "sim/physics/physics_sim.hpp"
+#include "sim/render/renderer.hpp"
+#include "sim/sensors/sensors.hpp"
+#include "sim/world/world.hpp"
+
+namespace py = pybind11;
+namespace fs = std::filesystem;
+using namespace rlnav;
+
+namespace {
+
+using F32 = py::array_t<float, py::array::c_style | py::array::forcecast>;
+
+// The run config an env is made from: the config file (with overrides), or a minimal one for a
+// world; `world` and `tier` given beside a config replace its own.
+exp::RunConfig make_config(const std::string& world, const std::string& tier, const std::string& config,
+                           std::vector<std::string> overrides) {
+  if (!tier.empty() && tier != "grid" && tier != "physics")
+    throw InputError("tier '" + tier + "': expected grid or physics");
+  if (config.empty()) {
+    if (world.empty()) throw InputError("make: give a world file or a config");
+    YAML::Node n;
+    n["world"] = fs::absolute(world).lexically_normal().string();
+    n["agent"]["type"] = "ddpg";
+    n["env"]["tier"] = tier.empty() ? "grid" : tier;
+    n["train"]["episodes"] = 1;
+    for (const auto& o : overrides) exp::apply_override(n, o);
+    return exp::parse_run_config(n, fs::absolute(world).lexically_normal().string());
+  }
+  if (!world.empty()) overrides.insert(overrides.begin(), "world=" + fs::absolute(world).lexically_normal().string());
+  if (!tier.empty()) overrides.insert(overrides.begin(), "env.tier=" + tier);
+  return exp::load_run_config(config, overrides);
+}
+
+py::dict info_dict(const TimeStep& ts) {
+  py::dict d;
+  d["outcome"] = to_string(ts.info.outcome);
+  d["illegal"] = ts.info.illegal;
+  d["filtered"] = ts.info.filtered;
+  d["steps"] = ts.info.steps;
+  d["path_m"] = ts.info.path_m;
+  d["time_s"] = ts.info.time_s;
+  d["executed_action"] = py::array_t<float>(static_cast<py::ssize_t>(ts.info.executed.size()), ts.info.executed.data());
+  if (ts.state >= 0) d["state"] = ts.state;
+  return d;
+}
+
+py::array_t<float> to_array(const std::vector<float>& v) {
+  return py::array_t<float>(static_cast<py::ssize_t>(v.size()), v.data());
+}
+
+// One environment: the C++ env plus the bookkeeping Python's API needs.
+class CoreEnv {
+ public:
+  CoreEnv(const std::string& world, const std::string& tier, const std::string& config, const std::vector<std::string>& overrides)
+      : cfg_(make_config(world, tier, config, overrides)), env_(exp::make_env(cfg_)) {}
+
+  const EnvSpec& spec() const { return env_->spec(); }
+  const exp::RunConfig& config() const { return cfg_; }
+  Env& env() { return *env_; }
+  bool started() const { return started_; }
+  bool done() const { return !started_ || env_->done(); }
+  const TimeStep& last() const { return last_; }
+
+  // Episode seeds form a stream: reset(seed) starts it, reset() takes its next seed (the first
+  // stream, when never seeded, is seed 0).
+  const TimeStep& reset_stream(std::optional<std::uint64_t> seed) {
+    if (seed) stream_ = *seed;
+    return reset(splitmix64(stream_));
+  }
+
+  const TimeStep& reset(std::uint64_t episode_seed) {
+    last_ = env_->reset(episode_seed);
+    started_ = true;
+    trail_.clear();
+    return last_;
+  }
+
+  // Validated here so bad input never reaches the env's internal checks.
+  void check_action(const EnvAction& a) const {
+    if (!started_) throw std::runtime_error("step before reset(): call reset() first");
+    if (env_->done()) throw std::runtime_error("step on a finished episode: call reset() first");
+    const EnvSpec& s = env_->spec();
+    if (a.index >= 0) {
+      if (s.num_actions <= 0) throw InputError("this " + s.tier + " env takes an action vector, not an index");
+      if (a.index >= s.num_actions)
+        throw InputError("action " + std::to_string(a.index) + " out of range 0.." + std::to_string(s.num_actions - 1));
+      return;
+    }
+    if (static_cast<int>(a.value.size()) != s.action.size())
+      throw InputError("action of size " + std::to_string(a.value.size()) + "; the env takes " +
+                       std::to_string(s.action.size()) + " (" + join(s.action.names) + ")");
+    for (std::size_t i = 0; i < a.value.size(); ++i)
+      if (!std::isfinite(a.value[i])) throw InputError("action '" + s.action.names[i] + "' is not finite");
+  }
+
+  // Unchecked: callers checked the action first (and may hold no GIL).
+  const TimeStep& step_unchecked(const EnvAction& a) {
+    last_ = env_->step(a);
+    return last_;
+  }
+
+  py::array_t<std::uint8_t> render(int width, int height, const std::string& camera) {
+    check_frame_size(width, height);
+    if (camera != "top" && camera != "chase") throw InputError("camera '" + camera + "': expected top or chase");
+    if (!started_) throw std::runtime_error("render before reset(): call reset() first");
+    RenderOptions ro;
+    ro.width = width;
+    ro.height = height;
+    ro.camera = camera == "top" ? CameraKind::Top : CameraKind::Chase;
+    if (!renderer_ || renderer_->width() != width || renderer_->height() != height || renderer_->options().camera != ro.camera) {
+      std::shared_ptr<const RobotModel> robot;
+      std::shared_ptr<const World> world = load_world(cfg_.world);
+      if (const auto* r = dynamic_cast<const RobotEnv*>(env_.get())) {
+        robot = r->scenario().robot;
+        world = r->scenario().world;
+      }
+      renderer_ = std::make_unique<Renderer>(world, robot, ro);
+    }
+    SceneState sc;
+    env_->scene(sc);
+    trail_.emplace_back(sc.robot.x, sc.robot.y);
+    Frame f;
+    f.robot = sc.robot;
+    f.obstacles = sc.obstacles;
+    f.trail = trail_;
+    const Image& img = renderer_->render(f);
+    py::array_t<std::uint8_t> out({static_cast<py::ssize_t>(img.height), static_cast<py::ssize_t>(img.width), py::ssize_t{3}});
+    std::memcpy(out.mutable_data(), img.rgb.data(), img.rgb.size());
+    return out;
+  }
+
+  RobotEnv& robot_env() {
+    auto* r = dynamic_cast<RobotEnv*>(env_.get());
+    if (!r) throw InputError("sensors are a physics-tier feature (make the env with tier='physics')");
+    if (!started_) throw std::runtime_error("call reset() first");
+    return *r;
+  }
+
+  static std::string join(const std::vector<std::string>& v) {
+    std::string s;
+    for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+    return s;
+  }
+
+  const TimeStep& place(double x, double y, double yaw) {
+    RobotEnv& r = robot_env();
+    const GridMap& map = r.world().map;
+    if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(yaw)) throw InputError("place: x, y and yaw must be finite");
+    const CellXY c = map.cell_at(x, y);
+    if (!map.in_bounds(c) || !map.free(c))
+      throw InputError("place: (" + std::to_string(x) + ", " + std::to_string(y) + ") is not in a free cell of " + cfg_.world);
+    last_ = r.place({x, y, yaw});
+    trail_.clear();
+    return last_;
+  }
+
+  py::dict sense() {
+    RobotEnv& r = robot_env();
+    const SensorSuite& s = r.sensors();
+    py::dict d, lidar, imu, enc, sonar, pose;
+    const LaserScan& l = s.lidar();
+    lidar["ranges"] = py::array_t<double>(static_cast<py::ssize_t>(l.ranges.size()), l.ranges.data());
+    lidar["angle_min"] = l.angle_min;
+    lidar["angle_max"] = l.angle_max;
+    lidar["angle_increment"] = l.angle_increment;
+    lidar["range_min"] = l.range_min;
+    lidar["range_max"] = l.range_max;
+    lidar["origin"] = py::make_tuple(l.x, l.y, l.z, l.yaw);
+    const ImuReading& m = s.imu();
+    imu["angular_velocity"] = py::array_t<double>(3, m.angular_velocity.data());
+    imu["linear_acceleration"] = py::array_t<double>(3, m.linear_acceleration.data());
+    std::vector<double> ranges;
+    std::vector<std::string> frames;
+    for (const RangeReading& u : s.ultrasonic()) {
+      ranges.push_back(u.range);
+      frames.push_back(u.frame);
+    }
+    sonar["ranges"] = py::array_t<double>(static_cast<py::ssize_t>(ranges.size()), ranges.data());
+    sonar["frames"] = frames;
+    enc["left"] = s.encoders().left;
+    enc["right"] = s.encoders().right;
+    enc["ticks_per_rev"] = s.encoders().ticks_per_rev;
+    const PlanarPose p = r.sim().pose();
+    pose["x"] = p.x;
+    pose["y"] = p.y;
+    pose["yaw"] = p.yaw;
+    d["lidar"] = lidar;
+    d["imu"] = imu;
+    d["ultrasonic"] = sonar;
+    d["encoders"] = enc;
+    d["pose"] = pose;
+    const auto& st = r.perception().state();
+    d["state"] = py::array_t<double>(static_cast<py::ssize_t>(st.size()), st.data());
+    d["state_names"] = r.perception().names();
+    return d;
+  }
+
+ private:
+  exp::RunConfig cfg_;
+  std::unique_ptr<Env> env_;
+  TimeStep last_;
+  bool started_ = false;
+  std::uint64_t stream_ = 0;
+  std::unique_ptr<Renderer> renderer_;
+  std::vector<Eigen::Vector2d> trail_;
+};
+
+EnvAction action_from(const CoreEnv& e, const py::handle& a) {
+  EnvAction ea;
+  if (py::isinstance<py::int_>(a) && !py::isinstance<py::bool_>(a)) {
+    ea.index = a.cast<int>();
+    if (ea.index < 0) throw InputError("action " + std::to_string(ea.index) + " is negative");
+    return ea;
+  }
+  const py::array arr = py::array::ensure(a);
+  if (!arr) throw InputError("action: expected an int or an array of floats");
+  if (e.spec().num_actions > 0 && arr.ndim() == 0 && (arr.dtype().kind() == 'i' || arr.dtype().kind() == 'u')) {
+    ea.index = py::cast<int>(arr.attr("item")());
+    if (ea.index < 0) throw InputError("action " + std::to_string(ea.index) + " is negative");
+    return ea;
+  }
+  const F32 f = F32::ensure(arr);
+  if (!f || f.ndim() != 1) throw InputError("action: expected shape (" + std::to_string(e.spec().action.size()) + ",)");
+  ea.value.assign(f.data(), f.data() + f.size());
+  return ea;
+}
+
+py::tuple step_tuple(const TimeStep& ts) {
+  return py::make_tuple(to_array(*ts.obs), ts.reward, ts.terminated, ts.truncated, info_dict(ts));
+}
+
+// A fixed pool of threads that runs fn(i) for i in [0, n); the caller works too.
+class Pool {
+ public:
+  explicit Pool(int threads) {
+    for (int t = 1; t < threads; ++t) workers_.emplace_back([this, t] { loop(t); });
+    threads_ = threads;
+  }
+  ~Pool() {
+    {
+      std::lock_guard<std::mutex> l(m_);
+      stop_ = true;
+      ++gen_;
+    }
+    cv_.notify_all();
+    for (auto& w : workers_) w.join();
+  }
+  int threads() const { return threads_; }
+  void run(int n, const std::function<void(int)>& fn) {
+    {
+      std::lock_guard<std::mutex> l(m_);
+      fn_ = &fn;
+      n_ = n;
+      pending_ = threads_ - 1;
+      error_ = nullptr;
+      ++gen_;
+    }
+    cv_.notify_all();
+    work(0);
+    std::unique_lock<std::mutex> l(m_);
+    done_cv_.wait(l, [this] { return pending_ == 0; });
+    fn_ = nullptr;
+    if (error_) std::rethrow_exception(error_);
+  }
+
+ private:
+  void work(int t) {
+    for (int i = t; i < n_; i += threads_) {
+      try {
+        (*fn_)(i);
+      } catch (...) {
+        std::lock_guard<std::mutex> l(m_);
+        if (!error_) error_ = std::current_exception();
+      }
+    }
+  }
+  void loop(int t) {
+    std::uint64_t seen = 0;
+    for (;;) {
+      {
+        std::unique_lock<std::mutex> l(m_);
+        cv_.wait(l, [&] { return gen_ != seen; });
+        seen = gen_;
+        if (stop_) return;
+      }
+      work(t);
+      {
+        std::lock_guard<std::mutex> l(m_);
+        --pending_;
+      }
+      done_cv_.notify_one();
+    }
+  }
+  std::vector<std::thread> workers_;
+  int threads_ = 1;
+  std::mutex m_;
+  std::condition_variable cv_, done_cv_;
+  std::uint64_t gen_ = 0;
+  bool stop_ = false;
+  const std::function<void(int)>* fn_ = nullptr;
+  int n_ = 0, pending_ = 0;
+  std::exception_ptr error_;
+};
+
+// N envs stepped together in C++ with the GIL released. Autoreset in the same step (the
+// convention of Gymnasium < 1.0 and Stable-Baselines3): an env whose episode ended is reset at
+// once; its last observation is in infos["final_observation"].
+class CoreVectorEnv {
+ public:
+  CoreVectorEnv(const std::string& world, int n, const std::string& tier, const std::string& config,
+                const std::vector<std::string>& overrides, int threads)
+      : pool_(threads > 0 ? threads : std::max(1u, std::thread::hardware_concurrency())) {
+    if (n < 1 || n > 4096) throw InputError("num_envs " + std::to_string(n) + ": must be in 1..4096");
+    for (int i = 0; i < n; ++i) envs_.push_back(std::make_unique<CoreEnv>(world, tier, config, overrides));
+  }
+  int num_envs() const { return static_cast<int>(envs_.size()); }
+  int threads() const { return pool_.threads(); }
+  CoreEnv& env(int i) { return *envs_.at(static_cast<std::size_t>(i)); }
+
+  // seeds: one per env, or empty to continue each env's stream.
+  py::tuple reset(const std::vector<std::uint64_t>& seeds) {
+    if (!seeds.empty() && seeds.size() != envs_.size())
+      throw InputError("reset: " + std::to_string(seeds.size()) + " seeds for " + std::to_string(envs_.size()) + " envs");
+    const int n = num_envs();
+    const int dim = envs_[0]->spec().observation.size();
+    py::array_t<float> obs({n, dim});
+    float* o = obs.mutable_data();
+    {
+      py::gil_scoped_release nogil;
+      pool_.run(n, [&](int i) {
+        auto k = static_cast<std::size_t>(i);
+        const TimeStep& ts = envs_[k]->reset_stream(seeds.empty() ? std::nullopt : std::optional<std::uint64_t>(seeds[k]));
+        std::copy(ts.obs->begin(), ts.obs->end(), o + static_cast<std::size_t>(i) * static_cast<std::size_t>(dim));
+      });
+    }
+    py::dict info;
+    return py::make_tuple(obs, info);
+  }
+
+  py::tuple step(const py::array& actions) {
+    const int n = num_envs();
+    const EnvSpec& s = envs_[0]->spec();
+    const int dim = s.observation.size();
+    std::vector<EnvAction> acts(static_cast<std::size_t>(n));
+    if (s.num_actions > 0 && (actions.dtype().kind() == 'i' || actions.dtype().kind() == 'u')) {
+      const auto a = py::array_t<long long, py::array::c_style | py::array::forcecast>::ensure(actions);
+      if (a.ndim() != 1 || a.shape(0) != n) throw InputError("actions: expected shape (" + std::to_string(n) + ",) of ints");
+      for (int i = 0; i < n; ++i) acts[static_cast<std::size_t>(i)].index = static_cast<int>(a.data()[i]);
+    } else {
+      const F32 a = F32::ensure(actions);
+      if (!a || a.ndim() != 2 || a.shape(0) != n || a.shape(1) != s.action.size())
+        throw InputError("actions: expected shape (" + std::to_string(n) + ", " + std::to_string(s.action.size()) + ")");
+      for (int i = 0; i < n; ++i) acts[static_cast<std::size_t>(i)].value.assign(a.data(i, 0), a.data(i, 0) + s.action.size());
+    }
+    for (int i = 0; i < n; ++i) {
+      if (acts[static_cast<std::size_t>(i)].index < -1 || (acts[static_cast<std::size_t>(i)].index < 0 && s.num_actions > 0 && acts[static_cast<std::size_t>(i)].value.empty()))
+        throw InputError("actions: env " + std::to_string(i) + " has a negative action");
+      envs_[static_cast<std::size_t>(i)]->check_action(acts[static_cast<std::size_t>(i)]);
+    }
+    py::array_t<float> obs({n, dim}), final_obs({n, dim});
+    py::array_t<double> reward(n), path(n), time(n);
+    py::array_t<bool> term(n), trunc(n), ended(n), filtered(n);
+    std::vector<Outcome> outcome(static_cast<std::size_t>(n), Outcome::None);
+    float *o = obs.mutable_data(), *fo = final_obs.mutable_data();
+    double *r = reward.mutable_data(), *pm = path.mutable_data(), *tm = time.mutable_data();
+    bool *te = term.mutable_data(), *tr = trunc.mutable_data(), *en = ended.mutable_data(), *fi = filtered.mutable_data();
+    {
+      py::gil_scoped_release nogil;
+      pool_.run(n, [&](int i) {
+        const auto k = static_cast<std::size_t>(i);
+        const std::size_t off = k * static_cast<std::size_t>(dim);
+        CoreEnv& e = *envs_[k];
+        const TimeStep& ts = e.step_unchecked(acts[k]);
+        r[k] = ts.reward;
+        te[k] = ts.terminated;
+        tr[k] = ts.truncated;
+        fi[k] = ts.info.filtered;
+        pm[k] = ts.info.path_m;
+        tm[k] = ts.info.time_s;
+        en[k] = ts.terminated || ts.truncated;
+        outcome[k] = ts.info.outcome;
+        if (en[k]) {
+          std::copy(ts.obs->begin(), ts.obs->end(), fo + off);
+          const TimeStep& rs = e.reset_stream(std::nullopt);
+          std::copy(rs.obs->begin(), rs.obs->end(), o + off);
+        } else {
+          std::fill(fo + off, fo + off + dim, 0.0f);
+          std::copy(ts.obs->begin(), ts.obs->end(), o + off);
+        }
+      });
+    }
+    py::list out;
+    for (Outcome oc : outcome) out.append(to_string(oc));
+    py::dict info;
+    info["final_observation"] = final_obs;
+    info["_final_observation"] = ended;
+    info["outcome"] = out;
+    info["filtered"] = filtered;
+    info["path_m"] = path;
+    info["time_s"] = time;
+    return py::make_tuple(obs, reward, term, trunc, info);
+  }
+
+ private:
+  Pool pool_;
+  std::vector<std::unique_ptr<CoreEnv>> envs_;
+};
+
+py::dict spec_dict(const EnvSpec& s) {
+  py::dict d;
+  d["tier"] = s.tier;
+  d["observation_names"] = s.observation.names;
+  d["observation_low"] = to_array(s.observation.low);
+  d["observation_high"] = to_array(s.observation.high);
+  d["action_names"] = s.action.names;
+  d["action_low"] = to_array(s.action.low);
+  d["action_high"] = to_array(s.action.high);
+  d["num_actions"] = s.num_actions;
+  d["num_states"] = s.num_states;
+  d["control_dt"] = s.control_dt;
+  return d;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "rlnav's C++ core: environments, sensors, runs";
+  static py::exception<InputError> input_error(m, "InputError", PyExc_ValueError);
+  static py::exception<NoAnswer> no_answer(m, "NoAnswer", PyExc_LookupError);
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InputError& e) {
+      input_error(e.what());
+    } catch (const NoAnswer& e) {
+      no_answer(e.what());
+    }
+  });
+
+  py::class_<CoreEnv>(m, "Env")
+      .def(py::init<const std::string&, const std::string&, const std::string&, const std::vector<std::string>&>(),
+           py::arg("world"), py::arg("tier"), py::arg("config"), py::arg("overrides"))
+      .def_property_readonly("spec", [](const CoreEnv& e) { return spec_dict(e.spec()); })
+      .def_property_readonly("world", [](const CoreEnv& e) { return e.config().world; })
+      .def_property_readonly("done", &CoreEnv::done)
+      .def_property_readonly("reference_length_m", [](CoreEnv& e) { return e.env().reference_length_m(); })
+      .def("reset",
+           [](CoreEnv& e, std::optional<std::uint64_t> seed) {
+             const TimeStep& ts = e.reset_stream(seed);
+             return py::make_tuple(to_array(*ts.obs), info_dict(ts));
+           }, py::arg("seed") = py::none())
+      .def("step",
+           [](CoreEnv& e, const py::handle& a) {
+             const EnvAction ea = action_from(e, a);
+             e.check_action(ea);
+             return step_tuple(e.step_unchecked(ea));
+           })
+      // The same seed and actions entirely in C++: observations (T+1 x dim) and rewards (T).
+      .def("rollout",
+           [](CoreEnv& e, std::uint64_t seed, const std::vector<int>& actions) {
+             const int dim = e.spec().observation.size();
+             std::vector<float> obs;
+             std::vector<double> rew;
+             const TimeStep* ts = &e.reset_stream(seed);
+             obs.insert(obs.end(), ts->obs->begin(), ts->obs->end());
+             for (int a : actions) {
+               EnvAction ea;
+               ea.index = a;
+               e.check_action(ea);
+               ts = &e.step_unchecked(ea);
+               obs.insert(obs.end(), ts->obs->begin(), ts->obs->end());
+               rew.push_back(ts->reward);
+             }
+             py::array_t<float> o({static_cast<py::ssize_t>(obs.size() / static_cast<std::size_t>(dim)), static_cast<py::ssize_t>(dim)});
+             std::copy(obs.begin(), obs.end(), o.mutable_data());
+             return py::make_tuple(o, py::array_t<double>(static_cast<py::ssize_t>(rew.size()), rew.data()));
+           })
+      .def("render", &CoreEnv::render, py::arg("width") = 640, py::arg("height") = 480, py::arg("camera") = "top")
+      .def("sense", &CoreEnv::sense)
+      .def("place",
+           [](CoreEnv& e, double x, double y, double yaw) {
+             const TimeStep& ts = e.place(x, y, yaw);
+             return py::make_tuple(to_array(*ts.obs), info_dict(ts));
+           })
+      .def("scene", [](CoreEnv& e) {
+        SceneState s;
+        e.env().scene(s);
+        py::list obst;
+        for (const auto& p : s.obstacles) obst.append(py::make_tuple(p.x, p.y, p.yaw));
+        return py::make_tuple(py::make_tuple(s.robot.x, s.robot.y, s.robot.yaw), obst);
+      });
+
+  py::class_<CoreVectorEnv>(m, "VectorEnv")
+      .def(py::init<const std::string&, int, const std::string&, const std::string&, const std::vector<std::string>&, int>(),
+           py::arg("world"), py::arg("num_envs"), py::arg("tier"), py::arg("config"), py::arg("overrides"), py::arg("threads"))
+      .def_property_readonly("num_envs", &CoreVectorEnv::num_envs)
+      .def_property_readonly("threads", &CoreVectorEnv::threads)
+      .def_property_readonly("spec", [](CoreVectorEnv& v) { return spec_dict(v.env(0).spec()); })
+      .def("reset", &CoreVectorEnv::reset)
+      .def("step", &CoreVectorEnv::step)
+      .def("render", [](CoreVectorEnv& v, int i, int w, int h, const std::string& cam) { return v.env(i).render(w, h, cam); });
+
+  m.def(
+      "run",
+      [](const std::string& config, const std::vector<std::string>& overrides, const std::string& out, bool quiet) {
+        const exp::RunConfig cfg = exp::load_run_config(config, overrides);
+        exp::RunOptions o;
+        o.out_dir = out;
+        o.quiet = quiet;
+        exp::RunResult r;
+        {
+          py::gil_scoped_release nogil;
+          r = exp::run_training(cfg, o);
+        }
+        return r.dir;
+      },
+      py::arg("config"), py::arg("overrides"), py::arg("out"), py::arg("quiet"));
+
+  m.def(
+      "eval",
+      [](const std::string& checkpoint, const std::vector<std::string>& worlds, int episodes, std::uint64_t seed,
+         bool random_pairs) {
+        if (episodes < 1 || episodes > 1000000) throw InputError("episodes " + std::to_string(episodes) + ": must be in 1..1000000");
+        exp::LoadedRun r = exp::load_checkpoint(checkpoint, worlds, random_pairs);
+        exp::EvalSummary s;
+        {
+          py::gil_scoped_release nogil;
+          s = exp::evaluate(*r.env, *r.learner, episodes, seed, r.cfg);
+        }
+        py::dict d;
+        d["checkpoint"] = checkpoint;
+        d["tier"] = r.cfg.tier;
+        d["worlds"] = r.cfg.worlds;
+        d["random_pairs"] = random_pairs;
+        d["seed"] = seed;
+        d["episodes"] = s.episodes;
+        d["successes"] = s.successes;
+        d["success_rate"] = s.success_rate;
+        d["success_ci95"] = py::make_tuple(s.success_lo, s.success_hi);
+        d["wall_rate"] = s.rate(s.wall);
+        d["obstacle_rate"] = s.rate(s.obstacle);
+        d["time_limit_rate"] = s.rate(s.time_limit);
+        d["diverged_rate"] = s.rate(s.diverged);
+        d["spl"] = s.spl;
+        d["mean_path_m"] = std::isfinite(s.mean_path_m) ? py::object(py::float_(s.mean_path_m)) : py::object(py::none());
+        d["mean_time_to_goal_s"] =
+            std::isfinite(s.mean_time_to_goal_s) ? py::object(py::float_(s.mean_time_to_goal_s)) : py::object(py::none());
+        d["steps"] = s.steps;
+        return d;
+      },
+      py::arg("checkpoint"), py::arg("worlds"), py::arg("episodes"), py::arg("seed"), py::arg("random_pairs"));
+}
