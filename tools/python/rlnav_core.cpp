@@ -490,6 +490,7 @@ PYBIND11_MODULE(_core, m) {
              const TimeStep* ts = &e.reset_stream(seed);
              obs.insert(obs.end(), ts->obs->begin(), ts->obs->end());
              for (int a : actions) {
+               if (ts->terminated || ts->truncated) break;
                EnvAction ea;
                ea.index = a;
                e.check_action(ea);
