@@ -1,6 +1,7 @@
 # The Python package rlnav: rlnav/ (pure Python: Gymnasium API, spaces, runs) and the extension
 # rlnav._core. In the build tree it is importable with PYTHONPATH=<build>/python.
-pybind11_add_module(_core rlnav_core.cpp)
+# NO_EXTRAS: no LTO (minutes of link time for nothing measurable here).
+pybind11_add_module(_core NO_EXTRAS rlnav_core.cpp)
 target_link_libraries(_core PRIVATE rlnav::experiments)
 set(RLNAV_PYTHON_DIR ${CMAKE_BINARY_DIR}/python/rlnav)
 set_target_properties(_core PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${RLNAV_PYTHON_DIR})

@@ -1,5 +1,5 @@
-"""A small sweep from Python: two tabular learners x three seeds on the paper's grid, trained in
-C++, then a table of greedy success and episodes to converge.
+"""A small sweep from Python: plain and improved DDPG x three seeds on the paper's grid, trained
+in C++, then a table of greedy success and episodes to converge.
 
     PYTHONPATH=build/python /usr/bin/python3 tools/python/examples/small_sweep.py [OUT_DIR]
 """
@@ -15,9 +15,9 @@ here = os.path.dirname(os.path.abspath(__file__))
 configs = os.path.join(here, "..", "..", "..", "experiments", "paper")
 out = sys.argv[1] if len(sys.argv) > 1 else tempfile.mkdtemp(prefix="rlnav_sweep_")
 rows = []
-for name in ("grid_q_learning", "grid_dyna_q"):
+for name in ("grid_ddpg", "grid_improved_ddpg"):
     for seed in range(3):
-        s = rlnav.run(os.path.join(configs, name + ".yaml"), seed=seed, overrides={"train.episodes": 300},
+        s = rlnav.run(os.path.join(configs, name + ".yaml"), seed=seed, overrides={"train.episodes": 100},
                       out=os.path.join(out, f"{name}_seed{seed}"))
         run = rlnav.load_run(s["run_dir"])
         last = run["episodes"]["eval_success"][-50:]

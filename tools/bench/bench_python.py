@@ -1,7 +1,7 @@
 """Python overhead and VectorEnv scaling (README, "Python"): grid steps from Python against the
 C++ BM_GridStep, and physics VectorEnv throughput with 1 and 2 threads.
 
-    PYTHONPATH=build/python /usr/bin/python3 tools/python/bench.py
+    PYTHONPATH=build/python /usr/bin/python3 tools/bench/bench_python.py
 """
 import os
 import time
