@@ -1,6 +1,7 @@
 #include "core/fs.hpp"
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -67,6 +68,29 @@ void write_file_atomic(const std::filesystem::path& path, const std::string& con
     ::fsync(dfd);
     ::close(dfd);
   }
+}
+
+DirLock::DirLock(const std::string& dir, const std::string& name, const std::string& what) {
+  const std::string file = dir + "/" + name;
+  fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw InputError(dir + ": cannot create the " + what + "'s lock file (" + std::strerror(errno) + ")");
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    char b[32] = {};
+    const ssize_t n = ::pread(fd_, b, sizeof b - 1, 0);
+    ::close(fd_);
+    fd_ = -1;
+    throw InputError(dir + ": " + what + " is in use by another rlnav process" +
+                     (n > 0 ? " (pid " + std::string(b, static_cast<std::size_t>(n)) + ")" : std::string()) +
+                     "; one writer at a time");
+  }
+  const std::string pid = std::to_string(::getpid());
+  // The pid is informational; the lock is held either way.
+  if (::ftruncate(fd_, 0) == 0 && ::pwrite(fd_, pid.data(), pid.size(), 0) < 0) {
+  }
+}
+
+DirLock::~DirLock() {
+  if (fd_ >= 0) ::close(fd_);
 }
 
 }  // namespace rlnav

@@ -173,10 +173,11 @@ std::vector<Job> training_jobs(const std::vector<Algorithm>& algos, const Reprod
   return jobs;
 }
 
-std::vector<std::string> run_jobs(std::vector<Job>& todo, int jobs) {
+std::vector<std::string> run_jobs(std::vector<Job>& todo, int jobs, const std::string& what,
+                                  const std::function<void(const Job&)>& on_change) {
   std::map<pid_t, Job*> running;
   std::vector<std::string> failed;
-  std::size_t next = 0, done = 0;
+  std::size_t next = 0, done = 0, ran = 0;
   const auto t0 = std::chrono::steady_clock::now();
   while (done < todo.size()) {
     while (next < todo.size() && static_cast<int>(running.size()) < jobs) {
@@ -199,6 +200,8 @@ std::vector<std::string> run_jobs(std::vector<Job>& todo, int jobs) {
       posix_spawn_file_actions_destroy(&fa);
       if (rc != 0) throw std::runtime_error(std::string("cannot start ") + av[0] + ": " + std::strerror(rc));
       running[pid] = &j;
+      j.running = true;
+      if (on_change) on_change(j);
     }
     if (running.empty()) continue;  // the rest were skipped
     int status = 0;
@@ -206,14 +209,20 @@ std::vector<std::string> run_jobs(std::vector<Job>& todo, int jobs) {
     if (pid < 0) throw std::runtime_error("waitpid failed");
     auto it = running.find(pid);
     if (it == running.end()) continue;
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
-      failed.push_back(it->second->label + " seed " + std::to_string(it->second->seed) + " (log " +
-                       (it->second->log.empty() ? it->second->dir + ".log" : it->second->log) + ")");
+    Job& j = *it->second;
+    j.running = false;
+    j.exit_status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    if (j.exit_status != 0)
+      failed.push_back(j.label + " seed " + std::to_string(j.seed) + " (log " + (j.log.empty() ? j.dir + ".log" : j.log) + ")");
     running.erase(it);
     ++done;
+    ++ran;
+    if (on_change) on_change(j);
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::fprintf(stderr, "%sreproduce: %zu/%zu runs done, %.0fs elapsed, ETA %.0fs%s", ::isatty(2) ? "\r" : "", done,
-                 todo.size(), el, el / static_cast<double>(done) * static_cast<double>(todo.size() - done),
+    // The ETA at the throughput of the jobs that ran here (skipped ones cost nothing).
+    const double eta = el / static_cast<double>(ran) * static_cast<double>(todo.size() - done);
+    std::fprintf(stderr, "%s%s: %zu/%zu done, %zu failed, %zu running, %.0fs elapsed, ETA %.0fs%s", ::isatty(2) ? "\r" : "",
+                 what.c_str(), done, todo.size(), failed.size(), running.size(), el, eta,
                  ::isatty(2) && done < todo.size() ? "   " : "\n");
     std::fflush(stderr);
   }

@@ -1,6 +1,7 @@
 #pragma once
 // `rlnav reproduce paper`: every algorithm of the comparison, N seeds each, as parallel
 // `rlnav run` processes; then summary.csv, report.md and learning_curves.png.
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -41,9 +42,14 @@ struct Job {
   std::vector<std::string> argv;
   bool skip = false;  // already finished (a rerun of an interrupted study)
   bool truncate_log = false;  // the log is the job's whole output (an eval's JSON), not appended to
+  // Set by run_jobs: running while its process lives, then its exit status (128 + signal when killed).
+  bool running = false;
+  int exit_status = -1;
 };
-// Runs the jobs, at most `jobs` at a time, with progress on stderr; returns the failures.
-std::vector<std::string> run_jobs(std::vector<Job>& todo, int jobs);
+// Runs the jobs, at most `jobs` at a time, with progress on stderr (`what`: its label); returns
+// the failures. on_change, when given, is called as each job starts and ends.
+std::vector<std::string> run_jobs(std::vector<Job>& todo, int jobs, const std::string& what = "reproduce",
+                                  const std::function<void(const Job&)>& on_change = {});
 // `rlnav run` jobs for every algorithm and seed 0..seeds-1, into out/runs/<algorithm>/seed<N>:
 // finished runs (summary.json) are skipped, interrupted ones resumed from their checkpoints.
 // InputError when a run there was started with another config.

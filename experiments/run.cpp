@@ -363,38 +363,6 @@ struct MemBuf : std::streambuf {
   }
 };
 
-// One writer per run folder: an advisory lock (released by the kernel when the process dies,
-// so a killed run's lock never blocks --resume) on a file naming the holder's pid.
-class FolderLock {
- public:
-  explicit FolderLock(const std::string& dir) {
-    const std::string file = dir + "/.rlnav.lock";
-    fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd_ < 0) throw InputError(dir + ": cannot create the run folder's lock file (" + std::strerror(errno) + ")");
-    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-      char b[32] = {};
-      const ssize_t n = ::pread(fd_, b, sizeof b - 1, 0);
-      ::close(fd_);
-      fd_ = -1;
-      throw InputError(dir + ": run folder is in use by another rlnav process" +
-                       (n > 0 ? std::string(" (pid ") + std::string(b, static_cast<std::size_t>(n)) + ")" : std::string()) +
-                       "; two runs never share a folder");
-    }
-    const std::string pid = std::to_string(::getpid());
-    if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, pid.data(), pid.size(), 0) < 0) {
-      // The pid is informational; the lock itself is held.
-    }
-  }
-  ~FolderLock() {
-    if (fd_ >= 0) ::close(fd_);
-  }
-  FolderLock(const FolderLock&) = delete;
-  FolderLock& operator=(const FolderLock&) = delete;
-
- private:
-  int fd_ = -1;
-};
-
 long long env_ll(const char* name) {
   const char* v = std::getenv(name);
   return v ? std::atoll(v) : 0;
@@ -411,7 +379,7 @@ class Trainer {
     std::error_code ec;
     fs::create_directories(res_.dir, ec);
     if (ec) throw InputError(res_.dir + ": cannot create run folder (" + ec.message() + ")");
-    lock_ = std::make_unique<FolderLock>(res_.dir);
+    lock_ = std::make_unique<DirLock>(res_.dir, ".rlnav.lock", "run folder");
     for (const char* f : kRunFiles)
       if (fs::exists(fs::path(res_.dir) / f, ec))
         throw InputError(res_.dir + ": already holds run files (" + f + "); continue it with rlnav run --resume " + res_.dir +
@@ -426,7 +394,7 @@ class Trainer {
   void resume(const ResumeOptions& ro) {
     std::error_code ec;
     if (!fs::is_directory(res_.dir, ec)) throw InputError(res_.dir + ": no such run folder");
-    lock_ = std::make_unique<FolderLock>(res_.dir);
+    lock_ = std::make_unique<DirLock>(res_.dir, ".rlnav.lock", "run folder");
     const std::string ck = (fs::path(res_.dir) / "checkpoint.bin").string();
     if (!fs::exists(ck, ec))
       throw InputError(res_.dir + ": no checkpoint.bin to resume from (not a run folder, or the run was killed before "
@@ -453,6 +421,7 @@ class Trainer {
     } catch (const std::runtime_error& e) {
       throw InputError(ck + ": " + e.what());
     }
+    last_checkpoint_ = describe(L_);
     if (T_.row_wall.size() != L_.rows.size() || T_.row_cpu.size() != L_.rows.size())
       throw InputError(ck + ": timing section does not match the loop state");
     for (std::size_t k = 0; k < L_.rows.size(); ++k) {
@@ -674,6 +643,13 @@ class Trainer {
     return res_;
   }
 
+  // Where a checkpoint of this loop state stands, for messages.
+  std::string describe(const LoopState& L) const {
+    if (L.demos_done < cfg_.prior.demonstrations) return "in the demonstrations";
+    if (L.phase != LoopState::Start) return "in episode " + std::to_string(L.episode);
+    return L.episode == 1 ? "before the first episode" : "after episode " + std::to_string(L.episode - 1);
+  }
+
   std::string provenance_file() const {
     const YAML::Node p = cfg_.node["provenance"];
     if (resumed_ && p && p["config_file"]) return p["config_file"].as<std::string>();
@@ -748,9 +724,7 @@ class Trainer {
     ++checkpoints_;
     const std::uint64_t kill = kill_ckpt_ > 0 && checkpoints_ == kill_ckpt_ ? 4096 : 0;
     const auto st = write_checkpoint((fs::path(res_.dir) / "checkpoint.bin").string(), s, *learner_, kill);
-    last_checkpoint_ = L_.demos_done < cfg_.prior.demonstrations ? "before the demonstrations"
-                       : L_.phase == LoopState::Start ? "after episode " + std::to_string(L_.episode - 1)
-                                                      : "in episode " + std::to_string(L_.episode);
+    last_checkpoint_ = describe(L_);
     res_.checkpoint_seconds = st.seconds;
     res_.checkpoint_bytes = st.bytes;
   }
@@ -813,7 +787,7 @@ class Trainer {
   RunConfig cfg_;
   RunOptions opt_;
   RunResult res_;
-  std::unique_ptr<FolderLock> lock_;
+  std::unique_ptr<DirLock> lock_;
   std::unique_ptr<Env> env_, eval_env_, test_env_;
   std::unique_ptr<agent::Learner> learner_;
   std::optional<Recorder> recorder_;

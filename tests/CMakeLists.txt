@@ -53,6 +53,8 @@ rlnav_test(experiments/checkpoint_test rlnav::experiments)
 rlnav_test(experiments/run_test rlnav::experiments)
 rlnav_test(experiments/stats_test rlnav::experiments)
 rlnav_test(experiments/reproduce_test rlnav::experiments)
+rlnav_test(experiments/sweep_test rlnav::experiments)
+add_dependencies(experiments_sweep_test rlnav)
 # Learning on the paper's world with the shipped configs: seconds in Release, far longer under
 # the sanitizers, which skip the label "slow".
 rlnav_test(experiments/paper/paper_configs_test rlnav::experiments LABEL slow)

@@ -16,6 +16,7 @@
 #include "experiments/film.hpp"
 #include "experiments/reproduce.hpp"
 #include "experiments/run.hpp"
+#include "experiments/sweep.hpp"
 #include "sim/fusion/pipeline.hpp"
 #include "sim/physics/physics_sim.hpp"
 #include "sim/plan/astar.hpp"
@@ -493,6 +494,32 @@ int render(const RenderArgs& a) {
               !a.out.empty() && !a.frames.empty() ? " and " : "", a.frames.c_str(), r.frames, a.width, a.height,
               a.fps > 0 ? a.fps : rec.fps, rec.tier.c_str(), rec.kind.c_str(), rec.episode, rec.steps(),
               rec.outcome.empty() ? "-" : rec.outcome.c_str(), r.seconds, r.gl.c_str());
+  return 0;
+}
+
+int sweep(const SweepArgs& a, const std::string& self_exe) {
+  if (a.spec.empty()) throw InputError("sweep: give a sweep spec (YAML), or the status / summarize subcommand");
+  if (a.backend != "local")
+    throw InputError("--backend " + a.backend + ": only the local backend is built (the Slurm backend is not yet)");
+  exp::SweepOptions o;
+  o.out = a.out;
+  o.jobs = a.jobs;
+  o.dry_run = a.dry_run;
+  o.resume = a.resume;
+  o.retry_failed = a.retry_failed;
+  std::error_code ec;
+  const auto self = fs::read_symlink("/proc/self/exe", ec);
+  o.rlnav_exe = ec ? fs::absolute(self_exe).string() : self.string();
+  return exp::run_sweep(a.spec, o);
+}
+
+int sweep_status(const SweepArgs& a) { return exp::sweep_status(a.dir); }
+
+int sweep_summarize(const SweepArgs& a) {
+  std::error_code ec;
+  if (!fs::exists(fs::path(a.dir) / "manifest.json", ec)) throw InputError(a.dir + ": not a sweep folder (no manifest.json)");
+  exp::summarize_sweep(a.dir);
+  std::printf("%s/trials.csv, summary.csv, summary.md rewritten\n", a.dir.c_str());
   return 0;
 }
 

@@ -38,6 +38,14 @@ struct ReproduceArgs {
   std::vector<std::string> only;
 };
 int reproduce(const ReproduceArgs& a, const std::string& self_exe);
+struct SweepArgs {
+  std::string spec, backend = "local", out, dir;
+  int jobs = 0;
+  bool dry_run = false, resume = false, retry_failed = false;
+};
+int sweep(const SweepArgs& a, const std::string& self_exe);
+int sweep_status(const SweepArgs& a);
+int sweep_summarize(const SweepArgs& a);
 
 struct DriveArgs {
   std::string world, cmd, robot;

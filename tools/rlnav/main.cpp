@@ -111,6 +111,21 @@ int main(int argc, char** argv) {
   repro->add_option("--eval-episodes", rp.eval_episodes, "physics: test episodes per run, paper start and random pairs (default 100)")
       ->check(CLI::Range(1, 100000));
 
+  cli::SweepArgs sw;
+  auto* swp = app.add_subcommand("sweep", "Run a parameter sweep (grid, variants, random search, seeds) of run configs");
+  swp->add_option("spec", sw.spec, "Sweep spec (YAML; README, \"Sweeps\")");
+  swp->add_option("--backend", sw.backend, "local (a process pool)")->check(CLI::IsMember({"local", "slurm"}));
+  swp->add_option("--jobs", sw.jobs, "Trials at a time (default: the core count)")->check(CLI::Range(1, 4096));
+  swp->add_option("--out", sw.out, "Sweep folder (default sweeps/<spec>)");
+  swp->add_flag("--dry-run", sw.dry_run, "List the trials and their state; run nothing");
+  swp->add_flag("--resume", sw.resume, "Continue the sweep in --out: skip finished trials, resume interrupted ones");
+  swp->add_flag("--retry-failed", sw.retry_failed, "Rerun failed trials (up to the spec's max_attempts in all)");
+  auto* sw_status = swp->add_subcommand("status", "Per-trial state of a sweep folder");
+  sw_status->add_option("dir", sw.dir, "Sweep folder")->required();
+  auto* sw_sum = swp->add_subcommand("summarize", "Rebuild trials.csv, summary.csv and summary.md from the trial folders");
+  sw_sum->add_option("dir", sw.dir, "Sweep folder")->required();
+  swp->require_subcommand(0, 1);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -133,6 +148,9 @@ int main(int argc, char** argv) {
     else if (*evl) status = cli::eval(ea);
     else if (*rnd) status = cli::render(rd);
     else if (*repro) status = cli::reproduce(rp, argv[0]);
+    else if (*sw_status) status = cli::sweep_status(sw);
+    else if (*sw_sum) status = cli::sweep_summarize(sw);
+    else if (*swp) status = cli::sweep(sw, argv[0]);
   } catch (const InputError& e) {
     std::fprintf(stderr, "rlnav: error: %s\n", e.what());
     return 2;

@@ -1,0 +1,640 @@
+#include "experiments/sweep.hpp"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "core/fs.hpp"
+#include "core/rng.hpp"
+#include "core/serial.hpp"
+#include "experiments/config.hpp"
+#include "experiments/metrics.hpp"
+#include "experiments/reproduce.hpp"
+#include "experiments/stats.hpp"
+#include "sim/world/yaml_reader.hpp"
+
+namespace rlnav::exp {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string yaml_text(const YAML::Node& n) {
+  if (n.IsScalar()) return n.Scalar();
+  YAML::Emitter em;
+  em << YAML::Flow << n;
+  return em.c_str();
+}
+
+std::string real_text(double v) {
+  char b[40];
+  for (int prec : {6, 10, 15, 17}) {
+    std::snprintf(b, sizeof b, "%.*g", prec, v);
+    if (std::strtod(b, nullptr) == v) break;
+  }
+  return b;
+}
+
+// Folder-name friendly: letters, digits and ._-+= kept, anything else '_'.
+std::string sanitize(const std::string& s) {
+  std::string o;
+  for (char c : s) o += (std::isalnum(static_cast<unsigned char>(c)) || std::string("._-+=").find(c) != std::string::npos) ? c : '_';
+  return o;
+}
+
+std::string hex8(std::uint64_t h) {
+  char b[20];
+  std::snprintf(b, sizeof b, "%08llx", static_cast<unsigned long long>(h & 0xffffffffULL));
+  return b;
+}
+
+std::string last_component(const std::string& key) {
+  const auto d = key.rfind('.');
+  return d == std::string::npos ? key : key.substr(d + 1);
+}
+
+struct Entry {
+  Trial t;
+  std::string status = "pending";
+  int attempts = 0;
+  int exit_status = -1;
+};
+
+struct Manifest {
+  std::uint64_t spec_hash = 0;
+  std::string spec;
+  std::vector<Entry> entries;
+};
+
+nlohmann::json to_json(const Manifest& m) {
+  nlohmann::json j;
+  j["format"] = "rlnav-sweep-manifest";
+  j["version"] = 1;
+  j["spec"] = m.spec;
+  j["spec_hash"] = hex8(m.spec_hash >> 32) + hex8(m.spec_hash);
+  for (const Entry& e : m.entries)
+    j["trials"].push_back({{"id", e.t.id}, {"group", e.t.group}, {"config", e.t.config}, {"overrides", e.t.overrides},
+                           {"seed", e.t.seed}, {"dir", e.t.dir}, {"status", e.status}, {"attempts", e.attempts},
+                           {"exit_status", e.exit_status}});
+  return j;
+}
+
+Manifest read_manifest(const std::string& dir) {
+  const std::string file = dir + "/manifest.json";
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(read_text_file(file));
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(file + ": not a sweep manifest (" + e.what() + ")");
+  }
+  if (j.value("format", "") != "rlnav-sweep-manifest") throw InputError(file + ": not a sweep manifest");
+  Manifest m;
+  m.spec = j.value("spec", "");
+  m.spec_hash = std::stoull(j.value("spec_hash", "0"), nullptr, 16);
+  for (const auto& t : j["trials"]) {
+    Entry e;
+    e.t.id = t.at("id").get<int>();
+    e.t.group = t.at("group").get<std::string>();
+    e.t.config = t.at("config").get<std::string>();
+    e.t.overrides = t.at("overrides").get<std::vector<std::string>>();
+    e.t.seed = t.at("seed").get<std::uint64_t>();
+    e.t.dir = t.at("dir").get<std::string>();
+    e.status = t.value("status", "pending");
+    e.attempts = t.value("attempts", 0);
+    e.exit_status = t.value("exit_status", -1);
+    m.entries.push_back(std::move(e));
+  }
+  return m;
+}
+
+void write_manifest(const std::string& dir, const Manifest& m) {
+  write_file_atomic(fs::path(dir) / "manifest.json", to_json(m).dump(1) + "\n");
+}
+
+// What identifies a sweep: the expanded trials (not the spec's wording).
+std::string expanded_yaml(const SweepSpec& s, const std::vector<Trial>& trials) {
+  YAML::Node n;
+  n["spec"] = s.file;
+  n["random_seed"] = s.random_seed;
+  n["max_attempts"] = s.max_attempts;
+  for (const Trial& t : trials) {
+    YAML::Node x;
+    x["id"] = t.id;
+    x["group"] = t.group;
+    x["config"] = t.config;
+    for (const auto& o : t.overrides) x["overrides"].push_back(o);
+    x["seed"] = t.seed;
+    x["dir"] = t.dir;
+    n["trials"].push_back(x);
+  }
+  YAML::Emitter em;
+  em << n;
+  return std::string(em.c_str()) + "\n";
+}
+
+std::uint64_t trials_hash(const std::vector<Trial>& trials) {
+  std::string key;
+  for (const Trial& t : trials) {
+    key += t.group + "|" + t.config + "|" + std::to_string(t.seed);
+    for (const auto& o : t.overrides) key += "|" + o;
+    key += "\n";
+  }
+  return hash64(key);
+}
+
+std::string tail_lines(const std::string& file, int n) {
+  std::error_code ec;
+  if (!fs::exists(file, ec)) return "    (no log)\n";
+  std::vector<std::string> lines;
+  std::istringstream in(read_text_file(file));
+  for (std::string l; std::getline(in, l);)
+    if (!l.empty()) lines.push_back(l);
+  std::string out;
+  for (std::size_t k = lines.size() > static_cast<std::size_t>(n) ? lines.size() - static_cast<std::size_t>(n) : 0; k < lines.size(); ++k)
+    out += "    " + lines[k] + "\n";
+  return out;
+}
+
+}  // namespace
+
+SweepSpec load_sweep_spec(const std::string& file) {
+  YAML::Node root = load_yaml_file(file);
+  if (!root.IsMap()) throw InputError(file + ": expected a mapping (configs, grid, variants, random, seeds)");
+  YamlReader y(root, file);
+  SweepSpec s;
+  s.file = file;
+  const fs::path base = fs::path(file).parent_path();
+  const YAML::Node cfgs = y.raw("configs");
+  if (!cfgs.IsSequence() || cfgs.size() == 0) y.fail("configs", "expected a non-empty list of run configs");
+  for (std::size_t i = 0; i < cfgs.size(); ++i) {
+    if (!cfgs[i].IsScalar()) throw InputError(y.where("configs", i) + ": expected a file name");
+    fs::path p = cfgs[i].Scalar();
+    if (p.is_relative()) p = base / p;
+    p = fs::absolute(p).lexically_normal();
+    if (!fs::is_regular_file(p)) throw InputError(y.where("configs", i) + ": file not found: " + p.string());
+    s.configs.push_back(p.string());
+  }
+  if (y.has("grid")) {
+    if (!y.raw("grid").IsMap()) y.fail("grid", "expected a mapping of dotted keys to lists of values");
+    const YamlReader g = y.child("grid");
+    for (const auto& kv : y.raw("grid")) {
+      const std::string key = kv.first.as<std::string>();
+      const YAML::Node vals = g.raw(key);
+      if (!vals.IsSequence() || vals.size() == 0) g.fail(key, "expected a non-empty list of values");
+      std::vector<std::string> v;
+      for (const auto& x : vals) v.push_back(yaml_text(x));
+      s.grid.emplace_back(key, v);
+    }
+    g.finish();
+  }
+  if (y.has("variants")) {
+    if (!y.raw("variants").IsMap()) y.fail("variants", "expected a mapping of names to {key: value} overrides");
+    const YamlReader v = y.child("variants");
+    for (const auto& kv : y.raw("variants")) {
+      const std::string name = kv.first.as<std::string>();
+      const YAML::Node ovs = v.raw(name);
+      if (sanitize(name) != name || name.empty()) v.fail(name, "a variant name may hold letters, digits and ._-+= only");
+      if (!ovs.IsMap()) v.fail(name, "expected a mapping of keys to values");
+      std::vector<std::string> ov;
+      for (const auto& o : ovs) ov.push_back(o.first.as<std::string>() + "=" + yaml_text(o.second));
+      s.variants.emplace_back(name, ov);
+    }
+    v.finish();
+  }
+  if (y.has("random")) {
+    const YamlReader r = y.child("random");
+    const long long n = r.get_int("samples");
+    if (n < 1 || n > 100000) r.fail("samples", "must be in 1..100000");
+    s.random_samples = static_cast<int>(n);
+    const long long seed = r.get_int("seed", 0);
+    if (seed < 0) r.fail("seed", "must be >= 0");
+    s.random_seed = static_cast<std::uint64_t>(seed);
+    const YAML::Node ps = r.raw("params");
+    if (!ps.IsMap() || ps.size() == 0) r.fail("params", "expected a mapping of keys to {uniform|log_uniform: [lo, hi]} or {choice: [...]}");
+    const YamlReader pr = r.child("params");
+    for (const auto& kv : ps) {
+      RandomParam p;
+      p.key = kv.first.as<std::string>();
+      pr.raw(p.key);
+      const std::string where = pr.where(p.key);
+      if (!kv.second.IsMap() || kv.second.size() != 1)
+        throw InputError(where + ": expected one of uniform: [lo, hi], log_uniform: [lo, hi], choice: [values]");
+      const std::string kind = kv.second.begin()->first.as<std::string>();
+      const YAML::Node arg = kv.second.begin()->second;
+      if (kind == "choice") {
+        p.kind = RandomParam::Kind::Choice;
+        if (!arg.IsSequence() || arg.size() == 0) throw InputError(where + ".choice: expected a non-empty list");
+        for (const auto& c : arg) p.choices.push_back(yaml_text(c));
+      } else if (kind == "uniform" || kind == "log_uniform") {
+        p.kind = kind == "uniform" ? RandomParam::Kind::Uniform : RandomParam::Kind::LogUniform;
+        if (!arg.IsSequence() || arg.size() != 2) throw InputError(where + "." + kind + ": expected [lo, hi]");
+        try {
+          p.lo = arg[0].as<double>();
+          p.hi = arg[1].as<double>();
+        } catch (const YAML::Exception&) {
+          throw InputError(where + "." + kind + ": expected two numbers");
+        }
+        if (!std::isfinite(p.lo) || !std::isfinite(p.hi) || !(p.lo < p.hi))
+          throw InputError(where + "." + kind + ": expected finite lo < hi");
+        if (p.kind == RandomParam::Kind::LogUniform && p.lo <= 0) throw InputError(where + ".log_uniform: lo must be > 0");
+      } else {
+        throw InputError(where + ": unknown distribution '" + kind + "' (uniform, log_uniform or choice)");
+      }
+      s.random.push_back(p);
+    }
+    pr.finish();
+    r.finish();
+  }
+  const YAML::Node seeds = y.raw("seeds");
+  if (seeds.IsSequence()) {
+    for (std::size_t i = 0; i < seeds.size(); ++i) {
+      long long v = -1;
+      try {
+        v = seeds[i].as<long long>();
+      } catch (const YAML::Exception&) {
+      }
+      if (v < 0) throw InputError(y.where("seeds", i) + ": expected a non-negative integer");
+      s.seeds.push_back(static_cast<std::uint64_t>(v));
+    }
+  } else if (seeds.IsMap()) {
+    const YamlReader sr = y.child("seeds");
+    const long long n = sr.get_int("count");
+    if (n < 1 || n > 100000) sr.fail("count", "must be in 1..100000");
+    for (long long k = 0; k < n; ++k) s.seeds.push_back(static_cast<std::uint64_t>(k));
+    sr.finish();
+  }
+  if (s.seeds.empty()) y.fail("seeds", "expected a list of seeds or {count: N}");
+  if (std::set<std::uint64_t>(s.seeds.begin(), s.seeds.end()).size() != s.seeds.size()) y.fail("seeds", "has duplicates");
+  const long long a = y.get_int("max_attempts", s.max_attempts);
+  if (a < 1 || a > 100) y.fail("max_attempts", "must be in 1..100");
+  s.max_attempts = static_cast<int>(a);
+  y.finish();
+  return s;
+}
+
+std::vector<Trial> expand(const SweepSpec& s) {
+  // The grid's points: the cartesian product, the first key varying slowest.
+  std::vector<std::vector<std::pair<std::string, std::string>>> points{{}};
+  for (const auto& [key, vals] : s.grid) {
+    std::vector<std::vector<std::pair<std::string, std::string>>> next;
+    for (const auto& p : points)
+      for (const auto& v : vals) {
+        auto q = p;
+        q.emplace_back(key, v);
+        next.push_back(q);
+      }
+    points = next;
+  }
+  // Random samples: drawn once, in order, from their own recorded seed.
+  std::vector<std::vector<std::pair<std::string, std::string>>> samples;
+  Rng rng(s.random_seed, "sweep.random");
+  for (int k = 0; k < s.random_samples; ++k) {
+    std::vector<std::pair<std::string, std::string>> draw;
+    for (const RandomParam& p : s.random) {
+      std::string v;
+      switch (p.kind) {
+        case RandomParam::Kind::Uniform: v = real_text(rng.uniform(p.lo, p.hi)); break;
+        case RandomParam::Kind::LogUniform: v = real_text(std::exp(rng.uniform(std::log(p.lo), std::log(p.hi)))); break;
+        case RandomParam::Kind::Choice: v = p.choices[rng.below(p.choices.size())]; break;
+      }
+      draw.emplace_back(p.key, v);
+    }
+    samples.push_back(draw);
+  }
+  std::vector<std::pair<std::string, std::vector<std::string>>> variants = s.variants;
+  if (variants.empty()) variants.push_back({"", {}});
+  std::vector<Trial> out;
+  std::map<std::string, int> names;
+  struct Group {
+    std::string config, name;
+    std::vector<std::string> overrides;
+  };
+  std::vector<Group> groups;
+  for (const auto& cfg : s.configs)
+    for (const auto& [vname, vov] : variants)
+      for (const auto& pt : points)
+        for (int k = 0; k < std::max(1, s.random_samples); ++k) {
+          Group g;
+          g.config = cfg;
+          g.name = fs::path(cfg).stem().string();
+          g.overrides = vov;
+          if (!vname.empty()) g.name += "__" + vname;
+          for (const auto& [key, v] : pt) {
+            g.overrides.push_back(key + "=" + v);
+            g.name += "__" + last_component(key) + "=" + sanitize(v);
+          }
+          if (s.random_samples > 0) {
+            for (const auto& [key, v] : samples[static_cast<std::size_t>(k)]) g.overrides.push_back(key + "=" + v);
+            char b[16];
+            std::snprintf(b, sizeof b, "__r%03d", k);
+            g.name += b;
+          }
+          groups.push_back(g);
+        }
+  // Long or clashing names keep a readable start and a stable hash of the whole configuration.
+  for (auto& g : groups) ++names[g.name];
+  for (auto& g : groups) {
+    std::string full = g.config;
+    for (const auto& o : g.overrides) full += "|" + o;
+    if (g.name.size() > 80 || names[g.name] > 1) g.name = g.name.substr(0, 60) + "__h" + hex8(hash64(full));
+  }
+  int id = 0;
+  for (const auto& g : groups)
+    for (std::uint64_t seed : s.seeds) {
+      Trial t;
+      t.id = id++;
+      t.group = g.name;
+      t.config = g.config;
+      t.overrides = g.overrides;
+      t.seed = seed;
+      t.dir = "trials/" + g.name + "/seed" + std::to_string(seed);
+      out.push_back(t);
+    }
+  return out;
+}
+
+namespace {
+
+std::string trial_status(const std::string& dir, const Entry& e) {
+  std::error_code ec;
+  const fs::path d = fs::path(dir) / e.t.dir;
+  if (fs::exists(d / "summary.json", ec)) return "done";
+  if (e.status == "failed") return "failed";
+  if (fs::exists(d / "checkpoint.bin", ec) || e.status == "interrupted") return "interrupted";
+  return "pending";
+}
+
+}  // namespace
+
+int run_sweep(const std::string& spec_file, const SweepOptions& o) {
+  const SweepSpec spec = load_sweep_spec(spec_file);
+  const std::vector<Trial> trials = expand(spec);
+  // Every configuration must load before anything runs: a bad key fails the sweep at once.
+  std::set<std::string> checked;
+  for (const Trial& t : trials) {
+    if (!checked.insert(t.group).second) continue;
+    std::vector<std::string> ov = t.overrides;
+    ov.push_back("seed=" + std::to_string(t.seed));
+    try {
+      load_run_config(t.config, ov);
+    } catch (const InputError& e) {
+      throw InputError(spec_file + ": trial " + t.group + ": " + e.what());
+    }
+  }
+  const std::string out = o.out.empty() ? "sweeps/" + fs::path(spec_file).stem().string() : o.out;
+  const std::uint64_t h = trials_hash(trials);
+  std::error_code ec;
+  Manifest m;
+  const bool existing = fs::exists(fs::path(out) / "manifest.json", ec);
+  if (existing) {
+    m = read_manifest(out);
+    if (m.spec_hash != h)
+      throw InputError(out + ": holds another sweep (its manifest's trials differ from " + spec_file +
+                       "'s); choose another --out (results are never deleted)");
+  } else {
+    if (fs::exists(out, ec) && !fs::is_empty(out, ec))
+      throw InputError(out + ": exists and is not a sweep folder (no manifest.json); choose another --out");
+    m.spec_hash = h;
+    m.spec = fs::absolute(spec_file).lexically_normal().string();
+    for (const Trial& t : trials) m.entries.push_back(Entry{t});
+  }
+  if (o.dry_run) {
+    std::printf("%zu trials (%zu configurations x %zu seeds) into %s\n", trials.size(), checked.size(), spec.seeds.size(),
+                out.c_str());
+    for (const Entry& e : m.entries) {
+      std::string ov;
+      for (const auto& x : e.t.overrides) ov += " --set " + x;
+      std::printf("%4d  %-9s %s  seed %llu:%s\n", e.t.id, existing ? trial_status(out, e).c_str() : "pending",
+                  e.t.dir.c_str(), static_cast<unsigned long long>(e.t.seed), ov.c_str());
+    }
+    return 0;
+  }
+  fs::create_directories(fs::path(out) / "logs", ec);
+  if (ec) throw InputError(out + ": cannot create (" + ec.message() + ")");
+  const DirLock lock(out, ".rlnav-sweep.lock", "sweep folder");
+  write_file_atomic(fs::path(out) / "spec.expanded.yaml", expanded_yaml(spec, trials));
+  write_manifest(out, m);
+
+  const std::string& exe = o.rlnav_exe;
+  if (exe.empty() || !fs::exists(exe)) throw std::runtime_error("the rlnav executable to run was not found: '" + exe + "'");
+  std::vector<Job> jobs;
+  std::vector<std::size_t> entry_of;
+  for (std::size_t k = 0; k < m.entries.size(); ++k) {
+    Entry& e = m.entries[k];
+    const std::string st = trial_status(out, e);
+    const fs::path d = fs::path(out) / e.t.dir;
+    Job j;
+    j.label = e.t.group;
+    j.seed = static_cast<int>(e.t.seed);
+    j.dir = d.string();
+    j.log = (fs::path(out) / "logs" / (e.t.group + "__seed" + std::to_string(e.t.seed) + ".log")).string();
+    if (st == "done") {
+      e.status = "done";
+      j.skip = true;
+    } else if (st == "failed" && (!o.retry_failed || e.attempts >= spec.max_attempts)) {
+      j.skip = true;
+    } else if (fs::exists(d / "checkpoint.bin", ec)) {
+      j.argv = {exe, "run", "--resume", d.string(), "--quiet"};
+    } else {
+      if (fs::exists(d, ec)) {
+        // Started but killed before its first checkpoint: kept aside, never deleted.
+        fs::path aside = d.string() + ".incomplete";
+        for (int n = 2; fs::exists(aside, ec); ++n) aside = d.string() + ".incomplete" + std::to_string(n);
+        fs::rename(d, aside, ec);
+      }
+      fs::create_directories(d.parent_path(), ec);
+      j.argv = {exe, "run", e.t.config, "--seed", std::to_string(e.t.seed), "--out", d.string(), "--quiet"};
+      for (const auto& ov : e.t.overrides) j.argv.insert(j.argv.end(), {"--set", ov});
+    }
+    jobs.push_back(std::move(j));
+    entry_of.push_back(k);
+  }
+  write_manifest(out, m);
+  const int par = o.jobs > 0 ? o.jobs : std::max(1, static_cast<int>(::sysconf(_SC_NPROCESSORS_ONLN)));
+  std::fprintf(stderr, "sweep: %zu trials, %d at a time, into %s\n", jobs.size(), par, out.c_str());
+  run_jobs(jobs, par, "sweep", [&](const Job& j) {
+    Entry& e = m.entries[entry_of[static_cast<std::size_t>(&j - jobs.data())]];
+    if (j.running) {
+      e.status = "running";
+      ++e.attempts;
+    } else {
+      e.exit_status = j.exit_status;
+      // Killed or signalled (pre-emption, a node lost, SIGTERM at a time limit): interrupted,
+      // resumed by the next --resume; an error exit is a failure, rerun only by --retry-failed.
+      e.status = j.exit_status == 0 ? "done" : j.exit_status >= 128 ? "interrupted" : "failed";
+    }
+    write_manifest(out, m);
+  });
+  summarize_sweep(out);
+  std::vector<const Entry*> failed;
+  for (const Entry& e : m.entries)
+    if (e.status != "done") failed.push_back(&e);
+  if (failed.empty()) {
+    std::printf("sweep: %zu trials done; summary in %s/summary.md\n", m.entries.size(), out.c_str());
+    return 0;
+  }
+  std::fprintf(stderr, "sweep: %zu of %zu trials did not finish:\n", failed.size(), m.entries.size());
+  for (const Entry* e : failed) {
+    const std::string log = (fs::path(out) / "logs" / (e->t.group + "__seed" + std::to_string(e->t.seed) + ".log")).string();
+    std::fprintf(stderr, "  %s seed %llu: %s (exit %d, %d attempts), log %s\n%s", e->t.group.c_str(),
+                 static_cast<unsigned long long>(e->t.seed), e->status.c_str(), e->exit_status, e->attempts, log.c_str(),
+                 tail_lines(log, 5).c_str());
+  }
+  std::fprintf(stderr, "continue with --resume%s\n", o.retry_failed ? "" : " (failed trials: --retry-failed)");
+  return 1;
+}
+
+void summarize_sweep(const std::string& dir) {
+  const Manifest m = read_manifest(dir);
+  struct Run {
+    const Entry* e;
+    RunMetrics metrics;
+    double wall = NAN, sps = NAN;
+    bool done = false;
+  };
+  std::vector<Run> runs;
+  std::vector<std::string> order;
+  std::map<std::string, std::vector<const Run*>> by_group;
+  for (const Entry& e : m.entries) {
+    Run r{&e, {}};
+    const fs::path d = fs::path(dir) / e.t.dir;
+    std::error_code ec;
+    if (fs::exists(d / "summary.json", ec)) {
+      const auto j = nlohmann::json::parse(read_text_file(d / "summary.json"));
+      r.metrics = compute_metrics(read_episodes((d / "episodes.csv").string()), j.at("reference_length_m").get<double>());
+      r.wall = j.value("wall_time_s", NAN);
+      r.sps = j.value("steps_per_second", NAN);
+      r.done = true;
+    }
+    runs.push_back(r);
+  }
+  for (const Run& r : runs) {
+    if (!by_group.count(r.e->t.group)) order.push_back(r.e->t.group);
+    by_group[r.e->t.group];
+    if (r.done) by_group[r.e->t.group].push_back(&r);
+  }
+  auto num = [](double v) {
+    if (!std::isfinite(v)) return std::string("nan");
+    char b[40];
+    std::snprintf(b, sizeof b, "%.6g", v);
+    return std::string(b);
+  };
+  std::ostringstream tc;
+  tc << "id,group,seed,status,attempts,overrides,final_success,episodes_to_converge,converged,path_ratio,"
+        "mean_return_last,wall_time_s,steps_per_second,dir\n";
+  for (const Run& r : runs) {
+    std::string ov;
+    for (const auto& o : r.e->t.overrides) ov += (ov.empty() ? "" : ";") + o;
+    for (char& c : ov)
+      if (c == ',' || c == '"') c = ' ';
+    const std::string st = trial_status(dir, *r.e);
+    tc << r.e->t.id << "," << r.e->t.group << "," << r.e->t.seed << "," << st << "," << r.e->attempts << "," << ov << ",";
+    if (r.done)
+      tc << num(r.metrics.final_success) << "," << r.metrics.episodes_to_converge << "," << (r.metrics.converged ? 1 : 0)
+         << "," << num(r.metrics.path_ratio) << "," << num(r.metrics.mean_return_last) << "," << num(r.wall) << ","
+         << num(r.sps);
+    else
+      tc << ",,,,,,";
+    tc << "," << r.e->t.dir << "\n";
+  }
+  write_file_atomic(fs::path(dir) / "trials.csv", tc.str());
+
+  // One row per configuration over its finished seeds: mean and IQM with 95% stratified
+  // bootstrap intervals (one task: the bootstrap over seeds).
+  struct Metric {
+    const char* name;
+    double (*get)(const Run&);
+  };
+  const Metric metrics[] = {{"final_success", [](const Run& r) { return r.metrics.final_success; }},
+                            {"episodes_to_converge", [](const Run& r) { return static_cast<double>(r.metrics.episodes_to_converge); }},
+                            {"path_ratio", [](const Run& r) { return r.metrics.path_ratio; }},
+                            {"mean_return_last", [](const Run& r) { return r.metrics.mean_return_last; }}};
+  std::ostringstream sc, md;
+  sc << "group,seeds,finished,converged";
+  for (const Metric& mt : metrics)
+    for (const char* s : {"mean", "mean_ci_low", "mean_ci_high", "iqm", "iqm_ci_low", "iqm_ci_high"}) sc << "," << mt.name << "_" << s;
+  sc << "\n";
+  md << "# Sweep summary\n\n" << m.entries.size() << " trials from `" << m.spec << "`. Per configuration over its finished "
+     << "seeds: mean and interquartile mean (IQM), each with a 95% stratified-bootstrap interval (2000 resamples; "
+        "Agarwal et al. 2021). `episodes_to_converge` is the budget where a seed never converged.\n\n"
+     << "| configuration | seeds done | converged | success mean [95% CI] | success IQM [95% CI] | episodes to converge IQM "
+        "[95% CI] | path ratio IQM | return IQM |\n|---|---|---|---|---|---|---|---|\n";
+  std::uint64_t bseed = 1;
+  auto fmt = [&](const Interval& i) { return num(i.point) + " [" + num(i.lo) + ", " + num(i.hi) + "]"; };
+  std::map<std::string, std::vector<double>> success;
+  for (const auto& g : order) {
+    const auto& rs = by_group[g];
+    int total = 0, conv = 0;
+    for (const Run& r : runs) total += r.e->t.group == g;
+    for (const Run* r : rs) conv += r->metrics.converged;
+    sc << g << "," << total << "," << rs.size() << "," << conv;
+    std::vector<Interval> iq;
+    for (const Metric& mt : metrics) {
+      std::vector<double> v;
+      for (const Run* r : rs)
+        if (std::isfinite(mt.get(*r))) v.push_back(mt.get(*r));
+      if (std::string(mt.name) == "final_success") success[g] = v;
+      const Interval a = stratified_bootstrap({v}, mean, ++bseed), b = stratified_bootstrap({v}, iqm, ++bseed);
+      sc << "," << num(a.point) << "," << num(a.lo) << "," << num(a.hi) << "," << num(b.point) << "," << num(b.lo) << ","
+         << num(b.hi);
+      iq.push_back(b);
+      if (std::string(mt.name) == "final_success") iq.push_back(a);
+    }
+    sc << "\n";
+    md << "| " << g << " | " << rs.size() << "/" << total << " | " << conv << " | " << fmt(iq[1]) << " | " << fmt(iq[0])
+       << " | " << fmt(iq[2]) << " | " << num(iq[3].point) << " | " << num(iq[4].point) << " |\n";
+  }
+  write_file_atomic(fs::path(dir) / "summary.csv", sc.str());
+  if (order.size() >= 2) {
+    md << "\n## Probability of improvement (final success)\n\nP(row > column): the chance that a seed of the row's "
+          "configuration ends with a higher greedy success than a seed of the column's (ties count half), with its 95% "
+          "stratified-bootstrap interval.\n\n| | ";
+    for (const auto& g : order) md << g << " | ";
+    md << "\n|---|";
+    for (std::size_t k = 0; k < order.size(); ++k) md << "---|";
+    md << "\n";
+    for (const auto& a : order) {
+      md << "| " << a << " | ";
+      for (const auto& b : order) {
+        if (a == b) {
+          md << " | ";
+          continue;
+        }
+        md << fmt(probability_of_improvement({success[a]}, {success[b]}, ++bseed)) << " | ";
+      }
+      md << "\n";
+    }
+  }
+  write_file_atomic(fs::path(dir) / "summary.md", md.str());
+}
+
+int sweep_status(const std::string& dir) {
+  std::error_code ec;
+  if (!fs::exists(fs::path(dir) / "manifest.json", ec)) throw InputError(dir + ": not a sweep folder (no manifest.json)");
+  const Manifest m = read_manifest(dir);
+  std::map<std::string, int> count;
+  std::printf("%4s  %-11s %-8s %s\n", "id", "status", "episodes", "trial");
+  for (const Entry& e : m.entries) {
+    std::string st = trial_status(dir, e);
+    if (st != "done" && e.status == "running") st = "running?";  // the manifest says running; its driver may be gone
+    ++count[st];
+    long lines = 0;
+    std::ifstream in(fs::path(dir) / e.t.dir / "episodes.csv");
+    for (std::string l; std::getline(in, l);) ++lines;
+    std::printf("%4d  %-11s %-8ld %s\n", e.t.id, st.c_str(), std::max(0L, lines - 1), e.t.dir.c_str());
+  }
+  std::printf("%zu trials:", m.entries.size());
+  for (const auto& [k, n] : count) std::printf(" %d %s", n, k.c_str());
+  std::printf("\n");
+  return 0;
+}
+
+}  // namespace rlnav::exp

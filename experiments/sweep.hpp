@@ -1,0 +1,67 @@
+#pragma once
+// Parameter sweeps (README, "Sweeps"): a spec of base configs, a grid of --set keys, named
+// variants, random search and seeds, expanded into trials that are ordinary run folders under
+// one sweep folder with a manifest; run by a local process pool, resumed, summarized.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace rlnav::exp {
+
+// One random-search parameter: uniform, log-uniform (both [lo, hi]) or a choice of YAML values.
+struct RandomParam {
+  std::string key;
+  enum class Kind { Uniform, LogUniform, Choice } kind = Kind::Uniform;
+  double lo = 0, hi = 0;
+  std::vector<std::string> choices;
+};
+
+struct SweepSpec {
+  std::string file;                  // the spec as given
+  std::vector<std::string> configs;  // absolute
+  // key -> values as YAML text; the grid is their cartesian product.
+  std::vector<std::pair<std::string, std::vector<std::string>>> grid;
+  // name -> overrides ("key=value"); each variant is one more configuration.
+  std::vector<std::pair<std::string, std::vector<std::string>>> variants;
+  std::vector<RandomParam> random;
+  int random_samples = 0;
+  std::uint64_t random_seed = 0;
+  std::vector<std::uint64_t> seeds;
+  int max_attempts = 3;              // --retry-failed reruns a failed trial up to this many attempts in all
+};
+
+// InputError naming the spec file and key for anything malformed.
+SweepSpec load_sweep_spec(const std::string& file);
+
+// One configuration x one seed. `group` names the configuration (the trial without its seed);
+// summaries aggregate over the seeds of a group.
+struct Trial {
+  int id = 0;
+  std::string group;                   // readable, shortened with a stable hash when long
+  std::string config;                  // absolute path of the base config
+  std::vector<std::string> overrides;  // --set, in order: variant, grid, random
+  std::uint64_t seed = 0;
+  std::string dir;                     // relative to the sweep folder: trials/<group>/seed<N>
+};
+
+// configs x (variants, or none) x (grid product, or one empty point) x (random samples, or
+// none), each with every seed; in that order, seeds innermost.
+std::vector<Trial> expand(const SweepSpec& s);
+
+struct SweepOptions {
+  std::string out;        // default sweeps/<spec stem>
+  int jobs = 0;           // 0: the core count
+  bool dry_run = false;   // print the trials (and what would be run), run nothing
+  bool resume = false;    // accepted for clarity: a sweep folder is always continued
+  bool retry_failed = false;
+  std::string rlnav_exe;  // the binary each trial runs
+};
+
+// Runs the sweep; returns the exit status (0 when every trial finished, 1 otherwise).
+int run_sweep(const std::string& spec_file, const SweepOptions& o);
+// Rebuilds trials.csv, summary.csv and summary.md from the trial folders (partial sweeps too).
+void summarize_sweep(const std::string& dir);
+// Per-trial state from the manifest and the folders, as a table on stdout.
+int sweep_status(const std::string& dir);
+
+}  // namespace rlnav::exp
