@@ -1,6 +1,10 @@
 #include "experiments/sweep.hpp"
 
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
+
+#include <cstring>
 
 #include <cmath>
 #include <cstdio>
@@ -18,8 +22,11 @@
 #include "experiments/config.hpp"
 #include "experiments/metrics.hpp"
 #include "experiments/reproduce.hpp"
+#include "experiments/run.hpp"
 #include "experiments/stats.hpp"
 #include "sim/world/yaml_reader.hpp"
+
+extern char** environ;
 
 namespace rlnav::exp {
 
@@ -273,6 +280,33 @@ SweepSpec load_sweep_spec(const std::string& file) {
   }
   if (s.seeds.empty()) y.fail("seeds", "expected a list of seeds or {count: N}");
   if (std::set<std::uint64_t>(s.seeds.begin(), s.seeds.end()).size() != s.seeds.size()) y.fail("seeds", "has duplicates");
+  if (y.has("slurm")) {
+    const YamlReader sl = y.child("slurm");
+    SlurmConfig& c = s.slurm;
+    c.time = sl.get_string("time", c.time);
+    c.cpus_per_task = static_cast<int>(sl.get_int("cpus_per_task", c.cpus_per_task));
+    if (c.cpus_per_task < 1 || c.cpus_per_task > 1024) sl.fail("cpus_per_task", "must be in 1..1024");
+    c.mem = sl.get_string("mem", c.mem);
+    c.partition = sl.get_string("partition", c.partition);
+    c.account = sl.get_string("account", c.account);
+    c.qos = sl.get_string("qos", c.qos);
+    c.pack = static_cast<int>(sl.get_int("pack", c.pack));
+    if (c.pack < 1 || c.pack > 100000) sl.fail("pack", "must be in 1..100000");
+    c.signal_s = static_cast<int>(sl.get_int("signal_s", c.signal_s));
+    if (c.signal_s < 0 || c.signal_s > 65535) sl.fail("signal_s", "must be in 0..65535 seconds");
+    if (sl.has("extra")) {
+      const YAML::Node ex = sl.raw("extra");
+      if (!ex.IsSequence()) sl.fail("extra", "expected a list of sbatch option lines");
+      for (const auto& l : ex) {
+        const std::string line = l.Scalar();
+        if (line.find('\n') != std::string::npos) sl.fail("extra", "one option per line");
+        c.extra.push_back(line);
+      }
+    }
+    for (const std::string* v : {&c.time, &c.mem, &c.partition, &c.account, &c.qos})
+      if (v->find_first_of("\n\r") != std::string::npos) sl.fail("slurm", "values must be single lines");
+    sl.finish();
+  }
   const long long a = y.get_int("max_attempts", s.max_attempts);
   if (a < 1 || a > 100) y.fail("max_attempts", "must be in 1..100");
   s.max_attempts = static_cast<int>(a);
@@ -363,16 +397,226 @@ std::vector<Trial> expand(const SweepSpec& s) {
 
 namespace {
 
+nlohmann::json read_status(const std::string& dir, int id);
+
 std::string trial_status(const std::string& dir, const Entry& e) {
   std::error_code ec;
   const fs::path d = fs::path(dir) / e.t.dir;
   if (fs::exists(d / "summary.json", ec)) return "done";
   if (e.status == "failed") return "failed";
+  // Written by Slurm array tasks, one file per trial (no shared manifest writes on a cluster).
+  if (fs::exists(fs::path(dir) / "status" / (std::to_string(e.t.id) + ".json"), ec)) {
+    const std::string s = read_status(dir, e.t.id).value("status", "");
+    if (s == "failed" || s == "running") return s;
+  }
   if (fs::exists(d / "checkpoint.bin", ec) || e.status == "interrupted") return "interrupted";
   return "pending";
 }
 
 }  // namespace
+
+namespace {
+
+// A word for sh: single-quoted, any ' spelled '\''. Nothing from the user reaches a shell
+// unquoted.
+std::string sh_quote(const std::string& s) {
+  std::string o = "'";
+  for (char c : s) o += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return o + "'";
+}
+
+std::string self_exe(const SweepOptions& o) { return fs::absolute(o.rlnav_exe).string(); }
+
+std::string sbatch_script(const std::string& dir, const SlurmConfig& c, const SweepOptions& o, const std::string& tasks,
+                          std::size_t n_tasks) {
+  const int par = o.jobs > 0 ? o.jobs : static_cast<int>(n_tasks);
+  std::ostringstream s;
+  s << "#!/bin/sh\n";
+  s << "#SBATCH --job-name=rlnav-sweep\n";
+  s << "#SBATCH --array=0-" << (n_tasks == 0 ? 0 : n_tasks - 1) << "%" << std::max(1, par) << "\n";
+  s << "#SBATCH --output=" << dir << "/logs/%A_%a.out\n";
+  s << "#SBATCH --cpus-per-task=" << c.cpus_per_task << "\n";
+  if (!c.time.empty()) s << "#SBATCH --time=" << c.time << "\n";
+  if (!c.mem.empty()) s << "#SBATCH --mem=" << c.mem << "\n";
+  if (!c.partition.empty()) s << "#SBATCH --partition=" << c.partition << "\n";
+  if (!c.account.empty()) s << "#SBATCH --account=" << c.account << "\n";
+  if (!c.qos.empty()) s << "#SBATCH --qos=" << c.qos << "\n";
+  // SIGUSR1 to the task (this shell execs rlnav) before the time limit: checkpoint, requeue.
+  if (c.signal_s > 0) s << "#SBATCH --signal=B:USR1@" << c.signal_s << "\n";
+  s << "#SBATCH --requeue\n";
+  for (const auto& l : c.extra) s << (l.rfind("#SBATCH", 0) == 0 ? l : "#SBATCH " + l) << "\n";
+  s << "# Each array task runs its trials with --resume semantics: a requeued or resubmitted task continues.\n";
+  s << "exec " << sh_quote(self_exe(o)) << " sweep run-task " << sh_quote(dir) << " --tasks " << sh_quote(tasks)
+    << " --index \"$SLURM_ARRAY_TASK_ID\"\n";
+  return s.str();
+}
+
+// Runs a program (no shell) and returns its stdout; throws with its output when it fails.
+std::string capture(const std::vector<std::string>& argv) {
+  int fds[2];
+  if (::pipe(fds) != 0) throw std::runtime_error("pipe failed");
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_adddup2(&fa, fds[1], 1);
+  posix_spawn_file_actions_adddup2(&fa, fds[1], 2);
+  posix_spawn_file_actions_addclose(&fa, fds[0]);
+  std::vector<char*> av;
+  std::vector<std::string> args = argv;
+  for (auto& a : args) av.push_back(a.data());
+  av.push_back(nullptr);
+  pid_t pid;
+  const int rc = posix_spawnp(&pid, av[0], &fa, nullptr, av.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  ::close(fds[1]);
+  if (rc != 0) {
+    ::close(fds[0]);
+    throw InputError(argv[0] + ": cannot run (" + std::strerror(rc) + "); is Slurm installed and SLURM_CONF set?");
+  }
+  std::string out;
+  char buf[4096];
+  for (ssize_t n; (n = ::read(fds[0], buf, sizeof buf)) > 0;) out.append(buf, static_cast<std::size_t>(n));
+  ::close(fds[0]);
+  int st = 0;
+  ::waitpid(pid, &st, 0);
+  if (!WIFEXITED(st) || WEXITSTATUS(st) != 0) throw std::runtime_error(argv[0] + " failed: " + out);
+  return out;
+}
+
+std::string status_file(const std::string& dir, int id) { return (fs::path(dir) / "status" / (std::to_string(id) + ".json")).string(); }
+
+nlohmann::json read_status(const std::string& dir, int id) {
+  std::error_code ec;
+  const std::string f = status_file(dir, id);
+  if (!fs::exists(f, ec)) return nlohmann::json::object();
+  try {
+    return nlohmann::json::parse(read_text_file(f));
+  } catch (const std::exception&) {
+    return nlohmann::json::object();
+  }
+}
+
+int submit_slurm(const std::string& out, const SweepSpec& spec, Manifest& m, const SweepOptions& o, const std::string& exe) {
+  (void)exe;
+  const SlurmConfig& c = o.slurm_set ? o.slurm : spec.slurm;
+  const std::string dir = fs::absolute(out).lexically_normal().string();
+  std::vector<int> todo;
+  for (Entry& e : m.entries) {
+    const nlohmann::json st = read_status(dir, e.t.id);
+    e.attempts = std::max(e.attempts, st.value("attempts", 0));
+    if (st.value("status", "") == "failed") e.status = "failed";
+    const std::string now = trial_status(dir, e);
+    if (now == "done") continue;
+    if (now == "failed" && (!o.retry_failed || e.attempts >= spec.max_attempts)) continue;
+    if (now == "failed") {
+      e.status = "pending";  // a retry: the task sees it as not failed
+      fs::remove(status_file(dir, e.t.id));
+    }
+    todo.push_back(e.t.id);
+  }
+  write_manifest(dir, m);
+  if (todo.empty()) {
+    summarize_sweep(dir);
+    std::printf("sweep: nothing to submit: every trial is done (or failed; --retry-failed reruns those)\n");
+    return 0;
+  }
+  std::error_code ec;
+  fs::create_directories(fs::path(dir) / "slurm", ec);
+  fs::create_directories(fs::path(dir) / "status", ec);
+  int k = 0;
+  while (fs::exists(fs::path(dir) / "slurm" / ("submit_" + std::to_string(k) + ".tasks"), ec)) ++k;
+  const std::string base = (fs::path(dir) / "slurm" / ("submit_" + std::to_string(k))).string();
+  std::ostringstream tasks;
+  std::size_t n_tasks = 0;
+  for (std::size_t i = 0; i < todo.size(); i += static_cast<std::size_t>(c.pack), ++n_tasks) {
+    for (std::size_t j = i; j < std::min(todo.size(), i + static_cast<std::size_t>(c.pack)); ++j) tasks << (j > i ? " " : "") << todo[j];
+    tasks << "\n";
+  }
+  write_file_atomic(base + ".tasks", tasks.str());
+  write_file_atomic(base + ".sbatch", sbatch_script(dir, c, o, base + ".tasks", n_tasks));
+  const std::string summary =
+      "#!/bin/sh\n#SBATCH --job-name=rlnav-sweep-summary\n#SBATCH --output=" + dir + "/logs/%j_summary.out\n" +
+      (c.partition.empty() ? "" : "#SBATCH --partition=" + c.partition + "\n") +
+      (c.account.empty() ? "" : "#SBATCH --account=" + c.account + "\n") + "exec " + sh_quote(self_exe(o)) +
+      " sweep summarize " + sh_quote(dir) + "\n";
+  write_file_atomic(base + ".summary.sbatch", summary);
+  auto job_id = [](std::string s) {
+    while (!s.empty() && (s.back() == '\n' || s.back() == '\r')) s.pop_back();
+    return s.substr(0, s.find(';'));
+  };
+  const std::string job = job_id(capture({"sbatch", "--parsable", base + ".sbatch"}));
+  const std::string sum = job_id(capture({"sbatch", "--parsable", "--dependency=afterany:" + job, base + ".summary.sbatch"}));
+  nlohmann::json rec = {{"array_job", job}, {"summary_job", sum}, {"tasks", base + ".tasks"}, {"trials", todo}};
+  std::ofstream(fs::path(dir) / "slurm" / "jobs.jsonl", std::ios::app) << rec.dump() << "\n";
+  std::printf("sweep: submitted array job %s (%zu tasks for %zu trials) and summary job %s; follow it with: rlnav sweep status %s\n",
+              job.c_str(), n_tasks, todo.size(), sum.c_str(), out.c_str());
+  return 0;
+}
+
+}  // namespace
+
+int run_sweep_task(const std::string& dir, const std::string& tasks_file, int index, const volatile std::sig_atomic_t* stop) {
+  const Manifest m = read_manifest(dir);
+  std::istringstream in(read_text_file(tasks_file));
+  std::string line;
+  for (int k = 0; std::getline(in, line); ++k)
+    if (k == index) break;
+  if (index < 0 || line.empty()) throw InputError(tasks_file + ": no task " + std::to_string(index));
+  std::istringstream ids(line);
+  int worst = 0;
+  std::error_code ec;
+  fs::create_directories(fs::path(dir) / "status", ec);
+  for (int id; ids >> id;) {
+    if (id < 0 || static_cast<std::size_t>(id) >= m.entries.size()) throw InputError(tasks_file + ": no trial " + std::to_string(id));
+    const Entry& e = m.entries[static_cast<std::size_t>(id)];
+    const fs::path d = fs::path(dir) / e.t.dir;
+    nlohmann::json st = read_status(dir, id);
+    if (fs::exists(d / "summary.json", ec)) continue;
+    st["attempts"] = st.value("attempts", 0) + 1;
+    st["status"] = "running";
+    if (const char* j = std::getenv("SLURM_ARRAY_JOB_ID")) st["slurm_job"] = std::string(j) + "_" + std::to_string(index);
+    write_file_atomic(status_file(dir, id), st.dump() + "\n");
+    RunOptions o;
+    o.quiet = true;
+    o.stop = stop;
+    o.out_dir = d.string();
+    RunResult r;
+    try {
+      std::fprintf(stderr, "trial %d: %s\n", id, e.t.dir.c_str());
+      if (fs::exists(d / "checkpoint.bin", ec)) {
+        r = resume_training(d.string(), {}, o);
+      } else {
+        std::vector<std::string> ov = e.t.overrides;
+        ov.push_back("seed=" + std::to_string(e.t.seed));
+        fs::create_directories(d.parent_path(), ec);
+        r = run_training(load_run_config(e.t.config, ov), o);
+      }
+    } catch (const std::exception& ex) {
+      std::fprintf(stderr, "trial %d failed: %s\n", id, ex.what());
+      st["status"] = "failed";
+      st["exit_status"] = dynamic_cast<const InputError*>(&ex) ? 2 : 1;
+      write_file_atomic(status_file(dir, id), st.dump() + "\n");
+      worst = std::max(worst, 1);
+      continue;
+    }
+    if (r.interrupted) {
+      st["status"] = "interrupted";
+      write_file_atomic(status_file(dir, id), st.dump() + "\n");
+      if (r.interrupted == SIGUSR1) {
+        // The time-limit warning: requeue this array task; it resumes from the checkpoint.
+        const char* job = std::getenv("SLURM_ARRAY_JOB_ID");
+        const char* task = std::getenv("SLURM_ARRAY_TASK_ID");
+        if (job && task) capture({"scontrol", "requeue", std::string(job) + "_" + task});
+        std::fprintf(stderr, "trial %d: checkpointed at %s and requeued\n", id, r.stopped_at.c_str());
+        return 0;
+      }
+      return 128 + r.interrupted;
+    }
+    st["status"] = "done";
+    st["exit_status"] = 0;
+    write_file_atomic(status_file(dir, id), st.dump() + "\n");
+  }
+  return worst;
+}
 
 int run_sweep(const std::string& spec_file, const SweepOptions& o) {
   const SweepSpec spec = load_sweep_spec(spec_file);
@@ -406,6 +650,16 @@ int run_sweep(const std::string& spec_file, const SweepOptions& o) {
     m.spec = fs::absolute(spec_file).lexically_normal().string();
     for (const Trial& t : trials) m.entries.push_back(Entry{t});
   }
+  if (o.dry_run && o.backend == "slurm") {
+    std::vector<int> todo;
+    for (const Entry& e : m.entries)
+      if (trial_status(out, e) != "done") todo.push_back(e.t.id);
+    const SlurmConfig& sc = o.slurm_set ? o.slurm : spec.slurm;
+    std::printf("# %zu trials to run in %zu array tasks; the script sbatch would get:\n%s", todo.size(),
+                (todo.size() + static_cast<std::size_t>(sc.pack) - 1) / static_cast<std::size_t>(sc.pack),
+                sbatch_script(fs::absolute(out).string(), sc, o, "<tasks file>", (todo.size() + static_cast<std::size_t>(sc.pack) - 1) / static_cast<std::size_t>(sc.pack)).c_str());
+    return 0;
+  }
   if (o.dry_run) {
     std::printf("%zu trials (%zu configurations x %zu seeds) into %s\n", trials.size(), checked.size(), spec.seeds.size(),
                 out.c_str());
@@ -425,6 +679,7 @@ int run_sweep(const std::string& spec_file, const SweepOptions& o) {
 
   const std::string& exe = o.rlnav_exe;
   if (exe.empty() || !fs::exists(exe)) throw std::runtime_error("the rlnav executable to run was not found: '" + exe + "'");
+  if (o.backend == "slurm") return submit_slurm(out, spec, m, o, exe);
   std::vector<Job> jobs;
   std::vector<std::size_t> entry_of;
   for (std::size_t k = 0; k < m.entries.size(); ++k) {
@@ -634,6 +889,24 @@ int sweep_status(const std::string& dir) {
   std::printf("%zu trials:", m.entries.size());
   for (const auto& [k, n] : count) std::printf(" %d %s", n, k.c_str());
   std::printf("\n");
+  // Slurm submissions: what the scheduler says of them now.
+  std::ifstream jobs(fs::path(dir) / "slurm" / "jobs.jsonl");
+  std::string ids;
+  for (std::string l; std::getline(jobs, l);) {
+    try {
+      const auto j = nlohmann::json::parse(l);
+      ids += (ids.empty() ? "" : ",") + j.value("array_job", std::string()) + "," + j.value("summary_job", std::string());
+    } catch (const std::exception&) {
+    }
+  }
+  if (!ids.empty()) {
+    try {
+      const std::string q = capture({"squeue", "-h", "-j", ids, "-o", "%i %T %M %R"});
+      std::printf("slurm jobs %s: %s", ids.c_str(), q.empty() ? "none queued or running\n" : ("\n" + q).c_str());
+    } catch (const std::exception& e) {
+      std::printf("slurm jobs %s: squeue unavailable (%s)\n", ids.c_str(), e.what());
+    }
+  }
   return 0;
 }
 

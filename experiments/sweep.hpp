@@ -2,6 +2,7 @@
 // Parameter sweeps (README, "Sweeps"): a spec of base configs, a grid of --set keys, named
 // variants, random search and seeds, expanded into trials that are ordinary run folders under
 // one sweep folder with a manifest; run by a local process pool, resumed, summarized.
+#include <csignal>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -16,6 +17,17 @@ struct RandomParam {
   std::vector<std::string> choices;
 };
 
+// The Slurm backend's sbatch options (spec key `slurm:`; flags override them).
+struct SlurmConfig {
+  std::string time;          // --time, e.g. "02:00:00"; empty: the partition's default
+  int cpus_per_task = 1;
+  std::string mem;           // --mem, e.g. "2G"; empty: the default
+  std::string partition, account, qos;
+  std::vector<std::string> extra;  // more "#SBATCH ..." lines, verbatim
+  int pack = 1;              // trials per array task, run one after another
+  int signal_s = 120;        // SIGUSR1 this long before the time limit: checkpoint and requeue
+};
+
 struct SweepSpec {
   std::string file;                  // the spec as given
   std::vector<std::string> configs;  // absolute
@@ -28,6 +40,7 @@ struct SweepSpec {
   std::uint64_t random_seed = 0;
   std::vector<std::uint64_t> seeds;
   int max_attempts = 3;              // --retry-failed reruns a failed trial up to this many attempts in all
+  SlurmConfig slurm;
 };
 
 // InputError naming the spec file and key for anything malformed.
@@ -55,10 +68,17 @@ struct SweepOptions {
   bool resume = false;    // accepted for clarity: a sweep folder is always continued
   bool retry_failed = false;
   std::string rlnav_exe;  // the binary each trial runs
+  std::string backend = "local";  // local | slurm
+  SlurmConfig slurm;              // with backend slurm: the spec's, with the flags' changes
+  bool slurm_set = false;         // `slurm` was filled from flags on top of the spec's
 };
 
 // Runs the sweep; returns the exit status (0 when every trial finished, 1 otherwise).
 int run_sweep(const std::string& spec_file, const SweepOptions& o);
+// One Slurm array task (`rlnav sweep run-task`): its line of the submission's task file, run in
+// this process one trial after another; `stop` (SIGTERM/SIGINT/SIGUSR1) makes the running trial
+// checkpoint; after SIGUSR1 (the time-limit warning) the task requeues itself.
+int run_sweep_task(const std::string& dir, const std::string& tasks_file, int index, const volatile std::sig_atomic_t* stop);
 // Rebuilds trials.csv, summary.csv and summary.md from the trial folders (partial sweeps too).
 void summarize_sweep(const std::string& dir);
 // Per-trial state from the manifest and the folders, as a table on stdout.

@@ -330,19 +330,23 @@ extern "C" void on_stop_signal(int sig) {
   g_stop = sig;
 }
 
+// usr1: also SIGUSR1 (a Slurm array task's time-limit warning).
 struct StopSignals {
-  StopSignals() {
+  explicit StopSignals(bool usr1 = false) : usr1_(usr1) {
     struct sigaction sa {};
     sa.sa_handler = on_stop_signal;
     sigemptyset(&sa.sa_mask);
     ::sigaction(SIGINT, &sa, &old_int);
     ::sigaction(SIGTERM, &sa, &old_term);
+    if (usr1_) ::sigaction(SIGUSR1, &sa, &old_usr1);
   }
   ~StopSignals() {
     ::sigaction(SIGINT, &old_int, nullptr);
     ::sigaction(SIGTERM, &old_term, nullptr);
+    if (usr1_) ::sigaction(SIGUSR1, &old_usr1, nullptr);
   }
-  struct sigaction old_int {}, old_term {};
+  bool usr1_;
+  struct sigaction old_int {}, old_term {}, old_usr1 {};
 };
 
 }  // namespace
@@ -499,9 +503,19 @@ int render(const RenderArgs& a) {
 
 int sweep(const SweepArgs& a, const std::string& self_exe) {
   if (a.spec.empty()) throw InputError("sweep: give a sweep spec (YAML), or the status / summarize subcommand");
-  if (a.backend != "local")
-    throw InputError("--backend " + a.backend + ": only the local backend is built (the Slurm backend is not yet)");
   exp::SweepOptions o;
+  o.backend = a.backend;
+  if (a.backend == "slurm") {
+    o.slurm = exp::load_sweep_spec(a.spec).slurm;
+    if (!a.time.empty()) o.slurm.time = a.time;
+    if (!a.mem.empty()) o.slurm.mem = a.mem;
+    if (!a.partition.empty()) o.slurm.partition = a.partition;
+    if (!a.account.empty()) o.slurm.account = a.account;
+    if (!a.qos.empty()) o.slurm.qos = a.qos;
+    if (a.cpus_per_task > 0) o.slurm.cpus_per_task = a.cpus_per_task;
+    if (a.pack > 0) o.slurm.pack = a.pack;
+    o.slurm_set = true;
+  }
   o.out = a.out;
   o.jobs = a.jobs;
   o.dry_run = a.dry_run;
@@ -514,6 +528,11 @@ int sweep(const SweepArgs& a, const std::string& self_exe) {
 }
 
 int sweep_status(const SweepArgs& a) { return exp::sweep_status(a.dir); }
+
+int sweep_run_task(const SweepArgs& a) {
+  const StopSignals signals(true);
+  return exp::run_sweep_task(a.dir, a.tasks, a.index, &g_stop);
+}
 
 int sweep_summarize(const SweepArgs& a) {
   std::error_code ec;

@@ -39,13 +39,17 @@ struct ReproduceArgs {
 };
 int reproduce(const ReproduceArgs& a, const std::string& self_exe);
 struct SweepArgs {
-  std::string spec, backend = "local", out, dir;
-  int jobs = 0;
+  std::string spec, backend = "local", out, dir, tasks;
+  int jobs = 0, index = -1;
   bool dry_run = false, resume = false, retry_failed = false;
+  // Slurm options over the spec's `slurm:` (unset: the spec's)
+  std::string time, mem, partition, account, qos;
+  int cpus_per_task = 0, pack = 0;
 };
 int sweep(const SweepArgs& a, const std::string& self_exe);
 int sweep_status(const SweepArgs& a);
 int sweep_summarize(const SweepArgs& a);
+int sweep_run_task(const SweepArgs& a);
 
 struct DriveArgs {
   std::string world, cmd, robot;

@@ -114,7 +114,15 @@ int main(int argc, char** argv) {
   cli::SweepArgs sw;
   auto* swp = app.add_subcommand("sweep", "Run a parameter sweep (grid, variants, random search, seeds) of run configs");
   swp->add_option("spec", sw.spec, "Sweep spec (YAML; README, \"Sweeps\")");
-  swp->add_option("--backend", sw.backend, "local (a process pool)")->check(CLI::IsMember({"local", "slurm"}));
+  swp->add_option("--backend", sw.backend, "local (a process pool) or slurm (one sbatch job array)")
+      ->check(CLI::IsMember({"local", "slurm"}));
+  swp->add_option("--time", sw.time, "slurm: --time of each array task (over the spec's slurm.time)");
+  swp->add_option("--cpus-per-task", sw.cpus_per_task, "slurm: --cpus-per-task")->check(CLI::Range(1, 1024));
+  swp->add_option("--mem", sw.mem, "slurm: --mem");
+  swp->add_option("--partition", sw.partition, "slurm: --partition");
+  swp->add_option("--account", sw.account, "slurm: --account");
+  swp->add_option("--qos", sw.qos, "slurm: --qos");
+  swp->add_option("--pack", sw.pack, "slurm: trials per array task")->check(CLI::Range(1, 100000));
   swp->add_option("--jobs", sw.jobs, "Trials at a time (default: the core count)")->check(CLI::Range(1, 4096));
   swp->add_option("--out", sw.out, "Sweep folder (default sweeps/<spec>)");
   swp->add_flag("--dry-run", sw.dry_run, "List the trials and their state; run nothing");
@@ -124,6 +132,10 @@ int main(int argc, char** argv) {
   sw_status->add_option("dir", sw.dir, "Sweep folder")->required();
   auto* sw_sum = swp->add_subcommand("summarize", "Rebuild trials.csv, summary.csv and summary.md from the trial folders");
   sw_sum->add_option("dir", sw.dir, "Sweep folder")->required();
+  auto* sw_task = swp->add_subcommand("run-task", "One Slurm array task of a sweep (what the sbatch script runs)");
+  sw_task->add_option("dir", sw.dir, "Sweep folder")->required();
+  sw_task->add_option("--tasks", sw.tasks, "The submission's task file")->required();
+  sw_task->add_option("--index", sw.index, "The array task's index")->required()->check(CLI::NonNegativeNumber);
   swp->require_subcommand(0, 1);
 
   try {
@@ -150,6 +162,7 @@ int main(int argc, char** argv) {
     else if (*repro) status = cli::reproduce(rp, argv[0]);
     else if (*sw_status) status = cli::sweep_status(sw);
     else if (*sw_sum) status = cli::sweep_summarize(sw);
+    else if (*sw_task) status = cli::sweep_run_task(sw);
     else if (*swp) status = cli::sweep(sw, argv[0]);
   } catch (const InputError& e) {
     std::fprintf(stderr, "rlnav: error: %s\n", e.what());
