@@ -229,3 +229,61 @@ def test_run_load_run_and_eval(tmp_path):
         rlnav.run(cfg, overrides={"train.episodes": 5}, out=tmp_path / "run")
     with pytest.raises(rlnav.InputError):
         rlnav.load_run(tmp_path / "nothing")
+
+
+FAKE_GYMNASIUM = '''
+# The parts of Gymnasium's API rlnav uses, with Gymnasium's signatures (gymnasium is not packaged
+# for Debian 12, so the real one cannot be installed here).
+import numpy as np
+registry = {}
+class Env:
+    def reset(self, *, seed=None, options=None):
+        self.np_random_seed = seed
+class _Spec:
+    def __init__(self, id, entry_point, kwargs):
+        self.id, self.entry_point, self.kwargs = id, entry_point, kwargs
+def register(id, entry_point, kwargs=None, **_):
+    registry[id] = _Spec(id, entry_point, kwargs or {})
+def make(id, **kw):
+    import importlib
+    s = registry[id]
+    mod, fn = s.entry_point.split(":")
+    return getattr(importlib.import_module(mod), fn)(**{**s.kwargs, **kw})
+'''
+FAKE_SPACES = '''
+import numpy as np
+class Box:
+    def __init__(self, low, high, shape=None, dtype=np.float32):
+        self.low, self.high, self.dtype = np.asarray(low, dtype), np.asarray(high, dtype), np.dtype(dtype)
+        self.shape = self.low.shape
+    def contains(self, x):
+        x = np.asarray(x)
+        return x.shape == self.shape and bool(np.all(x >= self.low) and np.all(x <= self.high))
+class Discrete:
+    def __init__(self, n):
+        self.n = n
+'''
+
+
+def test_with_gymnasium_the_envs_are_gymnasium_envs_and_registered(tmp_path):
+    import subprocess
+    import sys
+    pkg = tmp_path / "gymnasium"
+    pkg.mkdir()
+    (pkg / "__init__.py").write_text(FAKE_GYMNASIUM + "\nfrom . import spaces\n")
+    (pkg / "spaces.py").write_text(FAKE_SPACES)
+    code = (
+        "import gymnasium, rlnav, numpy as np\n"
+        "assert 'rlnav/Paper30-grid-v0' in gymnasium.registry and 'rlnav/Paper30-physics-v0' in gymnasium.registry\n"
+        "env = gymnasium.make('rlnav/Paper30-physics-v0')\n"
+        "assert isinstance(env, gymnasium.Env)\n"
+        "assert isinstance(env.observation_space, gymnasium.spaces.Box)\n"
+        "assert isinstance(env.action_space, gymnasium.spaces.Box)\n"
+        "obs, info = env.reset(seed=3)\n"
+        "assert env.observation_space.contains(obs)\n"
+        "g = gymnasium.make('rlnav/Paper30-grid-v0')\n"
+        "assert isinstance(g.action_space, gymnasium.spaces.Discrete) and g.action_space.n == 8\n"
+        "print('ok')\n")
+    env = dict(os.environ, PYTHONPATH=f"{tmp_path}:{os.environ.get('PYTHONPATH', '')}")
+    r = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
+    assert r.returncode == 0 and r.stdout.strip() == "ok", r.stderr
