@@ -6,7 +6,9 @@
 
 #include <cstring>
 
+#include <climits>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -750,21 +752,24 @@ int run_sweep(const std::string& spec_file, const SweepOptions& o) {
 void summarize_sweep(const std::string& dir) {
   const Manifest m = read_manifest(dir);
   struct Run {
-    const Entry* e;
+    const Entry* e = nullptr;
     RunMetrics metrics;
     double wall = NAN, sps = NAN;
     bool done = false;
+    std::vector<EpisodeRow> rows;
   };
   std::vector<Run> runs;
   std::vector<std::string> order;
   std::map<std::string, std::vector<const Run*>> by_group;
   for (const Entry& e : m.entries) {
-    Run r{&e, {}};
+    Run r;
+    r.e = &e;
     const fs::path d = fs::path(dir) / e.t.dir;
     std::error_code ec;
     if (fs::exists(d / "summary.json", ec)) {
       const auto j = nlohmann::json::parse(read_text_file(d / "summary.json"));
-      r.metrics = compute_metrics(read_episodes((d / "episodes.csv").string()), j.at("reference_length_m").get<double>());
+      r.rows = read_episodes((d / "episodes.csv").string());
+      r.metrics = compute_metrics(r.rows, j.at("reference_length_m").get<double>());
       r.wall = j.value("wall_time_s", NAN);
       r.sps = j.value("steps_per_second", NAN);
       r.done = true;
@@ -867,6 +872,65 @@ void summarize_sweep(const std::string& dir) {
       }
       md << "\n";
     }
+  }
+  // Learning curves: per seed, greedy success over its last 10 evaluations and return over its
+  // last 10 episodes; per configuration, their IQM across seeds with a 95% stratified-bootstrap
+  // band (500 resamples) and the mean wall time, at every episode all its finished seeds reached.
+  std::ostringstream cc;
+  cc << "group,episode,seeds,success_iqm,success_lo,success_hi,return_iqm,return_lo,return_hi,wall_time_s\n";
+  for (const auto& g : order) {
+    const auto& rs = by_group[g];
+    if (rs.empty()) continue;
+    std::size_t n = SIZE_MAX;
+    for (const Run* r : rs) n = std::min(n, r->rows.size());
+    std::vector<std::vector<double>> succ(rs.size()), ret(rs.size());
+    for (std::size_t k = 0; k < rs.size(); ++k) {
+      std::vector<int> evals;
+      double rsum = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        const EpisodeRow& row = rs[k]->rows[i];
+        if (row.evaluated) evals.push_back(row.eval_success);
+        const std::size_t from = evals.size() > 10 ? evals.size() - 10 : 0;
+        double es = 0;
+        for (std::size_t q = from; q < evals.size(); ++q) es += evals[q];
+        succ[k].push_back(evals.empty() ? 0.0 : es / static_cast<double>(evals.size() - from));
+        rsum += row.ret - (i >= 10 ? rs[k]->rows[i - 10].ret : 0.0);
+        ret[k].push_back(rsum / static_cast<double>(std::min<std::size_t>(i + 1, 10)));
+      }
+    }
+    // At most about 200 points per curve.
+    const std::size_t step = std::max<std::size_t>(1, n / 200);
+    for (std::size_t i = step - 1; i < n; i += step) {
+      std::vector<double> s, r;
+      double wall = 0;
+      for (std::size_t k = 0; k < rs.size(); ++k) {
+        s.push_back(succ[k][i]);
+        r.push_back(ret[k][i]);
+        wall += rs[k]->rows[i].wall_time_s;
+      }
+      const Interval a = stratified_bootstrap({s}, iqm, ++bseed, 500), b = stratified_bootstrap({r}, iqm, ++bseed, 500);
+      cc << g << "," << rs[0]->rows[i].episode << "," << rs.size() << "," << num(a.point) << "," << num(a.lo) << ","
+         << num(a.hi) << "," << num(b.point) << "," << num(b.lo) << "," << num(b.hi) << ","
+         << num(wall / static_cast<double>(rs.size())) << "\n";
+    }
+  }
+  write_file_atomic(fs::path(dir) / "curves.csv", cc.str());
+  const std::string python = find_python();
+  const std::string plot = std::string(RLNAV_SOURCE_DIR) + "/tools/plot_sweep.py";
+  std::error_code ec;
+  if (!python.empty() && fs::exists(plot, ec)) {
+    std::vector<Job> p(1);
+    p[0].label = "plot";
+    p[0].dir = (fs::path(dir) / "logs" / "plot").string();
+    p[0].truncate_log = true;
+    p[0].argv = {python, plot, (fs::path(dir) / "curves.csv").string(), (fs::path(dir) / "curves.png").string()};
+    fs::create_directories(fs::path(dir) / "logs", ec);
+    if (!run_jobs(p, 1, "plot").empty()) std::fprintf(stderr, "sweep: plotting failed (log %s.log)\n", p[0].dir.c_str());
+    md << "\n![learning curves](curves.png)\n\n`curves.png`: greedy success (last 10 evaluations) and training return "
+          "(last 10 episodes) against episodes and wall time; lines are the IQM across seeds, bands 95% stratified-bootstrap "
+          "intervals.\n";
+  } else {
+    std::fprintf(stderr, "sweep: no python3 with matplotlib: curves.csv written, curves.png not\n");
   }
   write_file_atomic(fs::path(dir) / "summary.md", md.str());
 }

@@ -64,6 +64,7 @@ SlurmdTimeout=30
 InactiveLimit=0
 KillWait=10
 MinJobAge=600
+DefMemPerCPU=$((mem / cpus))
 NodeName=$host CPUs=$cpus RealMemory=$mem State=UNKNOWN
 PartitionName=rlnav Nodes=$host Default=YES MaxTime=INFINITE State=UP
 CONF
