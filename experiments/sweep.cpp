@@ -429,8 +429,25 @@ std::string sh_quote(const std::string& s) {
 
 std::string self_exe(const SweepOptions& o) { return fs::absolute(o.rlnav_exe).string(); }
 
+// The binary the array tasks run: a copy in the sweep folder named by its content hash, so a
+// rebuild while tasks wait in the queue cannot break them or change their results, and every
+// task of a submission runs the same code.
+std::string snapshot_exe(const std::string& dir, const SweepOptions& o) {
+  const std::string exe = self_exe(o);
+  const std::string bytes = read_text_file(exe);
+  const fs::path copy = fs::path(dir) / "slurm" / ("rlnav-" + hex8(hash64(bytes) >> 32) + hex8(hash64(bytes)));
+  std::error_code ec;
+  if (!fs::exists(copy, ec)) {
+    write_file_atomic(copy, bytes);
+    fs::permissions(copy, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec | fs::perms::others_read |
+                              fs::perms::others_exec, ec);
+    if (ec) throw std::runtime_error(copy.string() + ": cannot make executable (" + ec.message() + ")");
+  }
+  return copy.string();
+}
+
 std::string sbatch_script(const std::string& dir, const SlurmConfig& c, const SweepOptions& o, const std::string& tasks,
-                          std::size_t n_tasks) {
+                          std::size_t n_tasks, const std::string& exe) {
   const int par = o.jobs > 0 ? o.jobs : static_cast<int>(n_tasks);
   std::ostringstream s;
   s << "#!/bin/sh\n";
@@ -448,7 +465,7 @@ std::string sbatch_script(const std::string& dir, const SlurmConfig& c, const Sw
   s << "#SBATCH --requeue\n";
   for (const auto& l : c.extra) s << (l.rfind("#SBATCH", 0) == 0 ? l : "#SBATCH " + l) << "\n";
   s << "# Each array task runs its trials with --resume semantics: a requeued or resubmitted task continues.\n";
-  s << "exec " << sh_quote(self_exe(o)) << " sweep run-task " << sh_quote(dir) << " --tasks " << sh_quote(tasks)
+  s << "exec " << sh_quote(exe) << " sweep run-task " << sh_quote(dir) << " --tasks " << sh_quote(tasks)
     << " --index \"$SLURM_ARRAY_TASK_ID\"\n";
   return s.str();
 }
@@ -534,11 +551,12 @@ int submit_slurm(const std::string& out, const SweepSpec& spec, Manifest& m, con
     tasks << "\n";
   }
   write_file_atomic(base + ".tasks", tasks.str());
-  write_file_atomic(base + ".sbatch", sbatch_script(dir, c, o, base + ".tasks", n_tasks));
+  const std::string task_exe = snapshot_exe(dir, o);
+  write_file_atomic(base + ".sbatch", sbatch_script(dir, c, o, base + ".tasks", n_tasks, task_exe));
   const std::string summary =
       "#!/bin/sh\n#SBATCH --job-name=rlnav-sweep-summary\n#SBATCH --output=" + dir + "/logs/%j_summary.out\n" +
       (c.partition.empty() ? "" : "#SBATCH --partition=" + c.partition + "\n") +
-      (c.account.empty() ? "" : "#SBATCH --account=" + c.account + "\n") + "exec " + sh_quote(self_exe(o)) +
+      (c.account.empty() ? "" : "#SBATCH --account=" + c.account + "\n") + "exec " + sh_quote(task_exe) +
       " sweep summarize " + sh_quote(dir) + "\n";
   write_file_atomic(base + ".summary.sbatch", summary);
   auto job_id = [](std::string s) {
@@ -659,7 +677,10 @@ int run_sweep(const std::string& spec_file, const SweepOptions& o) {
     const SlurmConfig& sc = o.slurm_set ? o.slurm : spec.slurm;
     std::printf("# %zu trials to run in %zu array tasks; the script sbatch would get:\n%s", todo.size(),
                 (todo.size() + static_cast<std::size_t>(sc.pack) - 1) / static_cast<std::size_t>(sc.pack),
-                sbatch_script(fs::absolute(out).string(), sc, o, "<tasks file>", (todo.size() + static_cast<std::size_t>(sc.pack) - 1) / static_cast<std::size_t>(sc.pack)).c_str());
+                sbatch_script(fs::absolute(out).string(), sc, o, "<tasks file>",
+                              (todo.size() + static_cast<std::size_t>(sc.pack) - 1) / static_cast<std::size_t>(sc.pack),
+                              fs::absolute(out).string() + "/slurm/rlnav-<content hash>")
+                    .c_str());
     return 0;
   }
   if (o.dry_run) {
