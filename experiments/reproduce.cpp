@@ -234,8 +234,21 @@ std::string find_python() {
   std::vector<std::string> cands;
   if (env && *env) cands.push_back(env);
   cands.insert(cands.end(), {"/usr/bin/python3", "python3"});
-  for (const auto& c : cands)
-    if (std::system((c + " -c 'import matplotlib' > /dev/null 2>&1").c_str()) == 0) return c;
+  for (const auto& c : cands) {
+    // Spawned with an argument vector (never a shell string), output discarded.
+    std::string exe = c, flag = "-c", code = "import matplotlib";
+    char* av[] = {exe.data(), flag.data(), code.data(), nullptr};
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
+    pid_t pid;
+    const int rc = posix_spawnp(&pid, av[0], &fa, nullptr, av, environ);
+    posix_spawn_file_actions_destroy(&fa);
+    if (rc != 0) continue;
+    int st = 0;
+    if (::waitpid(pid, &st, 0) == pid && WIFEXITED(st) && WEXITSTATUS(st) == 0) return c;
+  }
   return "";
 }
 
@@ -356,8 +369,15 @@ int reproduce_paper(const ReproduceOptions& o) {
   write_file_atomic(out / "curves.csv", curves.str());
 
   const std::string png = (out / "learning_curves.png").string();
-  const std::string cmd = python + " '" + plot_script + "' '" + (out / "curves.csv").string() + "' '" + png + "'";
-  if (std::system(cmd.c_str()) != 0) throw std::runtime_error("plotting failed: " + cmd);
+  {
+    // Spawned with an argument vector: no path ever passes through a shell.
+    std::vector<Job> p(1);
+    p[0].label = "plot";
+    p[0].dir = (out / "plot").string();
+    p[0].truncate_log = true;
+    p[0].argv = {python, plot_script, (out / "curves.csv").string(), png};
+    if (!run_jobs(p, 1, "plot").empty()) throw std::runtime_error("plotting failed (log " + p[0].dir + ".log)");
+  }
 
   // The video: one greedy episode of the best improved-DDPG run (highest final success, then
   // fastest convergence, then lowest seed), which is that run's last evaluation replayed.

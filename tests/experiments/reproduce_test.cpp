@@ -20,7 +20,7 @@ static bool have_matplotlib() {
 
 TEST(Reproduce, SmallComparisonWritesTableReportAndPlot) {
   if (!have_matplotlib()) GTEST_SKIP() << "python3-matplotlib not installed";
-  const auto d = test::temp_dir();
+  const auto d = test::temp_dir() / "it's a folder; echo oops";  // quotes and shell words reach no shell
   ReproduceOptions o;
   o.out = (d / "rep").string();
   o.seeds = 2;
