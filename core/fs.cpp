@@ -1,6 +1,7 @@
 #include "core/fs.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <sys/file.h>
 #include <unistd.h>
 
@@ -22,16 +23,72 @@ void check_failed(const char* cond, const char* file, int line) {
 }
 }  // namespace detail
 
-std::string read_text_file(const std::filesystem::path& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw InputError(path.string() + ": is a directory, expected a file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string() + ": cannot open file (" + std::strerror(errno) + ")");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) throw InputError(path.string() + ": read error");
-  return ss.str();
+namespace {
+
+const char* kind_of(mode_t m) {
+  if (S_ISDIR(m)) return "a directory";
+  if (S_ISFIFO(m)) return "a FIFO";
+  if (S_ISCHR(m)) return "a character device";
+  if (S_ISBLK(m)) return "a block device";
+  if (S_ISSOCK(m)) return "a socket";
+  return "not a regular file";
+}
+
+std::string limit_text(std::uint64_t n) {
+  return n >= (1ull << 30) ? std::to_string(n >> 30) + " GiB" : std::to_string(n >> 20) + " MiB";
+}
+
+// Opens without blocking on a FIFO and checks what the descriptor is (symlinks followed).
+int open_regular(const std::filesystem::path& path, std::uint64_t max_bytes, struct stat& st) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) {
+    const int e = errno;
+    if (e == ENOENT) throw InputError(path.string() + ": file not found");
+    throw InputError(path.string() + ": cannot open file (" + std::strerror(e) + ")");
+  }
+  if (::fstat(fd, &st) != 0) {
+    ::close(fd);
+    throw InputError(path.string() + ": cannot stat file");
+  }
+  if (!S_ISREG(st.st_mode)) {
+    ::close(fd);
+    throw InputError(path.string() + ": is " + kind_of(st.st_mode) + ", expected a regular file");
+  }
+  if (static_cast<std::uint64_t>(st.st_size) > max_bytes) {
+    ::close(fd);
+    throw InputError(path.string() + ": " + std::to_string(st.st_size) + " bytes, more than the " + limit_text(max_bytes) +
+                     " limit for this kind of file");
+  }
+  return fd;
+}
+
+}  // namespace
+
+void require_regular_file(const std::filesystem::path& path, std::uint64_t max_bytes) {
+  struct stat st {};
+  ::close(open_regular(path, max_bytes, st));
+}
+
+std::string read_text_file(const std::filesystem::path& path, std::uint64_t max_bytes) {
+  struct stat st {};
+  const int fd = open_regular(path, max_bytes, st);
+  std::string out(static_cast<std::size_t>(st.st_size), '\0');
+  std::size_t got = 0;
+  // Up to the size fstat gave (a file that grows meanwhile is read as it was).
+  while (got < out.size()) {
+    const ssize_t n = ::read(fd, out.data() + got, out.size() - got);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const int e = errno;
+      ::close(fd);
+      throw InputError(path.string() + ": read error (" + std::strerror(e) + ")");
+    }
+    if (n == 0) break;
+    got += static_cast<std::size_t>(n);
+  }
+  ::close(fd);
+  out.resize(got);
+  return out;
 }
 
 void write_file_atomic(const std::filesystem::path& path, const std::string& content) {

@@ -1,11 +1,21 @@
 #pragma once
+#include <cstdint>
 #include <filesystem>
 #include <string>
 
 namespace rlnav {
 
-// Whole file as a string; InputError naming the file when it cannot be read.
-std::string read_text_file(const std::filesystem::path& path);
+// The largest input file read whole (maps, worlds, configs, URDFs, recordings, meshes; README,
+// "Limits"). Checkpoints, which rlnav writes itself, may be larger (kMaxCheckpointBytes).
+inline constexpr std::uint64_t kMaxInputBytes = 256ull << 20;
+inline constexpr std::uint64_t kMaxCheckpointBytes = 64ull << 30;
+
+// Whole file as a string; InputError naming the file when it cannot be read, is not a regular
+// file (a directory, a device such as /dev/zero, a FIFO: refused without reading or blocking), or
+// is larger than max_bytes.
+std::string read_text_file(const std::filesystem::path& path, std::uint64_t max_bytes = kMaxInputBytes);
+// The same checks without reading, for files a library opens itself (meshes through assimp).
+void require_regular_file(const std::filesystem::path& path, std::uint64_t max_bytes = kMaxInputBytes);
 
 // Writes through a temp file in the same folder, fsync, rename: readers see the old or the new
 // content, never a torn file (checkpoints, summaries).

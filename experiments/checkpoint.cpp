@@ -184,7 +184,7 @@ Checkpoint read_checkpoint(const std::string& file) {
   std::error_code ec;
   if (!std::filesystem::exists(file, ec)) throw InputError(file + ": checkpoint not found");
   Checkpoint c;
-  c.data = read_text_file(file);
+  c.data = read_text_file(file, kMaxCheckpointBytes);
   const std::string& d = c.data;
   if (d.size() < 8 || std::memcmp(d.data(), kMagic, 8) != 0)
     throw InputError(file + ": not an rlnav full checkpoint (no RLNAVCK header; a policy-only checkpoint of an older run "

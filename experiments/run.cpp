@@ -850,7 +850,7 @@ LoadedRun load_checkpoint(const std::string& checkpoint, const std::vector<std::
       std::istream in(&mb);
       r.learner->load(in);  // the policy: the prefix of the training state
     } else {
-      std::istringstream in(read_text_file(checkpoint));
+      std::istringstream in(read_text_file(checkpoint, kMaxCheckpointBytes));
       r.learner->load(in);
     }
   } catch (const InputError&) {

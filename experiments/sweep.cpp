@@ -434,7 +434,7 @@ std::string self_exe(const SweepOptions& o) { return fs::absolute(o.rlnav_exe).s
 // task of a submission runs the same code.
 std::string snapshot_exe(const std::string& dir, const SweepOptions& o) {
   const std::string exe = self_exe(o);
-  const std::string bytes = read_text_file(exe);
+  const std::string bytes = read_text_file(exe, kMaxCheckpointBytes);
   const fs::path copy = fs::path(dir) / "slurm" / ("rlnav-" + hex8(hash64(bytes) >> 32) + hex8(hash64(bytes)));
   std::error_code ec;
   if (!fs::exists(copy, ec)) {

@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "core/error.hpp"
+#include "core/fs.hpp"
 
 namespace rlnav {
 
@@ -49,6 +50,7 @@ static void append(const aiScene* scene, const aiNode* node, const aiMatrix4x4& 
 
 TriMesh load_mesh(const std::string& file, const Eigen::Vector3f& scale) {
   if (!std::filesystem::exists(file)) throw InputError(file + ": mesh file not found");
+  require_regular_file(file);
   if (!(scale.array() > 0).all() || !scale.allFinite()) throw InputError(file + ": mesh scale must be positive");
   Assimp::Importer imp;
   const aiScene* scene = imp.ReadFile(file, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |

@@ -1,6 +1,7 @@
 #include "core/fs.hpp"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include "core/error.hpp"
 #include "test_util.hpp"
@@ -31,5 +32,32 @@ TEST(Fs, MissingFileIsInputErrorNamingIt) {
 }
 
 TEST(Fs, DirectoryIsNotAFile) { EXPECT_THROW(read_text_file(test::temp_dir()), InputError); }
+
+// Only regular files are read: a directory, a device (or a symlink to one) and a FIFO are refused
+// at once, without reading /dev/zero until memory runs out or blocking on the FIFO; so is a file
+// over the size limit.
+TEST(Fs, RefusesWhatIsNotARegularFileAndFilesOverTheLimit) {
+  const auto d = test::temp_dir();
+  auto message = [](const std::filesystem::path& p, std::uint64_t max = kMaxInputBytes) {
+    try {
+      read_text_file(p, max);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message(d).find("is a directory"), std::string::npos);
+  EXPECT_NE(message("/dev/zero").find("character device"), std::string::npos);
+  std::filesystem::create_symlink("/dev/zero", d / "world.yaml");
+  EXPECT_NE(message(d / "world.yaml").find("character device"), std::string::npos);
+  ASSERT_EQ(::mkfifo((d / "fifo").c_str(), 0644), 0);
+  EXPECT_NE(message(d / "fifo").find("a FIFO"), std::string::npos);
+  EXPECT_NE(message(d / "missing").find("file not found"), std::string::npos);
+  const auto big = test::write(d / "big.txt", std::string(3u << 20, 'x'));
+  EXPECT_NE(message(big, 1u << 20).find("more than the 1 MiB limit"), std::string::npos);
+  EXPECT_EQ(read_text_file(big).size(), 3u << 20);
+  EXPECT_THROW(require_regular_file("/dev/null"), InputError);
+  EXPECT_NO_THROW(require_regular_file(big));
+}
 
 }  // namespace rlnav

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -392,6 +393,19 @@ TEST(Cli, SigintAndSigtermCheckpointAndTheRunResumesExactly) {
   const auto again = rlnav("run --resume " + run);
   EXPECT_EQ(again.status, 0);
   EXPECT_NE(again.out.find("nothing to do"), std::string::npos) << again.out;
+}
+
+// Devices and FIFOs as inputs: exit 2 at once, never a read until memory runs out or a hang.
+TEST(Cli, DevicesAndFifosAreRefused) {
+  const auto d = rlnav::test::temp_dir();
+  ASSERT_EQ(::mkfifo((d / "config.yaml").c_str(), 0644), 0);
+  for (const std::string& f : {std::string("/dev/zero"), (d / "config.yaml").string()}) {
+    const auto r = rlnav("run " + f + " --quiet");
+    EXPECT_EQ(r.status, 2) << f << ": " << r.out;
+    EXPECT_NE(r.out.find("expected a regular file"), std::string::npos) << r.out;
+    EXPECT_EQ(rlnav("check " + f).status, 2) << f;
+  }
+  EXPECT_EQ(rlnav("plan --map /dev/zero --start 1,1 --goal 2,2").status, 2);
 }
 
 TEST(Cli, ResumeRefusesCorruptedCheckpointsAndBadArguments) {
