@@ -1,21 +1,52 @@
 #include "sim/world/yaml_reader.hpp"
 
 #include <cmath>
+#include <map>
 
 #include "core/error.hpp"
 #include "core/fs.hpp"
 
 namespace rlnav {
 
+namespace {
+
+constexpr int kMaxYamlDepth = 64;
+
+// yaml-cpp keeps every pair of a mapping and lookups take the first, so a repeated key would be
+// silently ignored: refuse it, naming both lines.
+void check_keys(const YAML::Node& n, const std::string& file, int depth) {
+  if (depth > kMaxYamlDepth)
+    throw InputError(file + ":" + std::to_string(n.Mark().line + 1) + ": nested deeper than " +
+                     std::to_string(kMaxYamlDepth) + " levels");
+  if (n.IsMap()) {
+    std::map<std::string, int> seen;
+    for (const auto& kv : n) {
+      if (kv.first.IsScalar()) {
+        const auto [it, fresh] = seen.emplace(kv.first.Scalar(), kv.first.Mark().line + 1);
+        if (!fresh)
+          throw InputError(file + ":" + std::to_string(kv.first.Mark().line + 1) + ": duplicate key '" + kv.first.Scalar() +
+                           "' (first at line " + std::to_string(it->second) + ")");
+      }
+      check_keys(kv.second, file, depth + 1);
+    }
+  } else if (n.IsSequence()) {
+    for (const auto& x : n) check_keys(x, file, depth + 1);
+  }
+}
+
+}  // namespace
+
 YAML::Node load_yaml_file(const std::string& file) {
   const std::string text = read_text_file(file);
+  YAML::Node n;
   try {
-    YAML::Node n = YAML::Load(text);
-    if (!n.IsDefined() || n.IsNull()) throw InputError(file + ": empty YAML document");
-    return n;
+    n = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw InputError(file + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
   }
+  if (!n.IsDefined() || n.IsNull()) throw InputError(file + ": empty YAML document");
+  check_keys(n, file, 0);
+  return n;
 }
 
 static std::string line_of(const YAML::Node& n) {

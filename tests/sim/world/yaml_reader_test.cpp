@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "core/error.hpp"
+#include "test_util.hpp"
 
 namespace rlnav {
 
@@ -52,6 +53,23 @@ TEST(YamlReader, NestedKeysAreDotted) {
 TEST(YamlReader, SyntaxErrorNamesLine) {
   const std::string e = error_of([] { load_yaml_file("/nonexistent.yaml"); });
   EXPECT_NE(e.find("/nonexistent.yaml"), std::string::npos);
+}
+
+// yaml-cpp would keep both pairs and lookups take the first: a repeated key is an error naming
+// both lines, at any depth; absurd nesting is refused before it can exhaust the stack.
+TEST(YamlReader, DuplicateKeysAndDeepNestingAreRefused) {
+  const auto d = test::temp_dir();
+  const std::string top = error_of([&] { load_yaml_file(test::write(d / "a.yaml", "seed: 1\nworld: w.yaml\nseed: 2\n")); });
+  EXPECT_NE(top.find("a.yaml:3: duplicate key 'seed' (first at line 1)"), std::string::npos) << top;
+  const std::string nested =
+      error_of([&] { load_yaml_file(test::write(d / "b.yaml", "agent:\n  type: ddpg\n  noise: {kind: ou, kind: gaussian}\n")); });
+  EXPECT_NE(nested.find("duplicate key 'kind'"), std::string::npos) << nested;
+  std::string deep;
+  for (int i = 0; i < 100; ++i) deep += "[";
+  for (int i = 0; i < 100; ++i) deep += "]";
+  const std::string e = error_of([&] { load_yaml_file(test::write(d / "c.yaml", "a: " + deep + "\n")); });
+  EXPECT_NE(e.find("nested deeper than 64 levels"), std::string::npos) << e;
+  EXPECT_NO_THROW(load_yaml_file(test::write(d / "ok.yaml", "a: {b: [1, {c: 2}]}\nd: [{c: 1}, {c: 2}]\n")));
 }
 
 }  // namespace rlnav
