@@ -306,18 +306,18 @@ RunConfig load_run_config(const std::string& file, const std::vector<std::string
   return parse_run_config(node, file);
 }
 
-namespace {
-
-// Shortest text that reads back to the same double.
-YAML::Node real(double v) {
+std::string shortest_text(double v) {
   char b[40];
-  for (int prec : {15, 16, 17}) {
+  for (int prec : {6, 10, 15, 16, 17}) {
     std::snprintf(b, sizeof b, "%.*g", prec, v);
     if (std::strtod(b, nullptr) == v) break;
   }
-  YAML::Node n(b);
-  return n;
+  return b;
 }
+
+namespace {
+
+YAML::Node real(double v) { return YAML::Node(shortest_text(v)); }
 
 YAML::Node epsilon_yaml(const agent::EpsilonConfig& e) {
   YAML::Node n;

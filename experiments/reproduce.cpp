@@ -127,6 +127,16 @@ std::string fmt(double v, int prec = 3) {
 
 }  // namespace
 
+void move_aside_unstarted(const std::string& dir) {
+  const fs::path d = dir;
+  std::error_code ec;
+  if (!fs::exists(d, ec)) return;
+  fs::path aside = d.string() + ".incomplete";
+  for (int k = 2; fs::exists(aside, ec); ++k) aside = d.string() + ".incomplete" + std::to_string(k);
+  fs::rename(d, aside, ec);
+  if (ec) throw std::runtime_error(dir + ": cannot move an unfinished start aside (" + ec.message() + ")");
+}
+
 std::vector<Job> training_jobs(const std::vector<Algorithm>& algos, const ReproduceOptions& o, const std::string& configs) {
   const std::string& exe = o.rlnav_exe;
   if (exe.empty() || !fs::exists(exe)) throw std::runtime_error("the rlnav executable to run was not found: '" + exe + "'");
@@ -158,13 +168,7 @@ std::vector<Job> training_jobs(const std::vector<Algorithm>& algos, const Reprod
         j.skip = fs::exists(d / "summary.json", ec);
         j.argv = {exe, "run", "--resume", j.dir, "--quiet"};
       } else {
-        if (fs::exists(d, ec)) {
-          // Killed before its first checkpoint: nothing to resume; kept aside, never deleted.
-          fs::path aside = d.string() + ".incomplete";
-          for (int k = 2; fs::exists(aside, ec); ++k) aside = d.string() + ".incomplete" + std::to_string(k);
-          fs::rename(d, aside, ec);
-          if (ec) throw std::runtime_error(j.dir + ": cannot move an unfinished start aside (" + ec.message() + ")");
-        }
+        move_aside_unstarted(j.dir);
         j.argv = {exe, "run", configs + "/" + a.config, "--seed", std::to_string(s), "--out", j.dir, "--quiet"};
         for (const auto& ov : sets) j.argv.insert(j.argv.end(), {"--set", ov});
       }

@@ -55,6 +55,9 @@ std::vector<std::string> run_jobs(std::vector<Job>& todo, int jobs, const std::s
 // InputError when a run there was started with another config.
 std::vector<Job> training_jobs(const std::vector<Algorithm>& algos, const ReproduceOptions& o, const std::string& configs);
 std::vector<EpisodeRow> read_episodes(const std::string& file);
+// A run folder killed before its first checkpoint holds nothing to resume: renamed to
+// DIR.incomplete[N] (never deleted) so the run can start afresh there.
+void move_aside_unstarted(const std::string& dir);
 // A python3 with matplotlib ($RLNAV_PYTHON, /usr/bin/python3, python3), or empty.
 std::string find_python();
 

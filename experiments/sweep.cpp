@@ -43,15 +43,6 @@ std::string yaml_text(const YAML::Node& n) {
   return em.c_str();
 }
 
-std::string real_text(double v) {
-  char b[40];
-  for (int prec : {6, 10, 15, 17}) {
-    std::snprintf(b, sizeof b, "%.*g", prec, v);
-    if (std::strtod(b, nullptr) == v) break;
-  }
-  return b;
-}
-
 // Folder-name friendly: letters, digits and ._-+= kept, anything else '_'.
 std::string sanitize(const std::string& s) {
   std::string o;
@@ -337,8 +328,8 @@ std::vector<Trial> expand(const SweepSpec& s) {
     for (const RandomParam& p : s.random) {
       std::string v;
       switch (p.kind) {
-        case RandomParam::Kind::Uniform: v = real_text(rng.uniform(p.lo, p.hi)); break;
-        case RandomParam::Kind::LogUniform: v = real_text(std::exp(rng.uniform(std::log(p.lo), std::log(p.hi)))); break;
+        case RandomParam::Kind::Uniform: v = shortest_text(rng.uniform(p.lo, p.hi)); break;
+        case RandomParam::Kind::LogUniform: v = shortest_text(std::exp(rng.uniform(std::log(p.lo), std::log(p.hi)))); break;
         case RandomParam::Kind::Choice: v = p.choices[rng.below(p.choices.size())]; break;
       }
       draw.emplace_back(p.key, v);
@@ -722,12 +713,7 @@ int run_sweep(const std::string& spec_file, const SweepOptions& o) {
     } else if (fs::exists(d / "checkpoint.bin", ec)) {
       j.argv = {exe, "run", "--resume", d.string(), "--quiet"};
     } else {
-      if (fs::exists(d, ec)) {
-        // Started but killed before its first checkpoint: kept aside, never deleted.
-        fs::path aside = d.string() + ".incomplete";
-        for (int n = 2; fs::exists(aside, ec); ++n) aside = d.string() + ".incomplete" + std::to_string(n);
-        fs::rename(d, aside, ec);
-      }
+      move_aside_unstarted(j.dir);
       fs::create_directories(d.parent_path(), ec);
       j.argv = {exe, "run", e.t.config, "--seed", std::to_string(e.t.seed), "--out", d.string(), "--quiet"};
       for (const auto& ov : e.t.overrides) j.argv.insert(j.argv.end(), {"--set", ov});

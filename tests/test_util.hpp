@@ -41,6 +41,17 @@ inline std::string probe_video(const std::string& file) {
                  "stream=codec_name,width,height,pix_fmt,nb_read_frames -of csv=p=0 '" + file + "'");
 }
 
+// A file's lines without their last two comma-separated fields (episodes.csv's timing columns).
+inline std::string untimed(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  std::string line, out;
+  while (std::getline(in, line)) {
+    for (int k = 0; k < 2; ++k) line = line.substr(0, line.rfind(','));
+    out += line + "\n";
+  }
+  return out;
+}
+
 inline std::string source_dir() { return RLNAV_SOURCE_DIR; }
 
 // Under AddressSanitizer everything runs about ten times slower: tests that train several

@@ -39,17 +39,6 @@ SweepOptions opts(const fs::path& out) {
 
 nlohmann::json manifest(const fs::path& out) { return nlohmann::json::parse(read_text_file(out / "manifest.json")); }
 
-// episodes.csv without its two timing columns (the last two).
-std::string untimed(const fs::path& f) {
-  std::istringstream in(read_text_file(f));
-  std::string out;
-  for (std::string l; std::getline(in, l);) {
-    for (int k = 0; k < 2; ++k) l = l.substr(0, l.rfind(','));
-    out += l + "\n";
-  }
-  return out;
-}
-
 }  // namespace
 
 // The minimal form, exactly as written (its config path relative to the repository).
@@ -182,7 +171,7 @@ TEST(Sweep, AKilledSweepResumesToTheSameResults) {
   ASSERT_EQ(run_sweep(spec, r), 0);
   for (const auto& t : manifest(d / "clean")["trials"]) {
     const std::string dir = t["dir"];
-    EXPECT_EQ(untimed(d / "cut" / dir / "episodes.csv"), untimed(d / "clean" / dir / "episodes.csv")) << dir;
+    EXPECT_EQ(test::untimed(d / "cut" / dir / "episodes.csv"), test::untimed(d / "clean" / dir / "episodes.csv")) << dir;
   }
   EXPECT_EQ(read_text_file(d / "cut" / "summary.csv"), read_text_file(d / "clean" / "summary.csv"));
   // summarize rebuilds the same summary from the folders.

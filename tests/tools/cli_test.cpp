@@ -340,17 +340,6 @@ bool wait_lines(const std::string& file, long n) {
   return true;
 }
 
-// episodes.csv without its last two (timing) columns.
-std::string untimed(const std::string& file) {
-  std::ifstream in(file);
-  std::string line, out;
-  while (std::getline(in, line)) {
-    for (int k = 0; k < 2; ++k) line = line.substr(0, line.rfind(','));
-    out += line + "\n";
-  }
-  return out;
-}
-
 TEST(Cli, SigintAndSigtermCheckpointAndTheRunResumesExactly) {
   if (rlnav::test::under_sanitizer()) GTEST_SKIP() << "four whole runs: in the Release pass only";
   const auto d = rlnav::test::temp_dir();
@@ -388,7 +377,7 @@ TEST(Cli, SigintAndSigtermCheckpointAndTheRunResumesExactly) {
 
   const auto r = rlnav("run --resume " + run + " --quiet");
   ASSERT_EQ(r.status, 0) << r.out;
-  EXPECT_EQ(untimed(run + "/episodes.csv"), untimed(ref + "/episodes.csv"));
+  EXPECT_EQ(rlnav::test::untimed(run + "/episodes.csv"), rlnav::test::untimed(ref + "/episodes.csv"));
   EXPECT_EQ(rlnav::read_text_file(run + "/train.csv"), rlnav::read_text_file(ref + "/train.csv"));
   const auto again = rlnav("run --resume " + run);
   EXPECT_EQ(again.status, 0);

@@ -426,6 +426,15 @@ int eval(const EvalArgs& a) {
   return 0;
 }
 
+namespace {
+// This binary's path, for the child processes a study runs (argv[0] when /proc is missing).
+std::string executable_path(const std::string& argv0) {
+  std::error_code ec;
+  const auto self = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? fs::absolute(argv0).string() : self.string();
+}
+}  // namespace
+
 int reproduce(const ReproduceArgs& a, const std::string& self_exe) {
   exp::ReproduceOptions o;
   const bool phys = a.what == "physics";
@@ -435,9 +444,7 @@ int reproduce(const ReproduceArgs& a, const std::string& self_exe) {
   o.episodes = a.episodes;
   o.eval_episodes = a.eval_episodes;
   o.only = a.only;
-  std::error_code ec;
-  const auto self = fs::read_symlink("/proc/self/exe", ec);
-  o.rlnav_exe = ec ? fs::absolute(self_exe).string() : self.string();
+  o.rlnav_exe = executable_path(self_exe);
   return phys ? exp::reproduce_physics(o) : exp::reproduce_paper(o);
 }
 
@@ -521,9 +528,7 @@ int sweep(const SweepArgs& a, const std::string& self_exe) {
   o.dry_run = a.dry_run;
   o.resume = a.resume;
   o.retry_failed = a.retry_failed;
-  std::error_code ec;
-  const auto self = fs::read_symlink("/proc/self/exe", ec);
-  o.rlnav_exe = ec ? fs::absolute(self_exe).string() : self.string();
+  o.rlnav_exe = executable_path(self_exe);
   return exp::run_sweep(a.spec, o);
 }
 
