@@ -48,6 +48,11 @@ endif()
 if(RLNAV_AVX2)
   add_compile_options(-march=x86-64-v3)
 endif()
+# Eigen's matrix products choose their blocking from the cache sizes read from the CPU at run
+# time, and the blocking decides the order of the sums: results would depend on the machine.
+# Fixed block sizes make them depend only on the source and the flags (README, "Determinism").
+add_compile_definitions(EIGEN_TEST_SPECIFIC_BLOCKING_SIZES=1 EIGEN_TEST_SPECIFIC_BLOCKING_SIZE_K=256
+                        EIGEN_TEST_SPECIFIC_BLOCKING_SIZE_M=144 EIGEN_TEST_SPECIFIC_BLOCKING_SIZE_N=512)
 if(RLNAV_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)

@@ -108,6 +108,27 @@ TEST(Ddpg, SameSeedIsBitIdentical) {
   EXPECT_EQ(a.critic().params(), b.critic().params());
 }
 
+// Eigen chooses its GEMM blocking from the CPU's cache sizes unless the build fixes it
+// (CMakeLists.txt); with blocking from the caches, the kc split of a 256-deep product differs
+// between these two settings and so would the sums. Same seed, two machines: same learner.
+TEST(Ddpg, ResultsDoNotDependOnTheCpuCacheSizes) {
+  DdpgConfig c = small();
+  c.hidden = 256;
+  c.batch = 128;
+  c.warmup = 128;
+  std::vector<std::string> states;
+  for (std::ptrdiff_t l1 : {16 * 1024, 48 * 1024}) {
+    Eigen::setCpuCacheSizes(l1, 64 * l1, 1024 * l1);
+    DdpgLearner l(2, 1, c, 5);
+    bandit_error(l, 300, 3);
+    std::ostringstream st;
+    l.save_state(st);
+    states.push_back(st.str());
+  }
+  Eigen::setCpuCacheSizes(32 * 1024, 1024 * 1024, 32 * 1024 * 1024);
+  EXPECT_TRUE(states[0] == states[1]);
+}
+
 TEST(Ddpg, UpdatesDoNotAllocate) {
 #ifdef NDEBUG
   GTEST_SKIP() << "Eigen's allocation check needs eigen_assert (a build without NDEBUG)";
