@@ -47,6 +47,7 @@ if(RLNAV_WERROR)
 endif()
 if(RLNAV_AVX2)
   add_compile_options(-march=x86-64-v3)
+  add_compile_definitions(RLNAV_X86_64_V3=1)  # the golden results are for this build
 endif()
 # Eigen's matrix products choose their blocking from the cache sizes read from the CPU at run
 # time, and the blocking decides the order of the sums: results would depend on the machine.

@@ -11,7 +11,7 @@
 
 namespace rlnav::exp {
 
-inline constexpr std::uint32_t kCheckpointVersion = 1;
+inline constexpr std::uint32_t kCheckpointVersion = 2;  // 2: the loop state counts demonstration and test steps
 
 // The small sections; the learner's state is streamed after them.
 struct CheckpointSections {

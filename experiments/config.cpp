@@ -280,6 +280,9 @@ RunConfig parse_run_config(YAML::Node node, const std::string& file) {
     c.train.test_episodes = count(t, "test_episodes", c.train.test_episodes, 1, 100000);
     c.train.stats_every = count(t, "stats_every", c.train.stats_every, 1, 100000000);
     c.train.checkpoint_every = count(t, "checkpoint_every", c.train.checkpoint_every, 1, 100000000);
+    c.train.checkpoint_interval_s = t.get_double("checkpoint_interval_s", c.train.checkpoint_interval_s);
+    if (!(c.train.checkpoint_interval_s >= 0 && c.train.checkpoint_interval_s <= 1e6))
+      t.fail("checkpoint_interval_s", "must be in [0, 1e6] seconds");
     t.finish();
   }
   if (y.has("record")) {
@@ -442,6 +445,7 @@ YAML::Node to_yaml(const RunConfig& c) {
   y["train"]["stats_every"] = t.stats_every;
   y["train"]["progress_every"] = t.progress_every;
   y["train"]["checkpoint_every"] = t.checkpoint_every;
+  y["train"]["checkpoint_interval_s"] = real(t.checkpoint_interval_s);
   y["record"]["every"] = c.record.every;
   y["record"]["last"] = c.record.last;
   y["record"]["eval"] = c.record.eval;
@@ -480,7 +484,7 @@ std::vector<std::string> config_diff(const std::string& was, const std::string& 
 
 
 bool is_operational_key(const std::string& key) {
-  return key == "train.checkpoint_every" || key == "train.progress_every";
+  return key == "train.checkpoint_every" || key == "train.checkpoint_interval_s" || key == "train.progress_every";
 }
 
 std::string canonical_yaml(const RunConfig& c) {

@@ -38,6 +38,9 @@ struct TrainConfig {
   int stats_every = 100;    // train.csv: learner statistics every N updates
   int progress_every = 0;   // plain progress line every N episodes when stderr is not a terminal; 0: 10%
   int checkpoint_every = 25;  // full checkpoint every N episodes (and at the end, and on SIGINT/SIGTERM)
+  // ... but not sooner than this after the last one: a tabular run does thousands of episodes a
+  // second, and a checkpoint every 25 of them cost 8x the training. Changes no result.
+  double checkpoint_interval_s = 10.0;
 };
 
 struct RunConfig {

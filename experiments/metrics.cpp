@@ -72,6 +72,9 @@ RunMetrics compute_metrics(const std::vector<EpisodeRow>& rows, double reference
   m.episodes_to_converge = n;
   m.cpu_s_to_converge = rows.back().cpu_time_s;
   int streak = 0, first = -1;
+  std::vector<long long> steps_upto(rows.size());
+  for (int i = 0; i < n; ++i) steps_upto[i] = (i ? steps_upto[i - 1] : 0) + rows[i].steps;
+  m.steps_to_converge = steps_upto.back();
   for (int i = 0; i < n; ++i) {
     if (!rows[i].evaluated) continue;
     if (!rows[i].eval_success) {
@@ -83,6 +86,7 @@ RunMetrics compute_metrics(const std::vector<EpisodeRow>& rows, double reference
       m.converged = true;
       m.episodes_to_converge = rows[first].episode;
       m.cpu_s_to_converge = rows[first].cpu_time_s;
+      m.steps_to_converge = steps_upto[first];
       break;
     }
   }

@@ -48,6 +48,7 @@ struct RunMetrics {
   int episodes_to_converge = 0;        // first evaluated E starting 20 successful evaluations in a row; the budget when never
   double path_ratio = 0.0;             // mean successful greedy path (m) over the last window / reference (m); NaN if none
   double cpu_s_to_converge = 0.0;      // process CPU seconds until E (the whole run when never)
+  long long steps_to_converge = 0;     // training environment steps of episodes 1..E (all when never)
   double illegal_action_rate = 0.0;    // illegal proposals / training steps
   double mean_return_last = 0.0;
 };

@@ -23,6 +23,7 @@
 #include "experiments/metrics.hpp"
 #include "experiments/run.hpp"
 #include "experiments/stats.hpp"
+#include "experiments/sweep.hpp"
 #include "sim/plan/astar.hpp"
 #include "sim/render/video.hpp"
 #include "sim/world/world.hpp"
@@ -32,35 +33,6 @@ extern char** environ;
 namespace rlnav::exp {
 
 namespace fs = std::filesystem;
-
-namespace {
-
-// The comparison. Ablations turn one improved-DDPG component off at a time.
-std::vector<Algorithm> paper_algorithms() {
-  const std::string imp = "grid_improved_ddpg.yaml";
-  return {
-      {"q_learning", "grid_q_learning.yaml", {}, "tabular Q-learning, the paper's parameters"},
-      {"sarsa", "grid_sarsa.yaml", {}, "tabular SARSA, the paper's parameters"},
-      {"dyna_q", "grid_dyna_q.yaml", {}, "tabular Dyna-Q, n = 25 planning steps"},
-      {"ddpg", "grid_ddpg.yaml", {}, "plain DDPG"},
-      {"td3", "grid_td3.yaml", {}, "TD3, no a priori knowledge"},
-      {"improved_ddpg", imp, {}, "DDPG + prioritized replay + OU noise + adaptive epsilon + a priori knowledge"},
-      {"improved_ddpg_no_per", imp, {"agent.replay.kind=uniform"}, "improved DDPG with uniform replay"},
-      {"improved_ddpg_no_ou", imp, {"agent.noise={kind: gaussian, sigma: 0.3}"}, "improved DDPG with Gaussian noise"},
-      {"improved_ddpg_no_adaptive_eps", imp, {"agent.epsilon={schedule: fixed, value: 0.0}"},
-       "improved DDPG without epsilon-greedy (noise only)"},
-      {"improved_ddpg_no_filter", imp, {"prior.filter_illegal=false"}, "improved DDPG without illegal-action filtering"},
-      {"improved_ddpg_no_shaping", imp, {"reward.shaping=false"}, "improved DDPG without reward shaping"},
-      {"improved_ddpg_no_demos", imp, {"prior.demonstrations=0"}, "improved DDPG without planner demonstrations"},
-  };
-}
-
-struct RunData {
-  std::vector<EpisodeRow> rows;
-  RunMetrics m;
-};
-
-}  // namespace
 
 std::vector<EpisodeRow> read_episodes(const std::string& file) {
   std::ifstream in(file);
@@ -135,46 +107,6 @@ void move_aside_unstarted(const std::string& dir) {
   for (int k = 2; fs::exists(aside, ec); ++k) aside = d.string() + ".incomplete" + std::to_string(k);
   fs::rename(d, aside, ec);
   if (ec) throw std::runtime_error(dir + ": cannot move an unfinished start aside (" + ec.message() + ")");
-}
-
-std::vector<Job> training_jobs(const std::vector<Algorithm>& algos, const ReproduceOptions& o, const std::string& configs) {
-  const std::string& exe = o.rlnav_exe;
-  if (exe.empty() || !fs::exists(exe)) throw std::runtime_error("the rlnav executable to run was not found: '" + exe + "'");
-  std::vector<Job> jobs;
-  for (const auto& a : algos)
-    for (int s = 0; s < o.seeds; ++s) {
-      Job j;
-      j.label = a.name;
-      j.seed = s;
-      j.dir = (fs::path(o.out) / "runs" / a.name / ("seed" + std::to_string(s))).string();
-      fs::create_directories(fs::path(j.dir).parent_path());
-      std::vector<std::string> sets = a.overrides;
-      if (o.episodes > 0) sets.push_back("train.episodes=" + std::to_string(o.episodes));
-      const fs::path d = j.dir;
-      std::error_code ec;
-      if (fs::exists(d / "checkpoint.bin", ec)) {
-        // Started before: it must be this study's run, or resuming would mix two studies.
-        std::vector<std::string> with_seed = sets;
-        with_seed.push_back("seed=" + std::to_string(s));
-        const std::string want = canonical_yaml(load_run_config(configs + "/" + a.config, with_seed));
-        const std::string have = canonical_yaml(load_run_config((d / "config.resolved.yaml").string()));
-        const auto diff = config_diff(have, want);
-        std::string list;
-        for (const auto& k : diff)
-          if (!is_operational_key(k.substr(0, k.find(':')))) list += "\n  " + k;
-        if (!list.empty())
-          throw InputError(j.dir + ": holds a run started with another config (run -> now):" + list +
-                           "\nrerun with the same arguments, or choose another --out (results are never deleted)");
-        j.skip = fs::exists(d / "summary.json", ec);
-        j.argv = {exe, "run", "--resume", j.dir, "--quiet"};
-      } else {
-        move_aside_unstarted(j.dir);
-        j.argv = {exe, "run", configs + "/" + a.config, "--seed", std::to_string(s), "--out", j.dir, "--quiet"};
-        for (const auto& ov : sets) j.argv.insert(j.argv.end(), {"--set", ov});
-      }
-      jobs.push_back(std::move(j));
-    }
-  return jobs;
 }
 
 std::vector<std::string> run_jobs(std::vector<Job>& todo, int jobs, const std::string& what,
@@ -256,151 +188,177 @@ std::string find_python() {
   return "";
 }
 
+namespace {
+
+// One algorithm of the comparison over its seeds.
+struct AlgoResult {
+  Variant v;
+  int budget = 0, seeds = 0, converged = 0;
+  Interval etc_iqm, etc_mean, steps, cpu, success;
+  double path_ratio = NAN, illegal = NAN, ret = NAN;
+  std::vector<double> etc;  // per seed
+};
+
+struct TrialRun {
+  Trial t;
+  std::vector<EpisodeRow> rows;
+  RunMetrics m;
+  long long demo_steps = 0;
+};
+
+std::string interval(const Interval& i, int prec) { return fmt(i.point, prec) + " [" + fmt(i.lo, prec) + ", " + fmt(i.hi, prec) + "]"; }
+
+}  // namespace
+
 int reproduce_paper(const ReproduceOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
-  const std::string configs = o.configs_dir.empty() ? std::string(RLNAV_SOURCE_DIR) + "/experiments/paper" : o.configs_dir;
-  const std::string plot_script = std::string(RLNAV_SOURCE_DIR) + "/tools/plot_curves.py";
-  const std::string python = find_python();
-  if (python.empty())
+  const std::string spec_file =
+      o.spec.empty() ? std::string(RLNAV_SOURCE_DIR) + "/experiments/sweeps/paper_grid.yaml" : o.spec;
+  if (find_python().empty())
     throw std::runtime_error("no python3 with matplotlib found (install Debian's python3-matplotlib, or set RLNAV_PYTHON)");
-  if (!fs::exists(plot_script)) throw std::runtime_error(plot_script + ": plot script missing");
   if (find_ffmpeg().empty())
     throw InputError("ffmpeg not found (install Debian's ffmpeg, or point RLNAV_FFMPEG at one): the report's video needs it");
 
-  std::vector<Algorithm> algos;
-  for (const auto& a : paper_algorithms())
-    if (o.only.empty() || std::find(o.only.begin(), o.only.end(), a.name) != o.only.end()) algos.push_back(a);
-  for (const auto& n : o.only) {
-    bool known = false;
-    for (const auto& a : paper_algorithms()) known |= a.name == n;
-    if (!known) throw InputError("--only " + n + ": unknown algorithm");
+  SweepSpec spec = load_sweep_spec(spec_file);
+  for (const Variant& v : spec.variants)
+    if (v.config.empty()) throw InputError(spec_file + ": variant " + v.name + ": a comparison's variants name their configs");
+  if (spec.variants.empty() || !spec.configs.empty() || !spec.grid.empty() || spec.random_samples > 0)
+    throw InputError(spec_file + ": a comparison is a list of variants, each with its config (no configs, grid or random)");
+  if (!o.only.empty()) {
+    std::string known;
+    for (const Variant& v : spec.variants) known += (known.empty() ? "" : ", ") + v.name;
+    for (const auto& n : o.only) {
+      bool ok = false;
+      for (const Variant& v : spec.variants) ok |= v.name == n;
+      if (!ok) throw InputError("--only " + n + ": unknown algorithm (" + known + ")");
+    }
+    std::vector<Variant> keep;
+    for (const Variant& v : spec.variants)
+      if (std::find(o.only.begin(), o.only.end(), v.name) != o.only.end()) keep.push_back(v);
+    spec.variants = keep;
   }
-  // Validate every config (with its overrides) before starting anything.
+  if (o.seeds > 0) {
+    spec.seeds.clear();
+    for (int k = 0; k < o.seeds; ++k) spec.seeds.push_back(static_cast<std::uint64_t>(k));
+  }
+  if (o.episodes > 0)
+    for (Variant& v : spec.variants) v.overrides.push_back("train.episodes=" + std::to_string(o.episodes));
+  // One world for the whole comparison.
   std::map<std::string, RunConfig> cfgs;
-  for (const auto& a : algos) {
-    std::vector<std::string> ov = a.overrides;
-    if (o.episodes > 0) ov.push_back("train.episodes=" + std::to_string(o.episodes));
-    cfgs.emplace(a.name, load_run_config(configs + "/" + a.config, ov));
+  for (const Variant& v : spec.variants) {
+    try {
+      cfgs.emplace(v.name, load_run_config(v.config, v.overrides));
+    } catch (const InputError& e) {
+      throw InputError(spec_file + ": " + v.name + ": " + e.what());
+    }
   }
   const std::string world_file = cfgs.begin()->second.world;
-  for (const auto& [n, c] : cfgs)
+  for (const auto& [n, c] : cfgs) {
     if (fs::weakly_canonical(c.world) != fs::weakly_canonical(world_file))
-      throw InputError(configs + ": the configs name different worlds (" + n + ")");
+      throw InputError(spec_file + ": the variants name different worlds (" + n + ": " + c.world + ")");
+    if (c.tier != "grid") throw InputError(spec_file + ": " + n + ": the paper's comparison runs on the grid tier");
+  }
   const auto world = load_world(world_file);
   const auto opt = astar(world->map, world->start, world->goal);
   if (!opt) throw NoAnswer(world_file + ": goal unreachable");
 
+  SweepOptions so;
+  so.out = o.out;
+  so.jobs = o.jobs;
+  so.backend = o.backend;
+  so.rlnav_exe = o.rlnav_exe;
+  const int rc = run_sweep(spec, so);
   const fs::path out = o.out;
-  std::error_code ec;
-  if (fs::exists(out) && !fs::is_empty(out, ec) && !fs::exists(out / ".rlnav-reproduce"))
-    throw InputError(o.out + ": exists and is not a reproduce folder; choose another --out");
-  fs::create_directories(out / "runs", ec);
-  if (ec) throw InputError(o.out + ": cannot create (" + ec.message() + ")");
-  write_file_atomic(out / ".rlnav-reproduce", "written by rlnav reproduce paper\n");
+  if (o.backend == "slurm") {
+    if (!wait_for_slurm(o.out, 5.0, o.stop))
+      throw std::runtime_error("stopped waiting for the Slurm jobs (they go on); run the same command again to wait "
+                               "for them and write the report");
+  } else if (rc != 0) {
+    throw std::runtime_error("some runs did not finish (listed above); run the same command again to continue them");
+  }
 
-  std::vector<Job> jobs = training_jobs(algos, o, configs);
-  const int par = o.jobs > 0 ? o.jobs : std::max(1, static_cast<int>(::sysconf(_SC_NPROCESSORS_ONLN)));
-  std::fprintf(stderr, "reproduce: %zu algorithms x %d seeds = %zu runs, %d at a time, into %s\n", algos.size(), o.seeds,
-               jobs.size(), par, o.out.c_str());
-  const auto failed = run_jobs(jobs, par);
-  if (!failed.empty()) {
-    std::string msg = "runs failed:";
-    for (const auto& f : failed) msg += "\n  " + f;
-    throw std::runtime_error(msg);
+  // Every trial of the sweep, grouped by algorithm in the spec's order.
+  std::vector<TrialRun> runs;
+  std::vector<std::string> missing;
+  for (const Trial& t : read_sweep_trials(o.out)) {
+    const fs::path d = out / t.dir;
+    std::error_code ec;
+    if (!fs::exists(d / "summary.json", ec)) {
+      missing.push_back(t.dir);
+      continue;
+    }
+    TrialRun r;
+    r.t = t;
+    r.rows = read_episodes((d / "episodes.csv").string());
+    const auto j = nlohmann::json::parse(read_text_file(d / "summary.json"));
+    r.m = compute_metrics(r.rows, j.at("reference_length_m").get<double>());
+    r.demo_steps = j.value("demonstration_steps", 0LL);
+    runs.push_back(std::move(r));
+  }
+  if (!missing.empty()) {
+    std::string msg = "runs without a summary.json (unfinished):";
+    for (const auto& m : missing) msg += "\n  " + m;
+    throw std::runtime_error(msg + "\nrun the same command again to continue them");
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  // Aggregate.
-  struct Agg {
-    std::vector<RunData> runs;
-  };
-  std::map<std::string, Agg> agg;
-  for (const auto& j : jobs) {
-    RunData d;
-    d.rows = read_episodes(j.dir + "/episodes.csv");
-    d.m = compute_metrics(d.rows, opt->length * world->map.resolution);
-    agg[j.label].runs.push_back(std::move(d));
-  }
-  std::ostringstream csv, curves;
-  csv << "algorithm,seeds,final_success,final_success_ci_low,final_success_ci_high,episodes_to_converge,"
-         "episodes_to_converge_ci_low,episodes_to_converge_ci_high,converged_seeds,path_ratio,cpu_s_to_converge,"
-         "illegal_action_rate,mean_return_last50,cpu_s_total\n";
-  curves << "algorithm,episode,return_mean,return_ci_low,return_ci_high,eval_success_mean,eval_success_ci_low,"
-            "eval_success_ci_high\n";
-  struct Line {
-    std::string name;
-    double fs, fs_lo, fs_hi, etc, lo, hi, pr, cpu, ill, ret, cpu_total;
-    int conv, seeds;
-  };
-  std::vector<Line> lines;
+  std::vector<AlgoResult> res;
   std::uint64_t bseed = 12345;
-  for (const auto& a : algos) {
-    const auto& runs = agg[a.name].runs;
-    std::vector<double> fsv, etc, pr, cpu, ill, ret, cput;
-    int conv = 0;
-    for (const auto& r : runs) {
-      fsv.push_back(r.m.final_success);
-      etc.push_back(r.m.episodes_to_converge);
-      if (std::isfinite(r.m.path_ratio)) pr.push_back(r.m.path_ratio);
+  std::ostringstream csv;
+  csv << "algorithm,panel,budget,seeds,converged,episodes_to_converge_iqm,episodes_to_converge_iqm_ci_low,"
+         "episodes_to_converge_iqm_ci_high,episodes_to_converge_mean,episodes_to_converge_mean_ci_low,"
+         "episodes_to_converge_mean_ci_high,steps_to_converge_mean,steps_to_converge_ci_low,steps_to_converge_ci_high,"
+         "final_success_mean,final_success_ci_low,final_success_ci_high,path_ratio,illegal_action_rate,"
+         "mean_return_last50,cpu_s_to_converge_mean,cpu_s_to_converge_ci_low,cpu_s_to_converge_ci_high\n";
+  for (const Variant& v : spec.variants) {
+    AlgoResult a;
+    a.v = v;
+    std::vector<double> steps, cpu, fsv, pr, ill, ret;
+    for (const TrialRun& r : runs) {
+      if (r.t.group != v.name) continue;
+      ++a.seeds;
+      a.budget = std::max(a.budget, r.m.episodes);
+      a.converged += r.m.converged;
+      a.etc.push_back(r.m.episodes_to_converge);
+      steps.push_back(static_cast<double>(r.m.steps_to_converge + r.demo_steps));
       cpu.push_back(r.m.cpu_s_to_converge);
+      fsv.push_back(r.m.final_success);
+      if (std::isfinite(r.m.path_ratio)) pr.push_back(r.m.path_ratio);
       ill.push_back(r.m.illegal_action_rate);
       ret.push_back(r.m.mean_return_last);
-      cput.push_back(r.rows.back().cpu_time_s);
-      conv += r.m.converged;
     }
-    const auto [flo, fhi] = bootstrap_ci(fsv, ++bseed);
-    const auto [lo, hi] = bootstrap_ci(etc, ++bseed);
-    Line l{a.name, mean(fsv), flo, fhi, mean(etc), lo, hi, mean(pr), mean(cpu), mean(ill), mean(ret), mean(cput),
-           conv, static_cast<int>(runs.size())};
-    lines.push_back(l);
-    csv << a.name << "," << l.seeds << "," << fmt(l.fs, 4) << "," << fmt(flo, 4) << "," << fmt(fhi, 4) << ","
-        << fmt(l.etc, 2) << "," << fmt(lo, 2) << "," << fmt(hi, 2) << "," << conv << "," << fmt(l.pr, 4) << ","
-        << fmt(l.cpu, 4) << "," << fmt(l.ill, 4) << "," << fmt(l.ret, 3) << "," << fmt(l.cpu_total, 3) << "\n";
-    const std::size_t n_ep = runs.front().rows.size();
-    for (std::size_t e = 0; e < n_ep; ++e) {
-      std::vector<double> rv, sv;
-      for (const auto& r : runs) {
-        rv.push_back(r.rows[e].ret);
-        sv.push_back(r.rows[e].eval_success ? 1.0 : 0.0);
-      }
-      const auto [rl, rh] = bootstrap_ci(rv, ++bseed, 1000);
-      const auto [sl, sh] = bootstrap_ci(sv, ++bseed, 1000);
-      curves << a.name << "," << e + 1 << "," << fmt(mean(rv), 4) << "," << fmt(rl, 4) << "," << fmt(rh, 4) << ","
-             << fmt(mean(sv), 4) << "," << fmt(sl, 4) << "," << fmt(sh, 4) << "\n";
-    }
+    RLNAV_CHECK(a.seeds > 0);
+    a.etc_iqm = stratified_bootstrap({a.etc}, iqm, ++bseed);
+    a.etc_mean = stratified_bootstrap({a.etc}, mean, ++bseed);
+    a.steps = stratified_bootstrap({steps}, mean, ++bseed);
+    a.cpu = stratified_bootstrap({cpu}, mean, ++bseed);
+    a.success = stratified_bootstrap({fsv}, mean, ++bseed);
+    a.path_ratio = pr.empty() ? NAN : mean(pr);
+    a.illegal = mean(ill);
+    a.ret = mean(ret);
+    csv << v.name << "," << v.panel << "," << a.budget << "," << a.seeds << "," << a.converged;
+    for (const Interval* i : {&a.etc_iqm, &a.etc_mean}) csv << "," << fmt(i->point, 2) << "," << fmt(i->lo, 2) << "," << fmt(i->hi, 2);
+    csv << "," << fmt(a.steps.point, 1) << "," << fmt(a.steps.lo, 1) << "," << fmt(a.steps.hi, 1);
+    csv << "," << fmt(a.success.point, 4) << "," << fmt(a.success.lo, 4) << "," << fmt(a.success.hi, 4);
+    csv << "," << fmt(a.path_ratio, 4) << "," << fmt(a.illegal, 4) << "," << fmt(a.ret, 3);
+    csv << "," << fmt(a.cpu.point, 3) << "," << fmt(a.cpu.lo, 3) << "," << fmt(a.cpu.hi, 3) << "\n";
+    res.push_back(std::move(a));
   }
-  write_file_atomic(out / "summary.csv", csv.str());
-  write_file_atomic(out / "curves.csv", curves.str());
-
-  const std::string png = (out / "learning_curves.png").string();
-  {
-    // Spawned with an argument vector: no path ever passes through a shell.
-    std::vector<Job> p(1);
-    p[0].label = "plot";
-    p[0].dir = (out / "plot").string();
-    p[0].truncate_log = true;
-    p[0].argv = {python, plot_script, (out / "curves.csv").string(), png};
-    if (!run_jobs(p, 1, "plot").empty()) throw std::runtime_error("plotting failed (log " + p[0].dir + ".log)");
-  }
+  write_file_atomic(out / "comparison.csv", csv.str());
 
   // The video: one greedy episode of the best improved-DDPG run (highest final success, then
   // fastest convergence, then lowest seed), which is that run's last evaluation replayed.
   std::string video_md;
   {
-    const Job* best = nullptr;
-    const RunData* best_d = nullptr;
-    std::map<std::string, std::size_t> seen;
-    for (const auto& j : jobs) {
-      const RunData& d = agg[j.label].runs[seen[j.label]++];
-      if (j.label != "improved_ddpg") continue;
-      if (!best || d.m.final_success > best_d->m.final_success ||
-          (d.m.final_success == best_d->m.final_success && d.m.episodes_to_converge < best_d->m.episodes_to_converge)) {
-        best = &j;
-        best_d = &d;
-      }
+    const TrialRun* best = nullptr;
+    for (const TrialRun& r : runs) {
+      if (r.t.group != "improved_ddpg") continue;
+      if (!best || r.m.final_success > best->m.final_success ||
+          (r.m.final_success == best->m.final_success && r.m.episodes_to_converge < best->m.episodes_to_converge))
+        best = &r;
     }
     if (best) {
-      const auto rec = greedy_episode(best->dir + "/checkpoint.bin");
+      const auto rec = greedy_episode((out / best->t.dir / "checkpoint.bin").string());
       FilmOptions fo;
       fo.mp4 = (out / "improved_ddpg_best.mp4").string();
       fo.last_png = (out / "improved_ddpg_best.png").string();  // a still for viewers that play no video
@@ -408,8 +366,10 @@ int reproduce_paper(const ReproduceOptions& o) {
       std::ostringstream v;
       v << "## Video\n\n[`improved_ddpg_best.mp4`](improved_ddpg_best.mp4): the greedy policy of the best improved-DDPG "
            "run (seed "
-        << best->seed << ", final success " << fmt(best_d->m.final_success, 2) << ", converged at episode "
-        << best_d->m.episodes_to_converge << ") on the grid tier, " << rec.steps() << " steps, outcome `" << rec.outcome
+        << best->t.seed << ", final success " << fmt(best->m.final_success, 2)
+        << (best->m.converged ? ", converged at episode " + std::to_string(best->m.episodes_to_converge)
+                              : ", did not converge in " + std::to_string(best->m.episodes) + " episodes")
+        << ") on the grid tier, " << rec.steps() << " steps, outcome `" << rec.outcome
         << "`, return " << fmt(rec.total_return(), 2) << "; " << film_res.frames << " frames at " << rec.fps
         << " fps, rendered off-screen with " << film_res.gl << " in " << fmt(film_res.seconds, 2)
         << " s. Its last frame:\n\n![last frame of the video](improved_ddpg_best.png)\n\n"
@@ -420,80 +380,108 @@ int reproduce_paper(const ReproduceOptions& o) {
     }
   }
 
-  // report.md
-  auto find = [&](const std::string& n) -> const Line* {
-    for (const auto& l : lines)
-      if (l.name == n) return &l;
+  auto find = [&](const std::string& n) -> const AlgoResult* {
+    for (const auto& a : res)
+      if (a.v.name == n) return &a;
     return nullptr;
   };
   std::ostringstream md;
   md << "# The paper's comparison, regenerated\n\n"
      << "\"Mobile Robot Path Planning Based on Improved DDPG Reinforcement Learning Algorithm\": Q-learning, SARSA, "
-        "DDPG and the improved DDPG (plus Dyna-Q, TD3 and ablations) on the grid tier of `"
-     << fs::path(world_file).filename().string() << "`, " << o.seeds << " seeds each (seeds 0.." << o.seeds - 1
-     << "). Written by `rlnav reproduce paper` at git revision `" << git_revision() << "`; the whole command took "
-     << fmt(wall, 1) << " s of wall time with " << par << " parallel runs.\n\n";
-  md << "## Results\n\n| algorithm | seeds | final_success [95% CI] | episodes_to_converge [95% CI] | converged | "
-        "path_ratio | cpu_s_to_converge | illegal_action_rate | mean return (last 50) |\n"
-        "|---|---|---|---|---|---|---|---|---|\n";
-  for (const auto& l : lines)
-    md << "| " << l.name << " | " << l.seeds << " | " << fmt(l.fs, 2) << " [" << fmt(l.fs_lo, 2) << ", "
-       << fmt(l.fs_hi, 2) << "] | " << fmt(l.etc, 1) << " [" << fmt(l.lo, 1) << ", " << fmt(l.hi, 1) << "] | "
-       << l.conv << "/" << l.seeds << " | " << fmt(l.pr, 3) << " | " << fmt(l.cpu, 2) << " | " << fmt(l.ill, 3)
-       << " | " << fmt(l.ret, 2) << " |\n";
-  md << "\n![learning curves](learning_curves.png)\n\n"
-     << "Left: mean training return per episode (the paper's Figure 4); right: greedy success after each episode. "
-        "Bands: 95% bootstrap intervals across seeds.\n\n";
+        "DDPG and the improved DDPG (plus Dyna-Q, TD3, tuned baselines and ablations) on the grid tier of `"
+     << fs::path(world_file).filename().string() << "`, " << spec.seeds.size() << " seeds each, every algorithm with "
+     << "its own budget of training episodes. Written by `rlnav reproduce paper` at git revision `" << git_revision()
+     << "` from the sweep `" << fs::path(spec_file).filename().string() << "` (" << o.backend << " backend); "
+     << fmt(wall, 1) << " s of wall time for this command (runs finished by an earlier call of it are reused).\n\n";
+  md << "## Results\n\nEpisodes, environment steps and CPU seconds until convergence; a seed that never converged "
+        "counts as its whole budget (see `converged`). Intervals: 95% stratified bootstrap over seeds (2000 resamples).\n";
+  std::vector<std::string> panels;
+  for (const auto& a : res)
+    if (std::find(panels.begin(), panels.end(), a.v.panel) == panels.end()) panels.push_back(a.v.panel);
+  for (const auto& p : panels) {
+    md << "\n### " << (p.empty() ? "algorithms" : p) << "\n\n"
+       << "| algorithm | budget | converged | episodes to converge, IQM | mean | env steps to converge | CPU s to "
+          "converge | final success | path ratio |\n|---|---|---|---|---|---|---|---|---|\n";
+    for (const auto& a : res) {
+      if (a.v.panel != p) continue;
+      md << "| " << a.v.name << " | " << a.budget << " | " << a.converged << "/" << a.seeds << " | "
+         << interval(a.etc_iqm, 0) << " | " << interval(a.etc_mean, 1) << " | " << interval(a.steps, 0) << " | "
+         << interval(a.cpu, 2) << " | " << interval(a.success, 2) << " | " << fmt(a.path_ratio, 3) << " |\n";
+    }
+  }
+  md << "\n![learning curves](curves.png)\n\n"
+     << "`curves.png`: one row per table above; greedy success (last 10 evaluations) and training return (last 10 "
+        "episodes) against training episodes (log scale: the budgets differ 100-fold) and greedy success against wall "
+        "time. Lines: interquartile mean over seeds; bands: 95% stratified-bootstrap intervals. `summary.md` has the "
+        "sweep's own summary (means and IQMs of every metric, probability of improvement on final success).\n\n";
   md << video_md;
   md << "## What the numbers say\n\n";
-  const Line* imp = find("improved_ddpg");
-  const Line* dd = find("ddpg");
-  if (imp && dd) {
-    const bool faster = imp->hi < dd->lo;
-    md << "- Improved DDPG: final success " << fmt(imp->fs, 2) << " (target >= 0.95: "
-       << (imp->fs >= 0.95 ? "met" : "NOT met") << "), path ratio " << fmt(imp->pr, 3) << " (target <= 1.10: "
-       << (imp->pr <= 1.10 ? "met" : "NOT met") << ").\n"
-       << "- Improved DDPG converges in " << fmt(imp->etc, 1) << " episodes [" << fmt(imp->lo, 1) << ", "
-       << fmt(imp->hi, 1) << "], plain DDPG in " << fmt(dd->etc, 1) << " [" << fmt(dd->lo, 1) << ", " << fmt(dd->hi, 1)
-       << "]: " << (faster ? "faster, with confidence intervals that do not overlap." : "the intervals overlap: no clear difference.")
-       << "\n";
-    // The paper's claim: the improved DDPG converges fastest of its comparison (Q-learning, SARSA, DDPG).
-    auto verdict = [&](const std::vector<std::string>& others) {
-      std::string best = "improved_ddpg";
-      bool clear = true;
-      for (const auto& n : others)
-        if (const Line* l = find(n)) {
-          if (l->etc < find(best)->etc) best = n;
-          if (!(imp->hi < l->lo)) clear = false;
-        }
-      if (best != "improved_ddpg") return "does NOT hold: `" + best + "` converges faster on average.";
-      return std::string(clear ? "holds: the improved DDPG's interval lies below every other one."
-                               : "is not established: the improved DDPG has the lowest mean, but its interval overlaps another's.");
+  const AlgoResult* imp = find("improved_ddpg");
+  if (imp) {
+    md << "- Improved DDPG: final success " << fmt(imp->success.point, 2) << " (target >= 0.95: "
+       << (imp->success.point >= 0.95 ? "met" : "NOT met") << "), path ratio " << fmt(imp->path_ratio, 3)
+       << " (target <= 1.10: " << (imp->path_ratio <= 1.10 ? "met" : "NOT met") << "), converged on " << imp->converged
+       << " of " << imp->seeds << " seeds.\n";
+    // Lower is better for all three measures: compare IQM/mean intervals, and P(improved needs fewer episodes).
+    auto versus = [&](const AlgoResult& b) {
+      std::ostringstream w;
+      w << "- Against `" << b.v.name << "` (" << b.v.what << "): ";
+      if (b.converged == 0) {
+        w << "it never converged in " << b.budget << " episodes (" << fmt(b.budget / 200.0, b.budget % 200 ? 2 : 0)
+          << "x the paper's 200) on any of " << b.seeds << " seeds";
+        if (imp->converged == imp->seeds) w << ", while the improved DDPG converged on every seed";
+        w << ".\n";
+        return w.str();
+      }
+      const auto cmp = [](const Interval& x, const Interval& y) {
+        return x.hi < y.lo ? "fewer" : y.hi < x.lo ? "more" : "about as many";
+      };
+      std::vector<double> na, nb;
+      for (double e : imp->etc) na.push_back(-e);
+      for (double e : b.etc) nb.push_back(-e);
+      const Interval poi = probability_of_improvement({na}, {nb}, 777);
+      w << b.converged << "/" << b.seeds << " seeds converged; the improved DDPG needs " << cmp(imp->etc_iqm, b.etc_iqm)
+        << " episodes (IQM " << fmt(imp->etc_iqm.point, 0) << " vs " << fmt(b.etc_iqm.point, 0) << "), "
+        << cmp(imp->steps, b.steps) << " environment steps (" << fmt(imp->steps.point, 0) << " vs "
+        << fmt(b.steps.point, 0) << ") and " << cmp(imp->cpu, b.cpu) << " CPU seconds (" << fmt(imp->cpu.point, 2)
+        << " vs " << fmt(b.cpu.point, 2) << "); P(an improved-DDPG seed converges in fewer episodes) = "
+        << interval(poi, 2) << ".\n";
+      return w.str();
     };
-    md << "- The paper's claim (the improved DDPG converges fastest, against Q-learning, SARSA and DDPG) "
-       << verdict({"q_learning", "sarsa", "ddpg"}) << "\n";
-    std::vector<std::string> rest;
-    for (const auto& l : lines)
-      if (l.name != "improved_ddpg") rest.push_back(l.name);
-    md << "- Against everything run here (Dyna-Q, TD3 and the ablations too), the claim " << verdict(rest) << "\n";
+    for (const auto& a : res)
+      if (a.v.name != "improved_ddpg") md << versus(a);
+    // The paper's claim: the improved DDPG converges fastest of its comparison (Q-learning, SARSA, DDPG).
+    bool all = true, clear = true;
+    for (const char* n : {"q_learning", "sarsa", "ddpg"}) {
+      const AlgoResult* b = find(n);
+      if (!b) {
+        all = false;
+        continue;
+      }
+      if (!(imp->etc_iqm.hi < b->etc_iqm.lo)) clear = false;
+    }
+    if (all)
+      md << "- The paper's claim (the improved DDPG converges fastest, against Q-learning, SARSA and DDPG with the paper's "
+            "parameters) "
+         << (clear ? "holds: its interval of episodes to converge lies below every other one."
+                   : "is not established: an interval overlaps the improved DDPG's.")
+         << "\n";
   }
-  for (const char* t : {"q_learning", "sarsa", "dyna_q"})
-    if (const Line* l = find(t))
-      md << "- `" << t << "`: final success " << fmt(l->fs, 2) << ", converged on " << l->conv << " of " << l->seeds
-         << " seeds within the budget.\n";
   md << "\n## Definitions\n\n"
-     << "- A run trains for `train.episodes` episodes; after each training episode the greedy policy (no exploration, "
-        "with the a priori filter when the agent uses it) runs one evaluation episode.\n"
-     << "- `episodes_to_converge`: the first training episode E such that the greedy evaluations after episodes E..E+"
-     << kConvergeRun - 1 << " all reach the goal. A run that never converges counts as the whole budget and is "
-        "reported in `converged`. The interval is a 95% percentile bootstrap of the mean across seeds.\n"
-     << "- `final_success`: greedy success rate over the last " << kFinalWindow << " episodes, averaged over seeds.\n"
-     << "- `path_ratio`: mean greedy path length (cells) of the successful evaluations in the last " << kFinalWindow
-     << " episodes divided by the A* optimum of the static map (" << fmt(opt->length, 4)
-     << " cells), averaged over seeds that had a success (nan when none did).\n"
-     << "- `cpu_s_to_converge`: process CPU seconds of the run until episode E (the whole run when it never converged).\n"
-     << "- `illegal_action_rate`: training steps whose proposed action the static map says is illegal (into a wall, "
-        "off the map or cutting a corner), over all training steps, whether or not the filter replaced it.\n\n";
+     << "- A run trains for its budget of episodes (`train.episodes`); after each training episode the greedy policy "
+        "(no exploration, with the a priori filter when the agent uses it) runs one evaluation episode.\n"
+     << "- `episodes to converge`: the first training episode E such that the greedy evaluations after episodes E..E+"
+     << kConvergeRun - 1 << " all reach the goal; the budget when that never happens.\n"
+     << "- `env steps to converge`: environment steps the learner experienced until E: its demonstrations plus its "
+        "training episodes 1..E (the greedy evaluations, the same protocol for every algorithm, are not counted).\n"
+     << "- `CPU s to converge`: process CPU seconds of the run until episode E (the whole run when it never converged).\n"
+     << "- `final success`: greedy success rate over the last " << kFinalWindow << " episodes.\n"
+     << "- `path ratio`: mean greedy path length of the successful evaluations in the last " << kFinalWindow
+     << " episodes over the A* optimum of the static map (" << fmt(opt->length, 4)
+     << " cells), averaged over the seeds that had a success (`nan` when none did).\n"
+     << "- Against another algorithm, `fewer` and `more` mean that the two 95% intervals (of the IQM for episodes, of "
+        "the mean for steps and CPU seconds) do not overlap, `about as many` that they do.\n"
+     << "- IQM: the interquartile mean (the mean of the middle half of the seeds; Agarwal et al. 2021).\n\n";
   md << "## The world\n\n`" << world_file << "`: " << world->map.width << "x" << world->map.height
      << " cells of " << world->map.resolution << " m, start (" << world->start.x << ", " << world->start.y
      << "), goal (" << world->goal.x << ", " << world->goal.y << "), max_steps " << world->max_steps << ", "
@@ -518,22 +506,18 @@ int reproduce_paper(const ReproduceOptions& o) {
   }
   md << "```\n(`*`: the A* optimum.)\n\n## Configs\n\n";
   std::set<std::string> shown;
-  for (const auto& a : algos) {
-    if (!a.overrides.empty()) {
-      md << "- `" << a.name << "`: `" << a.config << "` with";
-      for (const auto& ov : a.overrides) md << " `--set " << ov << "`";
-      md << " (" << a.what << ")\n";
-    } else {
-      md << "- `" << a.name << "`: `" << a.config << "` (" << a.what << ")\n";
-    }
+  for (const auto& a : res) {
+    md << "- `" << a.v.name << "`: `" << fs::path(a.v.config).filename().string() << "`";
+    for (const auto& ov : a.v.overrides) md << " `--set " << ov << "`";
+    md << (a.v.what.empty() ? "" : " (" + a.v.what + ")") << "\n";
   }
-  if (o.episodes > 0) md << "\nEvery config ran with `--set train.episodes=" << o.episodes << "`.\n";
-  for (const auto& a : algos) {
-    if (!shown.insert(a.config).second) continue;
-    md << "\n### " << a.config << "\n\n```yaml\n" << read_text_file(configs + "/" + a.config) << "```\n";
+  for (const auto& a : res) {
+    if (!shown.insert(a.v.config).second) continue;
+    md << "\n### " << fs::path(a.v.config).filename().string() << "\n\n```yaml\n" << read_text_file(a.v.config) << "```\n";
   }
-  md << "\nEach run's folder `runs/<algorithm>/seed<N>/` holds its `config.resolved.yaml`, `episodes.csv`, "
-        "`summary.json`, `checkpoint.bin` and `recordings/`. `summary.csv` and `curves.csv` hold the numbers above.\n";
+  md << "\nEach run's folder `trials/<algorithm>/seed<N>/` holds its `config.resolved.yaml`, `episodes.csv`, "
+        "`summary.json`, `checkpoint.bin` and `recordings/`; `comparison.csv` holds the tables above, `trials.csv`, "
+        "`summary.csv` and `curves.csv` the sweep's summaries.\n";
   write_file_atomic(out / "report.md", md.str());
   std::printf("report: %s\n", (out / "report.md").string().c_str());
   return 0;

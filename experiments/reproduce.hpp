@@ -1,6 +1,7 @@
 #pragma once
-// `rlnav reproduce paper`: every algorithm of the comparison, N seeds each, as parallel
-// `rlnav run` processes; then summary.csv, report.md and learning_curves.png.
+// `rlnav reproduce paper|physics`: a shipped comparison sweep (experiments/sweeps/) run on either
+// backend, then its report; and the process pool the local sweeps run on.
+#include <csignal>
 #include <functional>
 #include <string>
 #include <vector>
@@ -11,24 +12,29 @@ namespace rlnav::exp {
 
 struct ReproduceOptions {
   std::string out = "reproduce/paper";
-  int seeds = 10;
+  int seeds = 0;       // 0: the spec's seeds
   int jobs = 0;        // 0: the core count
   int episodes = 0;    // 0: each config's own budget
   int eval_episodes = 100;  // physics: test episodes per run and start kind
   std::vector<std::string> only;
   std::string rlnav_exe;    // the rlnav binary that runs each `rlnav run` (absolute path)
-  std::string configs_dir;  // default: the source tree's experiments/paper
+  std::string spec;         // the sweep spec (default experiments/sweeps/paper_{grid,physics}.yaml)
+  std::string backend = "local";  // local | slurm (the sweep's backends)
+  const volatile std::sig_atomic_t* stop = nullptr;  // slurm: stops the wait for the jobs
 };
 
+// `rlnav reproduce paper`: the sweep experiments/sweeps/paper_grid.yaml (with --only, --seeds and
+// --episodes applied to it) on either backend into `out`, then report.md, comparison.csv, the
+// sweep's summaries and curves, and the video of the best improved-DDPG run.
 int reproduce_paper(const ReproduceOptions& o);
-// `rlnav reproduce physics`: DDPG, TD3, the improved DDPG and its ablations on the physics tier,
-// each run then evaluated on 100 episodes of the world's start and goal and 100 random pairs.
+// `rlnav reproduce physics`: the sweep experiments/sweeps/paper_physics.yaml, each final checkpoint
+// then evaluated on 100 episodes of the world's start and goal and 100 random pairs.
 int reproduce_physics(const ReproduceOptions& o);
 
-// One algorithm of a comparison: a config of the configs folder plus --set overrides.
+// One algorithm of a comparison: a config plus --set overrides.
 struct Algorithm {
   std::string name;
-  std::string config;                  // file in the configs folder
+  std::string config;                  // absolute
   std::vector<std::string> overrides;  // --set for ablations
   std::string what;                    // one line for the report
 };
@@ -50,10 +56,6 @@ struct Job {
 // the failures. on_change, when given, is called as each job starts and ends.
 std::vector<std::string> run_jobs(std::vector<Job>& todo, int jobs, const std::string& what = "reproduce",
                                   const std::function<void(const Job&)>& on_change = {});
-// `rlnav run` jobs for every algorithm and seed 0..seeds-1, into out/runs/<algorithm>/seed<N>:
-// finished runs (summary.json) are skipped, interrupted ones resumed from their checkpoints.
-// InputError when a run there was started with another config.
-std::vector<Job> training_jobs(const std::vector<Algorithm>& algos, const ReproduceOptions& o, const std::string& configs);
 std::vector<EpisodeRow> read_episodes(const std::string& file);
 // A run folder killed before its first checkpoint holds nothing to resume: renamed to
 // DIR.incomplete[N] (never deleted) so the run can start afresh there.

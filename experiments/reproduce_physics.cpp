@@ -17,6 +17,7 @@
 #include "experiments/reproduce.hpp"
 #include "experiments/run.hpp"
 #include "experiments/stats.hpp"
+#include "experiments/sweep.hpp"
 #include "sim/render/video.hpp"
 
 namespace rlnav::exp {
@@ -24,21 +25,6 @@ namespace rlnav::exp {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::vector<Algorithm> physics_algorithms() {
-  const std::string imp = "physics_improved_ddpg.yaml";
-  return {
-      {"ddpg", "physics_ddpg.yaml", {}, "plain DDPG (geodesic progress reward, no a priori knowledge)"},
-      {"td3", "physics_td3.yaml", {}, "TD3, the same reward and budget"},
-      {"improved_ddpg", imp, {}, "DDPG + prioritized replay + OU noise + adaptive epsilon + a priori knowledge"},
-      {"improved_ddpg_no_per", imp, {"agent.replay.kind=uniform"}, "uniform replay"},
-      {"improved_ddpg_no_ou", imp, {"agent.noise={kind: gaussian, sigma: 0.2}"}, "Gaussian noise"},
-      {"improved_ddpg_no_adaptive_eps", imp, {"agent.epsilon={schedule: fixed, value: 0.0}"}, "no epsilon-greedy"},
-      {"improved_ddpg_no_filter", imp, {"prior.filter_illegal=false"}, "no illegal-action filter"},
-      {"improved_ddpg_no_shaping", imp, {"reward.shaping=false"}, "no shaping (sparse goal, collision and time terms)"},
-      {"improved_ddpg_no_demos", imp, {"prior.demonstrations=0"}, "no demonstrations"},
-  };
-}
 
 std::string fmt(double v, int prec = 2) {
   if (!std::isfinite(v)) return "-";
@@ -76,44 +62,72 @@ bool finished_eval(const std::string& log, int episodes) {
 
 int reproduce_physics(const ReproduceOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
-  const std::string configs = o.configs_dir.empty() ? std::string(RLNAV_SOURCE_DIR) + "/experiments/paper" : o.configs_dir;
   const std::string python = find_python();
   const std::string plot = std::string(RLNAV_SOURCE_DIR) + "/tools/plot_physics.py";
   if (python.empty())
     throw std::runtime_error("no python3 with matplotlib found (install Debian's python3-matplotlib, or set RLNAV_PYTHON)");
   if (find_ffmpeg().empty())
     throw InputError("ffmpeg not found (install Debian's ffmpeg, or point RLNAV_FFMPEG at one): the report's video needs it");
+  const std::string spec_file =
+      o.spec.empty() ? std::string(RLNAV_SOURCE_DIR) + "/experiments/sweeps/paper_physics.yaml" : o.spec;
+  SweepSpec spec = load_sweep_spec(spec_file);
+  if (spec.variants.empty() || !spec.configs.empty() || !spec.grid.empty() || spec.random_samples > 0)
+    throw InputError(spec_file + ": a comparison is a list of variants, each with its config (no configs, grid or random)");
   std::vector<Algorithm> algos;
+  for (const Variant& v : spec.variants) algos.push_back({v.name, v.config, v.overrides, v.what});
   for (const auto& n : o.only) {
     bool known = false;
-    for (const auto& a : physics_algorithms()) known |= a.name == n;
+    for (const auto& a : algos) known |= a.name == n;
     if (!known) throw InputError("--only " + n + ": unknown algorithm");
   }
-  for (const auto& a : physics_algorithms())
-    if (o.only.empty() || std::find(o.only.begin(), o.only.end(), a.name) != o.only.end()) algos.push_back(a);
+  if (!o.only.empty()) {
+    std::vector<Variant> keep;
+    for (const Variant& v : spec.variants)
+      if (std::find(o.only.begin(), o.only.end(), v.name) != o.only.end()) keep.push_back(v);
+    spec.variants = keep;
+    algos.clear();
+    for (const Variant& v : spec.variants) algos.push_back({v.name, v.config, v.overrides, v.what});
+  }
+  if (o.seeds > 0) {
+    spec.seeds.clear();
+    for (int k = 0; k < o.seeds; ++k) spec.seeds.push_back(static_cast<std::uint64_t>(k));
+  }
+  if (o.episodes > 0)
+    for (Variant& v : spec.variants) v.overrides.push_back("train.episodes=" + std::to_string(o.episodes));
   std::map<std::string, RunConfig> cfgs;
-  for (const auto& a : algos) {
-    std::vector<std::string> ov = a.overrides;
-    if (o.episodes > 0) ov.push_back("train.episodes=" + std::to_string(o.episodes));
-    cfgs.emplace(a.name, load_run_config(configs + "/" + a.config, ov));
+  for (const Variant& v : spec.variants) {
+    try {
+      cfgs.emplace(v.name, load_run_config(v.config, v.overrides));
+    } catch (const InputError& e) {
+      throw InputError(spec_file + ": " + v.name + ": " + e.what());
+    }
   }
   const fs::path out = o.out;
-  std::error_code ec;
-  if (fs::exists(out) && !fs::is_empty(out, ec) && !fs::exists(out / ".rlnav-reproduce"))
-    throw InputError(o.out + ": exists and is not a reproduce folder; choose another --out");
-  fs::create_directories(out / "runs", ec);
-  if (ec) throw InputError(o.out + ": cannot create (" + ec.message() + ")");
-  write_file_atomic(out / ".rlnav-reproduce", "written by rlnav reproduce physics\n");
   const std::string& exe = o.rlnav_exe;
-  std::vector<Job> runs = training_jobs(algos, o, configs);
+  SweepOptions so;
+  so.out = o.out;
+  so.jobs = o.jobs;
+  so.backend = o.backend;
+  so.rlnav_exe = exe;
   const int par = o.jobs > 0 ? o.jobs : std::max(1, static_cast<int>(::sysconf(_SC_NPROCESSORS_ONLN)));
-  std::fprintf(stderr, "reproduce physics: %zu algorithms x %d seeds = %zu runs, %d at a time, into %s\n", algos.size(),
-               o.seeds, runs.size(), par, o.out.c_str());
-  auto failed = run_jobs(runs, par);
-  if (!failed.empty()) {
-    std::string msg = "runs failed:";
-    for (const auto& f : failed) msg += "\n  " + f;
-    throw std::runtime_error(msg);
+  const int rc = run_sweep(spec, so);
+  if (o.backend == "slurm") {
+    if (!wait_for_slurm(o.out, 5.0, o.stop))
+      throw std::runtime_error("stopped waiting for the Slurm jobs (they go on); run the same command again to wait "
+                               "for them and write the report");
+  } else if (rc != 0) {
+    throw std::runtime_error("some runs did not finish (listed above); run the same command again to continue them");
+  }
+  std::vector<Job> runs;
+  for (const Trial& t : read_sweep_trials(o.out)) {
+    Job j;
+    j.label = t.group;
+    j.seed = static_cast<int>(t.seed);
+    j.dir = (out / t.dir).string();
+    std::error_code ec;
+    if (!fs::exists(fs::path(j.dir) / "summary.json", ec))
+      throw std::runtime_error(j.dir + ": unfinished (no summary.json); run the same command again to continue it");
+    runs.push_back(std::move(j));
   }
   const double train_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // Each final checkpoint on 100 episodes of the world's start and goal, and 100 random pairs.
@@ -132,7 +146,7 @@ int reproduce_physics(const ReproduceOptions& o) {
       j.skip = finished_eval(j.log, n_eval);
       evals.push_back(std::move(j));
     }
-  failed = run_jobs(evals, par);
+  const auto failed = run_jobs(evals, par);
   if (!failed.empty()) {
     std::string msg = "evaluations failed:";
     for (const auto& f : failed) msg += "\n  " + f;
@@ -221,13 +235,13 @@ int reproduce_physics(const ReproduceOptions& o) {
           << fmt(mean(l.etc), 1) << " | " << l.converged << "/" << l.seeds << " | " << fmt(mean(l.wall_s), 0) << " | "
           << fmt(mean(l.sps), 0) << " |\n";
   }
-  write_file_atomic(out / "summary.csv", csv.str());
-  write_file_atomic(out / "curves.csv", curves.str());
+  write_file_atomic(out / "comparison.csv", csv.str());
+  write_file_atomic(out / "comparison_curves.csv", curves.str());
   {
     std::vector<Job> p(1);
     p[0].label = "plot";
     p[0].dir = (out / "plot").string();
-    p[0].argv = {python, plot, (out / "curves.csv").string(), (out / "learning_curves.png").string()};
+    p[0].argv = {python, plot, (out / "comparison_curves.csv").string(), (out / "learning_curves.png").string()};
     if (!run_jobs(p, 1).empty()) throw std::runtime_error("plotting failed (log " + p[0].dir + ".log)");
   }
 
@@ -256,7 +270,7 @@ int reproduce_physics(const ReproduceOptions& o) {
   std::ostringstream md;
   md << "# The paper's comparison on the physics tier\n\nDDPG, TD3 and the improved DDPG (with one-off ablations) "
         "driving the Bullet Burger through its lidar, IMU, ultrasonics, encoders and EKF in `"
-     << fs::path(cfgs.begin()->second.world).filename().string() << "`, " << o.seeds << " seeds each. Written by "
+     << fs::path(cfgs.begin()->second.world).filename().string() << "`, " << spec.seeds.size() << " seeds each. Written by "
      << "`rlnav reproduce physics` at git revision `" << git_revision() << "`: " << fmt(train_wall, 0)
      << " s of training and " << fmt(wall, 0) << " s in all, " << par << " runs at a time.\n\n## Results\n\n"
      << table.str()
@@ -269,7 +283,7 @@ int reproduce_physics(const ReproduceOptions& o) {
         "wall time.\n\n"
      << video_md << "## Configs\n\n";
   for (const auto& a : algos) {
-    md << "- `" << a.name << "`: `" << a.config << "`";
+    md << "- `" << a.name << "`: `" << fs::path(a.config).filename().string() << "`";
     for (const auto& ov : a.overrides) md << " `--set " << ov << "`";
     md << " (" << a.what << ")\n";
   }

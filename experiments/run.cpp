@@ -202,7 +202,7 @@ static std::string timestamp() {
 
 namespace {
 
-constexpr std::uint32_t kLoopMagic = 0x4c4f5031;  // "LOP1"
+constexpr std::uint32_t kLoopMagic = 0x4c4f5032;  // "LOP2"
 const char* const kRunFiles[] = {"episodes.csv", "train.csv", "eval.csv", "checkpoint.bin", "summary.json",
                                  "config.resolved.yaml"};
 
@@ -217,6 +217,7 @@ struct LoopState {
   int recent[kConvergeRun] = {};
   int recent_sum = 0;
   long long total_steps = 0, env_steps_all = 0;
+  long long demo_steps = 0, test_steps = 0;  // parts of env_steps_all
   std::vector<EpisodeRow> rows;
 };
 
@@ -292,6 +293,8 @@ std::string encode_loop(const LoopState& L) {
   put(o, L.recent_sum);
   put(o, L.total_steps);
   put(o, L.env_steps_all);
+  put(o, L.demo_steps);
+  put(o, L.test_steps);
   put<std::uint64_t>(o, L.rows.size());
   for (const auto& r : L.rows) put_row(o, r);
   return o.str();
@@ -318,6 +321,8 @@ LoopState decode_loop(const std::string& s, const RunConfig& cfg) {
   get(i, L.recent_sum);
   get(i, L.total_steps);
   get(i, L.env_steps_all);
+  get(i, L.demo_steps);
+  get(i, L.test_steps);
   const auto nr = get<std::uint64_t>(i);
   if (nr > static_cast<std::uint64_t>(cfg.train.episodes)) throw std::runtime_error("loop state has more rows than episodes");
   for (std::uint64_t k = 0; k < nr; ++k) L.rows.push_back(get_row(i));
@@ -491,6 +496,7 @@ class Trainer {
     base_cpu_ = T_.cpu_s;
     t0_ = t_start;
     cpu0_ = cpu_start;
+    last_checkpoint_wall_ = base_wall_;  // the start's (or the resumed) checkpoint, on this clock
     res_.reference_m = env_->reference_length_m();
     if (finished()) {
       res_.already_finished = fs::exists(fs::path(res_.dir) / "summary.json");
@@ -518,6 +524,7 @@ class Trainer {
       L_.actions.clear();
       L_.phase = LoopState::Start;
       L_.env_steps_all += d.steps;
+      L_.demo_steps += d.steps;
       ++L_.demos_done;
       if (L_.demos_done == cfg_.prior.demonstrations) checkpoint();
     }
@@ -603,6 +610,7 @@ class Trainer {
         const EvalSummary t = evaluate(*test_env_, *learner_, cfg_.train.test_episodes, cfg_.seed, cfg_, {}, 0, &ctl);
         if (t.interrupted) return interrupt({}, "the test evaluation after episode " + std::to_string(ep));
         L_.env_steps_all += t.steps;
+        L_.test_steps += t.steps;
         std::ostringstream e;
         e << ep << "," << t.episodes << "," << num(t.success_rate) << "," << num(t.success_lo) << "," << num(t.success_hi)
           << "," << num(t.rate(t.wall)) << "," << num(t.rate(t.obstacle)) << "," << num(t.rate(t.time_limit)) << ","
@@ -629,9 +637,14 @@ class Trainer {
       ++L_.episode;
       progress.update(ep, L_.recent_sum / static_cast<double>(std::min(ep, kConvergeRun)));
       const bool last = ep == cfg_.train.episodes;
-      if (last || ep % cfg_.train.checkpoint_every == 0) checkpoint();
+      bool wrote = false;
+      if (last || (ep % cfg_.train.checkpoint_every == 0 &&
+                   wall_now() - last_checkpoint_wall_ >= cfg_.train.checkpoint_interval_s)) {
+        checkpoint();
+        wrote = true;
+      }
       if (!last && opt_.stop && *opt_.stop) {
-        if (ep % cfg_.train.checkpoint_every != 0) checkpoint();
+        if (!wrote) checkpoint();
         res_.interrupted = *opt_.stop;
         res_.stopped_at = "the end of episode " + std::to_string(ep);
         res_.episodes_done = ep;
@@ -721,7 +734,9 @@ class Trainer {
       t.row_cpu.push_back(r.cpu_time_s);
     }
     CheckpointSections s{canonical_yaml(cfg_), encode_loop(L_), encode_times(t)};
+    last_checkpoint_wall_ = t.wall_s;
     ++checkpoints_;
+    res_.checkpoints_written = static_cast<int>(checkpoints_);
     const std::uint64_t kill = kill_ckpt_ > 0 && checkpoints_ == kill_ckpt_ ? 4096 : 0;
     const auto st = write_checkpoint((fs::path(res_.dir) / "checkpoint.bin").string(), s, *learner_, kill);
     last_checkpoint_ = describe(L_);
@@ -776,6 +791,9 @@ class Trainer {
     j["steps_per_cpu_second"] = lastrow.cpu_time_s > 0 ? static_cast<double>(L_.total_steps) / lastrow.cpu_time_s : 0.0;
     // Every env step of the run (demonstrations, training, evaluations) over its wall time.
     j["env_steps"] = L_.env_steps_all;
+    j["demonstration_steps"] = L_.demo_steps;
+    j["test_steps"] = L_.test_steps;
+    j["steps_to_converge"] = m.steps_to_converge;
     j["steps_per_second"] = lastrow.wall_time_s > 0 ? static_cast<double>(L_.env_steps_all) / lastrow.wall_time_s : 0.0;
     j["tier"] = cfg_.tier;
     j["resumed"] = resumed_;
@@ -796,7 +814,9 @@ class Trainer {
   Times T_;
   bool resumed_ = false, changed_ = false;
   std::string last_checkpoint_ = "none", changes_;
-  std::chrono::steady_clock::time_point t0_;
+  double last_checkpoint_wall_ = 0;  // wall_now() at the last checkpoint written
+  // Set again when the loop starts; from construction on so that the first checkpoint's times are sane.
+  std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
   double cpu0_ = 0, base_wall_ = 0, base_cpu_ = 0;
   long long steps_here_ = 0, kill_steps_ = 0, kill_ckpt_ = 0, checkpoints_ = 0;
 };

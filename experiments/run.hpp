@@ -41,6 +41,7 @@ struct RunResult {
   std::string stopped_at;         // where an interrupted run stopped ("episode 12, step 340")
   double checkpoint_seconds = 0;  // the last checkpoint's write time and size
   std::uint64_t checkpoint_bytes = 0;
+  int checkpoints_written = 0;    // by this call (a resume counts its own)
 };
 
 // The env a run config describes (grid or physics tier), built once and reset per episode.

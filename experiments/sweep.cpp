@@ -6,6 +6,7 @@
 
 #include <cstring>
 
+#include <chrono>
 #include <climits>
 #include <cmath>
 #include <cstdint>
@@ -83,7 +84,7 @@ nlohmann::json to_json(const Manifest& m) {
   for (const Entry& e : m.entries)
     j["trials"].push_back({{"id", e.t.id}, {"group", e.t.group}, {"config", e.t.config}, {"overrides", e.t.overrides},
                            {"seed", e.t.seed}, {"dir", e.t.dir}, {"status", e.status}, {"attempts", e.attempts},
-                           {"exit_status", e.exit_status}});
+                           {"exit_status", e.exit_status}, {"panel", e.t.panel}, {"what", e.t.what}});
   return j;
 }
 
@@ -107,6 +108,8 @@ Manifest read_manifest(const std::string& dir) {
     e.t.overrides = t.at("overrides").get<std::vector<std::string>>();
     e.t.seed = t.at("seed").get<std::uint64_t>();
     e.t.dir = t.at("dir").get<std::string>();
+    e.t.panel = t.value("panel", "");
+    e.t.what = t.value("what", "");
     e.status = t.value("status", "pending");
     e.attempts = t.value("attempts", 0);
     e.exit_status = t.value("exit_status", -1);
@@ -172,15 +175,20 @@ SweepSpec load_sweep_spec(const std::string& file) {
   SweepSpec s;
   s.file = file;
   const fs::path base = fs::path(file).parent_path();
-  const YAML::Node cfgs = y.raw("configs");
-  if (!cfgs.IsSequence() || cfgs.size() == 0) y.fail("configs", "expected a non-empty list of run configs");
-  for (std::size_t i = 0; i < cfgs.size(); ++i) {
-    if (!cfgs[i].IsScalar()) throw InputError(y.where("configs", i) + ": expected a file name");
-    fs::path p = cfgs[i].Scalar();
+  auto config_file = [&](const std::string& name, const std::string& where) {
+    fs::path p = name;
     if (p.is_relative()) p = base / p;
     p = fs::absolute(p).lexically_normal();
-    if (!fs::is_regular_file(p)) throw InputError(y.where("configs", i) + ": file not found: " + p.string());
-    s.configs.push_back(p.string());
+    if (!fs::is_regular_file(p)) throw InputError(where + ": file not found: " + p.string());
+    return p.string();
+  };
+  if (y.has("configs")) {
+    const YAML::Node cfgs = y.raw("configs");
+    if (!cfgs.IsSequence() || cfgs.size() == 0) y.fail("configs", "expected a non-empty list of run configs");
+    for (std::size_t i = 0; i < cfgs.size(); ++i) {
+      if (!cfgs[i].IsScalar()) throw InputError(y.where("configs", i) + ": expected a file name");
+      s.configs.push_back(config_file(cfgs[i].Scalar(), y.where("configs", i)));
+    }
   }
   if (y.has("grid")) {
     if (!y.raw("grid").IsMap()) y.fail("grid", "expected a mapping of dotted keys to lists of values");
@@ -199,16 +207,35 @@ SweepSpec load_sweep_spec(const std::string& file) {
     if (!y.raw("variants").IsMap()) y.fail("variants", "expected a mapping of names to {key: value} overrides");
     const YamlReader v = y.child("variants");
     for (const auto& kv : y.raw("variants")) {
-      const std::string name = kv.first.as<std::string>();
-      const YAML::Node ovs = v.raw(name);
-      if (sanitize(name) != name || name.empty()) v.fail(name, "a variant name may hold letters, digits and ._-+= only");
-      if (!ovs.IsMap()) v.fail(name, "expected a mapping of keys to values");
-      std::vector<std::string> ov;
-      for (const auto& o : ovs) ov.push_back(o.first.as<std::string>() + "=" + yaml_text(o.second));
-      s.variants.emplace_back(name, ov);
+      Variant var;
+      var.name = kv.first.as<std::string>();
+      const YAML::Node ovs = v.raw(var.name);
+      if (sanitize(var.name) != var.name || var.name.empty())
+        v.fail(var.name, "a variant name may hold letters, digits and ._-+= only");
+      if (!ovs.IsMap()) v.fail(var.name, "expected a mapping of keys to values, or {config, set, what, panel}");
+      // The long form names its own config; a dotted key is never `config`, `set`, `what` or `panel`.
+      const bool long_form = ovs["config"] || ovs["set"];
+      if (long_form) {
+        const YamlReader lf = v.child(var.name);
+        if (lf.has("config")) var.config = config_file(lf.get_string("config"), lf.where("config"));
+        if (lf.has("set")) {
+          if (!lf.raw("set").IsMap()) lf.fail("set", "expected a mapping of dotted keys to values");
+          for (const auto& o : lf.raw("set")) var.overrides.push_back(o.first.as<std::string>() + "=" + yaml_text(o.second));
+        }
+        var.what = lf.get_string("what", "");
+        var.panel = lf.get_string("panel", "");
+        lf.finish();
+      } else {
+        for (const auto& o : ovs) var.overrides.push_back(o.first.as<std::string>() + "=" + yaml_text(o.second));
+      }
+      s.variants.push_back(var);
     }
     v.finish();
   }
+  bool every_variant_has_config = !s.variants.empty();
+  for (const Variant& var : s.variants) every_variant_has_config &= !var.config.empty();
+  if (s.configs.empty() && !every_variant_has_config)
+    y.fail("configs", "missing: needed unless every variant names its own config");
   if (y.has("random")) {
     const YamlReader r = y.child("random");
     const long long n = r.get_int("samples");
@@ -336,36 +363,49 @@ std::vector<Trial> expand(const SweepSpec& s) {
     }
     samples.push_back(draw);
   }
-  std::vector<std::pair<std::string, std::vector<std::string>>> variants = s.variants;
-  if (variants.empty()) variants.push_back({"", {}});
+  std::vector<Variant> variants;
+  for (const Variant& v : s.variants)
+    if (v.config.empty()) variants.push_back(v);
+  if (variants.empty()) variants.push_back({});
+  struct Base {
+    std::string config;
+    Variant v;
+  };
+  std::vector<Base> bases;  // configs x variants without a config, then the variants with one
+  for (const auto& cfg : s.configs)
+    for (const Variant& v : variants) bases.push_back({cfg, v});
+  for (const Variant& v : s.variants)
+    if (!v.config.empty()) bases.push_back({v.config, v});
   std::vector<Trial> out;
   std::map<std::string, int> names;
   struct Group {
-    std::string config, name;
+    std::string config, name, panel, what;
     std::vector<std::string> overrides;
   };
   std::vector<Group> groups;
-  for (const auto& cfg : s.configs)
-    for (const auto& [vname, vov] : variants)
-      for (const auto& pt : points)
-        for (int k = 0; k < std::max(1, s.random_samples); ++k) {
-          Group g;
-          g.config = cfg;
-          g.name = fs::path(cfg).stem().string();
-          g.overrides = vov;
-          if (!vname.empty()) g.name += "__" + vname;
-          for (const auto& [key, v] : pt) {
-            g.overrides.push_back(key + "=" + v);
-            g.name += "__" + last_component(key) + "=" + sanitize(v);
-          }
-          if (s.random_samples > 0) {
-            for (const auto& [key, v] : samples[static_cast<std::size_t>(k)]) g.overrides.push_back(key + "=" + v);
-            char b[16];
-            std::snprintf(b, sizeof b, "__r%03d", k);
-            g.name += b;
-          }
-          groups.push_back(g);
+  for (const Base& base : bases)
+    for (const auto& pt : points)
+      for (int k = 0; k < std::max(1, s.random_samples); ++k) {
+        Group g;
+        g.config = base.config;
+        g.panel = base.v.panel;
+        g.what = base.v.what;
+        g.overrides = base.v.overrides;
+        // A variant with its own config is named by itself alone.
+        if (!base.v.config.empty()) g.name = base.v.name;
+        else g.name = fs::path(base.config).stem().string() + (base.v.name.empty() ? "" : "__" + base.v.name);
+        for (const auto& [key, v] : pt) {
+          g.overrides.push_back(key + "=" + v);
+          g.name += "__" + last_component(key) + "=" + sanitize(v);
         }
+        if (s.random_samples > 0) {
+          for (const auto& [key, v] : samples[static_cast<std::size_t>(k)]) g.overrides.push_back(key + "=" + v);
+          char b[16];
+          std::snprintf(b, sizeof b, "__r%03d", k);
+          g.name += b;
+        }
+        groups.push_back(g);
+      }
   // Long or clashing names keep a readable start and a stable hash of the whole configuration.
   for (auto& g : groups) ++names[g.name];
   for (auto& g : groups) {
@@ -379,6 +419,8 @@ std::vector<Trial> expand(const SweepSpec& s) {
       Trial t;
       t.id = id++;
       t.group = g.name;
+      t.panel = g.panel;
+      t.what = g.what;
       t.config = g.config;
       t.overrides = g.overrides;
       t.seed = seed;
@@ -629,8 +671,10 @@ int run_sweep_task(const std::string& dir, const std::string& tasks_file, int in
   return worst;
 }
 
-int run_sweep(const std::string& spec_file, const SweepOptions& o) {
-  const SweepSpec spec = load_sweep_spec(spec_file);
+int run_sweep(const std::string& spec_file, const SweepOptions& o) { return run_sweep(load_sweep_spec(spec_file), o); }
+
+int run_sweep(const SweepSpec& spec, const SweepOptions& o) {
+  const std::string& spec_file = spec.file;
   const std::vector<Trial> trials = expand(spec);
   // Every configuration must load before anything runs: a bad key fails the sweep at once.
   std::set<std::string> checked;
@@ -884,7 +928,7 @@ void summarize_sweep(const std::string& dir) {
   // last 10 episodes; per configuration, their IQM across seeds with a 95% stratified-bootstrap
   // band (500 resamples) and the mean wall time, at every episode all its finished seeds reached.
   std::ostringstream cc;
-  cc << "group,episode,seeds,success_iqm,success_lo,success_hi,return_iqm,return_lo,return_hi,wall_time_s\n";
+  cc << "group,panel,episode,seeds,success_iqm,success_lo,success_hi,return_iqm,return_lo,return_hi,wall_time_s\n";
   for (const auto& g : order) {
     const auto& rs = by_group[g];
     if (rs.empty()) continue;
@@ -916,7 +960,7 @@ void summarize_sweep(const std::string& dir) {
         wall += rs[k]->rows[i].wall_time_s;
       }
       const Interval a = stratified_bootstrap({s}, iqm, ++bseed, 500), b = stratified_bootstrap({r}, iqm, ++bseed, 500);
-      cc << g << "," << rs[0]->rows[i].episode << "," << rs.size() << "," << num(a.point) << "," << num(a.lo) << ","
+      cc << g << "," << rs[0]->e->t.panel << "," << rs[0]->rows[i].episode << "," << rs.size() << "," << num(a.point) << "," << num(a.lo) << ","
          << num(a.hi) << "," << num(b.point) << "," << num(b.lo) << "," << num(b.hi) << ","
          << num(wall / static_cast<double>(rs.size())) << "\n";
     }
@@ -940,6 +984,38 @@ void summarize_sweep(const std::string& dir) {
     std::fprintf(stderr, "sweep: no python3 with matplotlib: curves.csv written, curves.png not\n");
   }
   write_file_atomic(fs::path(dir) / "summary.md", md.str());
+}
+
+std::vector<Trial> read_sweep_trials(const std::string& dir) {
+  std::vector<Trial> t;
+  for (const Entry& e : read_manifest(dir).entries) t.push_back(e.t);
+  return t;
+}
+
+bool wait_for_slurm(const std::string& dir, double poll_s, const volatile std::sig_atomic_t* stop) {
+  std::ifstream jobs(fs::path(dir) / "slurm" / "jobs.jsonl");
+  std::string last;
+  for (std::string l; std::getline(jobs, l);)
+    if (!l.empty()) last = l;
+  if (last.empty()) return true;  // nothing was submitted (every trial was done)
+  const auto j = nlohmann::json::parse(last);
+  const std::string ids = j.value("array_job", std::string()) + "," + j.value("summary_job", std::string());
+  const Manifest m = read_manifest(dir);
+  std::size_t shown = SIZE_MAX;
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!(stop && *stop)) {
+    const std::string q = capture({"squeue", "-h", "-j", ids, "-o", "%i"});
+    std::size_t done = 0;
+    for (const Entry& e : m.entries) done += trial_status(dir, e) == "done";
+    if (done != shown) {
+      const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::fprintf(stderr, "slurm jobs %s: %zu/%zu trials done, %.0fs waited\n", ids.c_str(), done, m.entries.size(), el);
+      shown = done;
+    }
+    if (q.find_first_not_of(" \n") == std::string::npos) return true;
+    for (int k = 0; k < static_cast<int>(poll_s * 10) && !(stop && *stop); ++k) ::usleep(100000);
+  }
+  return false;
 }
 
 int sweep_status(const std::string& dir) {

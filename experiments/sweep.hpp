@@ -28,13 +28,23 @@ struct SlurmConfig {
   int signal_s = 120;        // SIGUSR1 this long before the time limit: checkpoint and requeue
 };
 
+// A named set of overrides. With its own config it is a configuration of its own (crossed with
+// the grid, random samples and seeds, not with `configs`): how a comparison of algorithms that
+// need different base configs is written. `what` and `panel` are for reports and figures.
+struct Variant {
+  std::string name;
+  std::vector<std::string> overrides;  // "key=value"
+  std::string config;                  // absolute, or empty: every config of `configs`
+  std::string what;                    // one line saying what it is
+  std::string panel;                   // curves of one panel are drawn together
+};
+
 struct SweepSpec {
   std::string file;                  // the spec as given
   std::vector<std::string> configs;  // absolute
   // key -> values as YAML text; the grid is their cartesian product.
   std::vector<std::pair<std::string, std::vector<std::string>>> grid;
-  // name -> overrides ("key=value"); each variant is one more configuration.
-  std::vector<std::pair<std::string, std::vector<std::string>>> variants;
+  std::vector<Variant> variants;
   std::vector<RandomParam> random;
   int random_samples = 0;
   std::uint64_t random_seed = 0;
@@ -51,6 +61,7 @@ SweepSpec load_sweep_spec(const std::string& file);
 struct Trial {
   int id = 0;
   std::string group;                   // readable, shortened with a stable hash when long
+  std::string panel, what;             // from its variant
   std::string config;                  // absolute path of the base config
   std::vector<std::string> overrides;  // --set, in order: variant, grid, random
   std::uint64_t seed = 0;
@@ -73,12 +84,19 @@ struct SweepOptions {
   bool slurm_set = false;         // `slurm` was filled from flags on top of the spec's
 };
 
-// Runs the sweep; returns the exit status (0 when every trial finished, 1 otherwise).
+// Runs the sweep; returns the exit status (0 when every trial finished, 1 otherwise). With the
+// Slurm backend it returns after submitting.
 int run_sweep(const std::string& spec_file, const SweepOptions& o);
+int run_sweep(const SweepSpec& spec, const SweepOptions& o);  // a spec changed in memory (reproduce)
+// Waits until the sweep folder's last Slurm submission (array and summary job) has left the
+// queue, polling squeue; false when `stop` was raised first.
+bool wait_for_slurm(const std::string& dir, double poll_s, const volatile std::sig_atomic_t* stop);
 // One Slurm array task (`rlnav sweep run-task`): its line of the submission's task file, run in
 // this process one trial after another; `stop` (SIGTERM/SIGINT/SIGUSR1) makes the running trial
 // checkpoint; after SIGUSR1 (the time-limit warning) the task requeues itself.
 int run_sweep_task(const std::string& dir, const std::string& tasks_file, int index, const volatile std::sig_atomic_t* stop);
+// The trials of a sweep folder, from its manifest.
+std::vector<Trial> read_sweep_trials(const std::string& dir);
 // Rebuilds trials.csv, summary.csv and summary.md from the trial folders (partial sweeps too).
 void summarize_sweep(const std::string& dir);
 // Per-trial state from the manifest and the folders, as a table on stdout.

@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
-"""Plots a sweep's learning curves (curves.csv of `rlnav sweep summarize`): greedy success and
-return against training episodes (top) and against wall time (bottom), one line per
+"""Plots a sweep's learning curves (curves.csv of `rlnav sweep summarize`): one row of plots per
+panel (the variants' `panel` key; one row when no variant names one) with greedy success and
+training return against episodes and greedy success against wall time, one line per
 configuration: the interquartile mean across seeds with its 95% stratified-bootstrap band.
+Episodes are on a log axis when the budgets differ by more than 20x.
 Usage: plot_sweep.py CURVES_CSV OUT_PNG
 """
 import csv
@@ -17,30 +19,40 @@ def main(argv):
     if len(argv) != 3:
         sys.stderr.write("usage: plot_sweep.py CURVES_CSV OUT_PNG\n")
         return 2
-    data = {}
+    panels = {}  # panel -> group -> rows, in the order of the file
     with open(argv[1], newline="") as f:
         for row in csv.DictReader(f):
-            data.setdefault(row["group"], []).append(row)
-    fig, axes = plt.subplots(2, 2, figsize=(14, 9))
+            panels.setdefault(row.get("panel", ""), {}).setdefault(row["group"], []).append(row)
+    if not panels:
+        panels[""] = {}
+    last = [float(rows[-1]["episode"]) for groups in panels.values() for rows in groups.values()]
+    log_x = bool(last) and max(last) > 20 * min(last)
+    fig, axes = plt.subplots(len(panels), 3, figsize=(18, 5.2 * len(panels)), squeeze=False)
     cmap = plt.get_cmap("tab10")
-    for i, (name, rows) in enumerate(data.items()):
-        color = cmap(i % 10)
-        ep = [float(r["episode"]) for r in rows]
-        wall = [float(r["wall_time_s"]) for r in rows]
-        for col, (metric, label) in enumerate((("success", "greedy success (last 10 evaluations)"), ("return", "training return (last 10 episodes)"))):
-            y = [float(r[metric + "_iqm"]) for r in rows]
-            lo = [float(r[metric + "_lo"]) for r in rows]
-            hi = [float(r[metric + "_hi"]) for r in rows]
-            for row, x in enumerate((ep, wall)):
-                ax = axes[row][col]
-                ax.plot(x, y, color=color, label=name if row == 0 and col == 0 else None, linewidth=1.5)
-                ax.fill_between(x, lo, hi, color=color, alpha=0.2, linewidth=0)
-                ax.set_ylabel(label + ", IQM over seeds")
-                ax.set_xlabel("training episode" if row == 0 else "wall time (s, mean over seeds)")
+    columns = (("success", "episode", "greedy success (last 10 evaluations)", "training episode"),
+               ("return", "episode", "training return (last 10 episodes)", "training episode"),
+               ("success", "wall_time_s", "greedy success (last 10 evaluations)", "wall time (s, mean over seeds)"))
+    for r, (panel, groups) in enumerate(panels.items()):
+        for i, (name, rows) in enumerate(groups.items()):
+            color = cmap(i % 10)
+            style = "-" if i < 10 else "--"
+            for c, (metric, xkey, ylabel, xlabel) in enumerate(columns):
+                ax = axes[r][c]
+                x = [float(q[xkey]) for q in rows]
+                y = [float(q[metric + "_iqm"]) for q in rows]
+                lo = [float(q[metric + "_lo"]) for q in rows]
+                hi = [float(q[metric + "_hi"]) for q in rows]
+                ax.plot(x, y, style, color=color, label=name if c == 0 else None, linewidth=1.5)
+                ax.fill_between(x, lo, hi, color=color, alpha=0.15, linewidth=0)
+                ax.set_ylabel(ylabel + ", IQM over seeds")
+                ax.set_xlabel(xlabel)
+                if log_x:
+                    ax.set_xscale("log")
                 ax.grid(alpha=0.3)
-    fig.legend(loc="lower center", ncol=2, fontsize=8, frameon=False)
-    fig.tight_layout(rect=(0, 0.08, 1, 1))
-    fig.savefig(argv[2], dpi=110)
+        axes[r][0].set_title(panel if panel else "all configurations", loc="left", fontsize=11)
+        axes[r][0].legend(loc="best", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(argv[2], dpi=100)
     return 0
 
 

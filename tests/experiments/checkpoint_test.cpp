@@ -88,10 +88,13 @@ TEST(Checkpoint, RefusesMissingTruncatedCorruptedAndOtherVersions) {
     test::write(f, flipped);
     expect_input_error(f, "corrupted");
   }
-  std::string v2 = good;
-  v2[8] = 2;
-  test::write(f, v2);
-  expect_input_error(f, "format version 2");
+  std::string other = good;
+  other[8] = static_cast<char>(kCheckpointVersion + 1);
+  test::write(f, other);
+  expect_input_error(f, "format version " + std::to_string(kCheckpointVersion + 1));
+  other[8] = 1;  // format 1 had no demonstration and test step counts
+  test::write(f, other);
+  expect_input_error(f, "format version 1");
   test::write(f, "DDP2 a policy-only blob");
   expect_input_error(f, "not an rlnav full checkpoint");
   EXPECT_FALSE(is_full_checkpoint(f));

@@ -29,6 +29,7 @@ TEST(Metrics, ConvergenceIsFirstOfTwentyGreedySuccesses) {
   EXPECT_TRUE(m.converged);
   EXPECT_EQ(m.episodes_to_converge, 26);  // the first run of 19 is one short
   EXPECT_NEAR(m.cpu_s_to_converge, 2.6, 1e-12);
+  EXPECT_EQ(m.steps_to_converge, 260);  // 10 steps in each of episodes 1..26
   EXPECT_NEAR(m.final_success, 44.0 / 50.0, 1e-12);  // the window is all 50 episodes
   EXPECT_NEAR(m.path_ratio, 1.2, 1e-12);
   EXPECT_NEAR(m.illegal_action_rate, 0.1, 1e-12);
@@ -38,6 +39,7 @@ TEST(Metrics, NeverConvergedCountsTheBudget) {
   const auto m = compute_metrics(rows(std::string(30, '0')), 10.0);
   EXPECT_FALSE(m.converged);
   EXPECT_EQ(m.episodes_to_converge, 30);
+  EXPECT_EQ(m.steps_to_converge, 300);
   EXPECT_DOUBLE_EQ(m.final_success, 0.0);
   EXPECT_TRUE(std::isnan(m.path_ratio));
 }

@@ -105,6 +105,27 @@ TEST_F(RunTest, SameConfigAndSeedGiveIdenticalEpisodes) {
   }
 }
 
+// checkpoint_every bounds the episodes between checkpoints, checkpoint_interval_s the rate:
+// with a long interval only the start and the end are written, and the results are the same.
+TEST_F(RunTest, CheckpointIntervalThinsCheckpointsWithoutChangingResults) {
+  RunOptions a, b;
+  a.quiet = b.quiet = true;
+  a.out_dir = (d / "every").string();
+  b.out_dir = (d / "thin").string();
+  const auto ra = run_training(load_run_config(config(kQ, 30), {"train.checkpoint_every=5", "train.checkpoint_interval_s=0"}), a);
+  const auto rb = run_training(load_run_config(config(kQ, 30), {"train.checkpoint_every=5", "train.checkpoint_interval_s=1e6"}), b);
+  EXPECT_EQ(ra.checkpoints_written, 7);  // the start, after 5, 10, ..., 30
+  EXPECT_EQ(rb.checkpoints_written, 2);  // the start and the end
+  EXPECT_EQ(without_timing(read_text_file(d / "every" / "episodes.csv")), without_timing(read_text_file(d / "thin" / "episodes.csv")));
+  EXPECT_THROW(load_run_config(config(kQ, 30), {"train.checkpoint_interval_s=-1"}), InputError);
+  // summary.json splits the env steps: training, demonstrations, tests; steps to converge.
+  const auto j = nlohmann::json::parse(read_text_file(d / "every" / "summary.json"));
+  EXPECT_EQ(j["demonstration_steps"], 0);
+  EXPECT_EQ(j["test_steps"], 0);
+  EXPECT_EQ(j["steps_to_converge"].get<long long>(), ra.metrics.steps_to_converge);
+  EXPECT_LE(j["steps_to_converge"].get<long long>(), j["total_steps"].get<long long>());
+}
+
 TEST_F(RunTest, QLearningSolvesASmallMaze) {
   RunOptions o;
   o.quiet = true;
@@ -180,6 +201,13 @@ TEST_F(PhysicsRunTest, SameSeedSameEpisodesTrainAndEvalFiles) {
     EXPECT_EQ(j["tier"], "physics");
     EXPECT_GT(j["steps_per_second"].get<double>(), 0);
     EXPECT_GT(j["reference_length_m"].get<double>(), 1.5);
+    // Every env step is counted once: training, greedy evaluations, the demonstration, tests.
+    long long evals = 0;
+    for (const auto& row : r.rows) evals += row.eval_steps;
+    EXPECT_GT(j["demonstration_steps"].get<long long>(), 0);
+    EXPECT_GT(j["test_steps"].get<long long>(), 0);
+    EXPECT_EQ(j["env_steps"].get<long long>(), j["total_steps"].get<long long>() + evals +
+                                                   j["demonstration_steps"].get<long long>() + j["test_steps"].get<long long>());
   }
   EXPECT_EQ(csv[0], csv[1]);
   EXPECT_EQ(train[0], train[1]);
@@ -314,24 +342,24 @@ const char* kDdpgGrid =
 
 TEST_F(RunTest, ResumeAfterKillsIsBitExactTabular) {
   const char* dyna = "  type: dyna_q\n  alpha: 0.5\n  gamma: 0.95\n  planning_steps: 5\n  epsilon: {schedule: fixed, value: 0.2}\n";
-  kill_and_resume(config(dyna, 30, "  checkpoint_every: 4\nrecord: {every: 7}\n"), d / "ref", d / "run",
+  kill_and_resume(config(dyna, 30, "  checkpoint_every: 4\n  checkpoint_interval_s: 0\nrecord: {every: 7}\n"), d / "ref", d / "run",
                   {{kSteps, 0.3}, {kInCheckpoint, 2}, {kSteps, 0.5}});
 }
 
 TEST_F(RunTest, ResumeAfterKillsIsBitExactSarsaMidEpisode) {
   const char* sarsa = "  type: sarsa\n  alpha: 0.5\n  gamma: 0.95\n  epsilon: {schedule: fixed, value: 0.2}\n";
-  kill_and_resume(config(sarsa, 20, "  checkpoint_every: 3\n"), d / "ref", d / "run", {{kSteps, 0.37}, {kSteps, 0.3}});
+  kill_and_resume(config(sarsa, 20, "  checkpoint_every: 3\n  checkpoint_interval_s: 0\n"), d / "ref", d / "run", {{kSteps, 0.37}, {kSteps, 0.3}});
 }
 
 TEST_F(RunTest, ResumeAfterKillsIsBitExactGridDdpgPrioritized) {
-  kill_and_resume(config(kDdpgGrid, 24, "  checkpoint_every: 5\n  test_every: 6\n  test_episodes: 2\nrecord: {every: 5}\n"),
+  kill_and_resume(config(kDdpgGrid, 24, "  checkpoint_every: 5\n  checkpoint_interval_s: 0\n  test_every: 6\n  test_episodes: 2\nrecord: {every: 5}\n"),
                   d / "ref", d / "run", {{kSteps, 0.2}, {kInCheckpoint, 2}, {kSteps, 0.3}, {kInCheckpoint, 1}});
 }
 
 TEST_F(PhysicsRunTest, ResumeAfterKillsIsBitExactImprovedDdpg) {
   // Demonstration, training episodes, the greedy and test evaluations: kills in each.
   std::string c = read_text_file(config(4, "record: {every: 2}\n"));
-  c.replace(c.find("stats_every: 50}"), 16, "stats_every: 50, checkpoint_every: 1}");
+  c.replace(c.find("stats_every: 50}"), 16, "stats_every: 50, checkpoint_every: 1, checkpoint_interval_s: 0}");
   kill_and_resume(test::write(d / "p.yaml", c), d / "ref", d / "run",
                   {{kSteps, 0.05}, {kSteps, 0.2}, {kInCheckpoint, 2}, {kSteps, 0.3}});
 }
@@ -367,7 +395,7 @@ TEST_F(RunTest, RefusesFoldersHoldingRunFilesAndBadResumes) {
 }
 
 TEST_F(RunTest, ChangedConfigNeedsTheFlagAndIsRecorded) {
-  const auto cfg = load_run_config(config(kDdpgGrid, 40, "  checkpoint_every: 3\n"));
+  const auto cfg = load_run_config(config(kDdpgGrid, 40, "  checkpoint_every: 3\n  checkpoint_interval_s: 0\n"));
   const int st = in_child([&] { run_training(cfg, quiet_to(d / "run")); }, kSteps, 60);
   ASSERT_TRUE(killed(st));
   ResumeOptions ro;
@@ -382,7 +410,7 @@ TEST_F(RunTest, ChangedConfigNeedsTheFlagAndIsRecorded) {
   }
   // How often to checkpoint does not change results: no flag needed.
   ResumeOptions op;
-  op.overrides = {"train.checkpoint_every=2"};
+  op.overrides = {"train.checkpoint_every=2", "train.checkpoint_interval_s=0"};
   const int st2 = in_child([&] { resume_training((d / "run").string(), op, quiet_to(d / "run")); }, kSteps, 20);
   ASSERT_TRUE(killed(st2));
   ro.allow_config_change = true;
@@ -394,7 +422,7 @@ TEST_F(RunTest, ChangedConfigNeedsTheFlagAndIsRecorded) {
 }
 
 TEST_F(RunTest, NonFiniteLearningStopsNamingItAndKeepsTheLastCheckpoint) {
-  const auto cfg = load_run_config(config(kDdpgGrid, 40, "  checkpoint_every: 1\n"), {"agent.critic_lr=1e30", "agent.actor_lr=1e30"});
+  const auto cfg = load_run_config(config(kDdpgGrid, 40, "  checkpoint_every: 1\n  checkpoint_interval_s: 0\n"), {"agent.critic_lr=1e30", "agent.actor_lr=1e30"});
   try {
     run_training(cfg, quiet_to(d / "run"));
     FAIL() << "expected divergence";
@@ -415,7 +443,7 @@ TEST_F(RunTest, NonFiniteLearningStopsNamingItAndKeepsTheLastCheckpoint) {
 }
 
 TEST_F(RunTest, AFullDiskStopsTheRunAndItResumesExactly) {
-  const std::string file = config(kDdpgGrid, 16, "  checkpoint_every: 1\n");
+  const std::string file = config(kDdpgGrid, 16, "  checkpoint_every: 1\n  checkpoint_interval_s: 0\n");
   const auto cfg = load_run_config(file);
   run_training(cfg, quiet_to(d / "ref"));
   RunConfig one = cfg;

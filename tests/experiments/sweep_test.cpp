@@ -98,6 +98,45 @@ TEST(Sweep, VariantsGridAndRandomSearchCombineAndLongNamesAreHashed) {
   EXPECT_EQ(l[0].group.rfind("grid_ddpg__noise=", 0), 0u) << l[0].group;
 }
 
+// A comparison of algorithms: variants that name their own configs (no `configs` list), crossed
+// with the grid and the seeds only, named by themselves, carrying `what` and `panel`.
+TEST(Sweep, VariantsWithTheirOwnConfigs) {
+  const auto d = test::temp_dir();
+  fs::copy_file(paper("grid_q_learning.yaml"), d / "q.yaml");
+  const SweepSpec s = load_sweep_spec(test::write(
+      d / "s.yaml", "variants:\n  q: {config: q.yaml, set: {agent.alpha: 0.5}, what: tabular, panel: baselines}\n"
+                    "  imp: {config: " + paper("grid_improved_ddpg.yaml") + ", panel: ours}\n"
+                    "  plain: {config: " + paper("grid_ddpg.yaml") + "}\n"
+                    "grid:\n  train.episodes: [5, 6]\nseeds: [0, 1]\n"));
+  EXPECT_TRUE(s.configs.empty());
+  ASSERT_EQ(s.variants.size(), 3u);
+  EXPECT_EQ(s.variants[0].config, (d / "q.yaml").string());
+  EXPECT_EQ(s.variants[0].overrides, std::vector<std::string>{"agent.alpha=0.5"});
+  const auto t = expand(s);
+  ASSERT_EQ(t.size(), 3u * 2 * 2);
+  EXPECT_EQ(t[0].group, "q__episodes=5");
+  EXPECT_EQ(t[0].config, (d / "q.yaml").string());
+  EXPECT_EQ(t[0].overrides, (std::vector<std::string>{"agent.alpha=0.5", "train.episodes=5"}));
+  EXPECT_EQ(t[0].panel, "baselines");
+  EXPECT_EQ(t[0].what, "tabular");
+  EXPECT_EQ(t[4].group, "imp__episodes=5");
+  EXPECT_EQ(t[4].panel, "ours");
+  EXPECT_EQ(t[8].dir, "trials/plain__episodes=5/seed0");
+  // Variants without a config still cross every config of `configs`; both kinds mix.
+  const auto m = expand(load_sweep_spec(test::write(
+      d / "m.yaml", "configs: [q.yaml]\nvariants:\n  a: {agent.alpha: 0.3}\n  own: {config: q.yaml}\nseeds: [0]\n")));
+  ASSERT_EQ(m.size(), 2u);
+  EXPECT_EQ(m[0].group, "q__a");
+  EXPECT_EQ(m[1].group, "own");
+  // Without `configs`, every variant needs its own; the long form's keys are checked.
+  EXPECT_NE(error_of(test::write(d / "x.yaml", "variants:\n  a: {agent.alpha: 0.3}\nseeds: [0]\n")).find("configs"),
+            std::string::npos);
+  EXPECT_NE(error_of(test::write(d / "y.yaml", "variants:\n  a: {config: q.yaml, sett: {}}\nseeds: [0]\n")).find("sett"),
+            std::string::npos);
+  EXPECT_NE(error_of(test::write(d / "z.yaml", "variants:\n  a: {config: nope.yaml}\nseeds: [0]\n")).find("variants.a.config"),
+            std::string::npos);
+}
+
 TEST(Sweep, BadSpecsNameTheKey) {
   const auto d = test::temp_dir();
   const std::string cfg = paper("grid_q_learning.yaml");

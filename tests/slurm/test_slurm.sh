@@ -58,18 +58,19 @@ cat > "$W/long.yaml" <<SPEC
 configs: [$SRC/experiments/paper/grid_improved_ddpg.yaml]
 grid:
   train.episodes: [200]
+  train.checkpoint_interval_s: [0]
 seeds: [3, 4]
 SPEC
 "$RLNAV" sweep "$W/long.yaml" --out "$W/long_local" --jobs 2 > "$W/long_local.log" 2>&1 || fail "local sweep (log $W/long_local.log)"
 "$RLNAV" sweep "$W/long.yaml" --backend slurm --out "$W/long_slurm" --jobs 1 || fail "slurm submission"
-f="$W/long_slurm/trials/grid_improved_ddpg__episodes=200/seed3/episodes.csv"
+f="$W/long_slurm/trials/grid_improved_ddpg__episodes=200__checkpoint_interval_s=0/seed3/episodes.csv"
 i=0
 while [ "$(cat "$f" 2>/dev/null | wc -l)" -lt 30 ]; do
   i=$((i + 1)); [ $i -gt 600 ] && fail "the first trial did not start"; sleep 0.2
 done
 scancel -u "$(id -un)"
 wait_idle 60
-[ -f "$W/long_slurm/trials/grid_improved_ddpg__episodes=200/seed3/summary.json" ] && fail "the cancelled trial finished anyway"
+[ -f "$W/long_slurm/trials/grid_improved_ddpg__episodes=200__checkpoint_interval_s=0/seed3/summary.json" ] && fail "the cancelled trial finished anyway"
 "$RLNAV" sweep status "$W/long_slurm"
 "$RLNAV" sweep "$W/long.yaml" --backend slurm --out "$W/long_slurm" --resume --jobs 2 || fail "resubmission"
 wait_idle 300
@@ -82,7 +83,7 @@ echo "test_slurm: a cancelled task resumed to the same results"
 # The time-limit warning (#SBATCH --signal=B:USR1@...), sent by hand: the task checkpoints and
 # requeues itself, and the requeued task finishes with the same results.
 "$RLNAV" sweep "$W/long.yaml" --backend slurm --out "$W/warned" --jobs 1 || fail "slurm submission"
-f="$W/warned/trials/grid_improved_ddpg__episodes=200/seed3/episodes.csv"
+f="$W/warned/trials/grid_improved_ddpg__episodes=200__checkpoint_interval_s=0/seed3/episodes.csv"
 i=0
 while [ "$(cat "$f" 2>/dev/null | wc -l)" -lt 30 ]; do
   i=$((i + 1)); [ $i -gt 600 ] && fail "the first trial did not start"; sleep 0.2
@@ -100,5 +101,17 @@ wait_idle 300
 results "$W/warned" > "$W/c.txt"
 cmp "$W/a.txt" "$W/c.txt" || fail "the requeued sweep differs from the local one"
 echo "test_slurm: a warned task checkpointed, requeued itself and finished with the same results"
+
+# The paper's comparison on the cluster: `reproduce paper --backend slurm` submits the shipped
+# sweep, waits for it and writes the same table as the local backend (CPU seconds aside).
+"$RLNAV" reproduce paper --backend slurm --only q_learning --only improved_ddpg --seeds 2 --episodes 30 \
+  --out "$W/rep_slurm" --jobs 2 > "$W/rep_slurm.log" 2>&1 || { cat "$W/rep_slurm.log"; fail "reproduce on slurm"; }
+"$RLNAV" reproduce paper --only q_learning --only improved_ddpg --seeds 2 --episodes 30 \
+  --out "$W/rep_local" --jobs 2 > "$W/rep_local.log" 2>&1 || { cat "$W/rep_local.log"; fail "reproduce locally"; }
+[ -f "$W/rep_slurm/report.md" ] || fail "no report from the slurm backend"
+cut -d, -f1-20 "$W/rep_local/comparison.csv" > "$W/rep_a.csv"
+cut -d, -f1-20 "$W/rep_slurm/comparison.csv" > "$W/rep_b.csv"
+cmp "$W/rep_a.csv" "$W/rep_b.csv" || fail "reproduce paper on slurm differs from the local one"
+echo "test_slurm: reproduce paper on slurm gives the local table"
 rm -rf "$W"
 echo "test_slurm: passed"

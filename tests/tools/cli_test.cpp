@@ -345,12 +345,12 @@ TEST(Cli, SigintAndSigtermCheckpointAndTheRunResumesExactly) {
   const auto d = rlnav::test::temp_dir();
   const std::string cfg = src + "/experiments/paper/grid_improved_ddpg.yaml", ref = (d / "ref").string(),
                     run = (d / "run").string();
-  const std::vector<std::string> common = {"--set", "train.episodes=150", "--set", "train.checkpoint_every=50", "--quiet"};
+  const std::vector<std::string> common = {"--set", "train.episodes=150", "--set", "train.checkpoint_every=50", "--set", "train.checkpoint_interval_s=0", "--quiet"};
   auto args = [&](std::vector<std::string> a) {
     a.insert(a.end(), common.begin(), common.end());
     return a;
   };
-  ASSERT_EQ(rlnav("run " + cfg + " --out " + ref + " --set train.episodes=150 --set train.checkpoint_every=50 --quiet").status, 0);
+  ASSERT_EQ(rlnav("run " + cfg + " --out " + ref + " --set train.episodes=150 --set train.checkpoint_every=50 --set train.checkpoint_interval_s=0 --quiet").status, 0);
 
   Child c = spawn(args({"run", cfg, "--out", run}), (d / "1.log").string());
   ASSERT_TRUE(wait_lines(run + "/episodes.csv", 12));

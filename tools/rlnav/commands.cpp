@@ -439,7 +439,9 @@ int reproduce(const ReproduceArgs& a, const std::string& self_exe) {
   exp::ReproduceOptions o;
   const bool phys = a.what == "physics";
   o.out = !a.out.empty() ? a.out : phys ? "reproduce/physics" : "reproduce/paper";
-  o.seeds = a.seeds > 0 ? a.seeds : phys ? 5 : 10;
+  o.seeds = a.seeds;  // 0: the spec's
+  o.backend = a.backend;
+  o.spec = a.spec;
   o.jobs = a.jobs;
   o.episodes = a.episodes;
   o.eval_episodes = a.eval_episodes;

@@ -33,7 +33,7 @@ struct EvalArgs {
 };
 int eval(const EvalArgs& a);
 struct ReproduceArgs {
-  std::string what = "paper", out;
+  std::string what = "paper", out, backend = "local", spec;
   int seeds = 0, jobs = 0, episodes = 0, eval_episodes = 100;
   std::vector<std::string> only;
 };

@@ -102,7 +102,10 @@ int main(int argc, char** argv) {
   repro->add_option("what", rp.what, "Which comparison: paper (the grid tier) or physics")
       ->check(CLI::IsMember({"paper", "physics"}));
   repro->add_option("--out", rp.out, "Report folder (default reproduce/paper, reproduce/physics)");
-  repro->add_option("--seeds", rp.seeds, "Seeds per algorithm (default 10 on the grid, 5 on the physics tier)")
+  repro->add_option("--backend", rp.backend, "paper: local (a process pool) or slurm (submits the sweep, waits, writes the report)")
+      ->check(CLI::IsMember({"local", "slurm"}));
+  repro->add_option("--spec", rp.spec, "paper: the sweep spec (default experiments/sweeps/paper_grid.yaml)");
+  repro->add_option("--seeds", rp.seeds, "Seeds per algorithm (default: the spec's 10 on the grid, 5 on the physics tier)")
       ->check(CLI::Range(1, 1000));
   repro->add_option("--jobs", rp.jobs, "Parallel processes (default: the core count)")->check(CLI::Range(1, 1024));
   repro->add_option("--episodes", rp.episodes, "Override every config's train.episodes (quick looks)")
