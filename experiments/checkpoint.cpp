@@ -228,4 +228,35 @@ Checkpoint read_checkpoint(const std::string& file) {
   return c;
 }
 
+std::string seal_checkpoint(std::string_view payload) {
+  // Where `times` lies, as read_checkpoint finds it; a payload whose sections do not parse gets
+  // a state hash over all of it (read_checkpoint refuses it before the checksum anyway).
+  std::size_t off = 0, times_at = payload.size(), times_end = payload.size();
+  std::string times;
+  for (int k = 0; k < 3; ++k) {
+    std::uint64_t n = 0;
+    if (payload.size() - off < 8) break;
+    std::memcpy(&n, payload.data() + off, 8);
+    if (n > payload.size() - off - 8) break;
+    if (k == 2) {
+      times_at = off;
+      times_end = off + 8 + n;
+      times.assign(payload.data() + off + 8, n);
+    }
+    off += 8 + n;
+  }
+  Hash64 state;
+  state.update(payload.data(), times_at);
+  state.update(payload.data() + times_end, payload.size() - times_end);
+  const std::uint64_t len = payload.size(), sh = state.digest(), ph = payload_checksum(sh, len, times);
+  std::string out(kHeader, '\0');
+  std::memcpy(out.data(), kMagic, 8);
+  std::memcpy(out.data() + 8, &kCheckpointVersion, 4);
+  std::memcpy(out.data() + 12, &kEndian, 4);
+  std::memcpy(out.data() + 16, &len, 8);
+  std::memcpy(out.data() + 24, &ph, 8);
+  std::memcpy(out.data() + 32, &sh, 8);
+  return out + std::string(payload);
+}
+
 }  // namespace rlnav::exp

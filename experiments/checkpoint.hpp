@@ -44,5 +44,9 @@ bool is_full_checkpoint(const std::string& file);
 // InputError naming the file when it is missing, truncated, fails its checksum or has another
 // format version.
 Checkpoint read_checkpoint(const std::string& file);
+// A checkpoint file around any payload (sections then learner state) with a header whose
+// lengths and checksums match it: for the fuzzer, which must get past the checksum to reach the
+// parsers behind it.
+std::string seal_checkpoint(std::string_view payload);
 
 }  // namespace rlnav::exp

@@ -167,16 +167,15 @@ static AgentConfig parse_agent(const YamlReader& r) {
   return a;
 }
 
-RunConfig parse_run_config(YAML::Node node, const std::string& file) {
+static RunConfig parse_config(YAML::Node node, const std::string& file, const YamlReader::Overrides& overrides) {
   RunConfig c;
   c.file = file;
-  YamlReader y(node, file);
+  YamlReader y(node, file, "", overrides);
   std::string world = y.get_string("world");
   if (fs::path(world).is_relative()) world = fs::absolute(fs::path(file).parent_path() / world).lexically_normal().string();
   if (!fs::exists(world)) y.fail("world", "file not found: " + world);
   c.world = world;
-  const long long seed = y.get_int("seed", 0);
-  if (seed < 0) y.fail("seed", "must be >= 0");
+  const std::uint64_t seed = y.get_uint64("seed", 0);
   c.seed = static_cast<std::uint64_t>(seed);
   c.agent = parse_agent(y.child("agent"));
   if (y.has("env")) {
@@ -302,11 +301,19 @@ RunConfig parse_run_config(YAML::Node node, const std::string& file) {
   return c;
 }
 
+RunConfig parse_run_config(YAML::Node node, const std::string& file) { return parse_config(std::move(node), file, nullptr); }
+
 RunConfig load_run_config(const std::string& file, const std::vector<std::string>& overrides) {
   YAML::Node node = load_yaml_file(file);
   if (!node.IsMap()) throw InputError(file + ": expected a mapping of keys");
-  for (const auto& o : overrides) apply_override(node, o);
-  return parse_run_config(node, file);
+  auto sets = std::make_shared<std::vector<std::pair<std::string, std::string>>>();
+  for (const auto& o : overrides) {
+    apply_override(node, o);
+    sets->emplace_back(o.substr(0, o.find('=')), o);
+  }
+  RunConfig c = parse_config(node, file, sets);
+  c.overrides = overrides;
+  return c;
 }
 
 std::string shortest_text(double v) {

@@ -45,6 +45,7 @@ struct TrainConfig {
 
 struct RunConfig {
   std::string file;        // the config file as given
+  std::vector<std::string> overrides;  // the --set overrides applied to it, as given
   YAML::Node node;         // after overrides, with paths made absolute
   std::string world;       // resolved world file
   std::uint64_t seed = 0;

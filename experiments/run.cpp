@@ -668,6 +668,18 @@ class Trainer {
     if (resumed_ && p && p["config_file"]) return p["config_file"].as<std::string>();
     return cfg_.file;
   }
+  // The --set overrides the run started with (a resumed run: from its provenance).
+  std::vector<std::string> provenance_overrides() const {
+    const YAML::Node p = cfg_.node["provenance"];
+    if (resumed_ && p && p["overrides"] && p["overrides"].IsSequence()) {
+      std::vector<std::string> v;
+      for (const auto& o : p["overrides"])
+        if (o.IsScalar()) v.push_back(o.Scalar());
+      v.insert(v.end(), cfg_.overrides.begin(), cfg_.overrides.end());  // a resume's own --set changes
+      return v;
+    }
+    return cfg_.overrides;
+  }
 
   void build() {
     if (cfg_.agent.is_tabular() && cfg_.prior.demonstrations > 0)
@@ -684,6 +696,7 @@ class Trainer {
     YAML::Node resolved = to_yaml(cfg_);
     resolved["provenance"]["git_revision"] = git_revision();
     resolved["provenance"]["config_file"] = provenance_file();
+    for (const auto& o : provenance_overrides()) resolved["provenance"]["overrides"].push_back(o);
     YAML::Emitter em;
     em << resolved;
     write_file_atomic(fs::path(res_.dir) / "config.resolved.yaml", std::string(em.c_str()) + "\n");
@@ -771,7 +784,11 @@ class Trainer {
     const double cell = env_->world().map.resolution;
     const EpisodeRow& lastrow = res_.rows.back();
     nlohmann::json j;
+    j["schema_version"] = 1;
     j["config_file"] = provenance_file();
+    // The variant: which config with which overrides (agent alone says ddpg for every DDPG variant).
+    j["config_name"] = fs::path(provenance_file()).stem().string();
+    j["overrides"] = provenance_overrides();
     j["world"] = cfg_.world;
     j["agent"] = cfg_.agent.type;
     j["seed"] = cfg_.seed;
@@ -825,8 +842,24 @@ class Trainer {
 
 RunResult run_training(const RunConfig& cfg, const RunOptions& opt) {
   const std::string stem = fs::path(cfg.file).stem().string();
-  const std::string dir =
-      !opt.out_dir.empty() ? opt.out_dir : "runs/" + stem + "__seed" + std::to_string(cfg.seed) + "__" + timestamp();
+  std::string dir = opt.out_dir;
+  if (dir.empty()) {
+    // runs/<config>__seed<N>__<digest of the resolved config>__<time>, claimed with an atomic
+    // mkdir: two runs of one config and seed started in the same second (two --set values in
+    // parallel) get different folders, the digest telling configurations apart, a suffix the rest.
+    char digest[20];
+    std::snprintf(digest, sizeof digest, "%08llx", static_cast<unsigned long long>(hash64(canonical_yaml(cfg)) & 0xffffffffULL));
+    const std::string base = "runs/" + stem + "__seed" + std::to_string(cfg.seed) + "__" + digest + "__" + timestamp();
+    std::error_code ec;
+    fs::create_directories("runs", ec);
+    if (ec) throw InputError("runs: cannot create the folder for run folders (" + ec.message() + "); give --out");
+    for (int k = 1; dir.empty(); ++k) {
+      const std::string d = k == 1 ? base : base + "-" + std::to_string(k);
+      if (fs::create_directory(d, ec)) dir = d;
+      else if (ec) throw InputError(d + ": cannot create run folder (" + ec.message() + ")");
+      RLNAV_CHECK(k < 100000);
+    }
+  }
   Trainer t(cfg, dir, opt);
   t.start();
   return t.run();

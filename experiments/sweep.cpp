@@ -283,13 +283,10 @@ SweepSpec load_sweep_spec(const std::string& file) {
   const YAML::Node seeds = y.raw("seeds");
   if (seeds.IsSequence()) {
     for (std::size_t i = 0; i < seeds.size(); ++i) {
-      long long v = -1;
-      try {
-        v = seeds[i].as<long long>();
-      } catch (const YAML::Exception&) {
-      }
-      if (v < 0) throw InputError(y.where("seeds", i) + ": expected a non-negative integer");
-      s.seeds.push_back(static_cast<std::uint64_t>(v));
+      std::uint64_t v = 0;
+      if (!seeds[i].IsScalar() || !parse_uint64(seeds[i].Scalar(), v))
+        throw InputError(y.where("seeds", i) + ": expected an integer in 0..18446744073709551615");
+      s.seeds.push_back(v);
     }
   } else if (seeds.IsMap()) {
     const YamlReader sr = y.child("seeds");

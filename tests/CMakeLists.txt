@@ -10,11 +10,14 @@ function(rlnav_test path)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE RLNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              RLNAV_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  # The label is the folder, dotted (sim.sensors, experiments.paper); ctest -L takes a regex, so
+  # `ctest -L '^sim'` runs every sim test (README, "Checks"). A LABEL argument is appended.
+  get_filename_component(dir ${path} DIRECTORY)
+  string(REPLACE "/" "." label ${dir})
   if(T_LABEL)
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS ${T_LABEL})
-  else()
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+    set(label "${label}.${T_LABEL}")
   endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS ${label})
 endfunction()
 
 rlnav_test(core/rng_test rlnav::core)
@@ -52,6 +55,7 @@ rlnav_test(experiments/metrics_test rlnav::experiments)
 rlnav_test(experiments/checkpoint_test rlnav::experiments)
 rlnav_test(experiments/run_test rlnav::experiments)
 rlnav_test(experiments/stats_test rlnav::experiments)
+rlnav_test(experiments/progress_test rlnav::experiments)
 rlnav_test(experiments/reproduce_test rlnav::experiments)
 rlnav_test(experiments/sweep_test rlnav::experiments)
 add_dependencies(experiments_sweep_test rlnav)
@@ -72,6 +76,6 @@ rlnav_test(experiments/film_test rlnav::experiments)
 # The Python module (README, "Python"), with Debian's interpreter and pytest.
 if(RLNAV_BUILD_PYTHON)
   add_test(NAME python_rlnav COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
-  set_tests_properties(python_rlnav PROPERTIES TIMEOUT 600
+  set_tests_properties(python_rlnav PROPERTIES TIMEOUT 600 LABELS python
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;RLNAV_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
 endif()

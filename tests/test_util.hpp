@@ -57,8 +57,14 @@ inline std::string source_dir() { return RLNAV_SOURCE_DIR; }
 // Under AddressSanitizer everything runs about ten times slower: tests that train several
 // whole runs in child processes run in the Release pass only.
 inline bool under_sanitizer() {
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(__SANITIZE_ADDRESS__)  // gcc
   return true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)  // clang
+  return true;
+#else
+  return false;
+#endif
 #else
   return false;
 #endif

@@ -15,7 +15,8 @@ struct TriMesh {
   Eigen::Vector3f max() const;
 };
 
-// InputError naming the file when it cannot be read or holds no triangles.
+// InputError naming the file when it cannot be read or holds no triangles, or when assimp crashes
+// or hangs on it: assimp runs in a forked child process (mesh.cpp says why).
 TriMesh load_mesh(const std::string& file, const Eigen::Vector3f& scale = Eigen::Vector3f::Ones());
 
 }  // namespace rlnav

@@ -56,23 +56,36 @@ static std::string line_of(const YAML::Node& n) {
 }
 
 YamlReader::YamlReader(YAML::Node node, std::string file, std::string prefix)
-    : node_(std::move(node)), file_(std::move(file)), prefix_(std::move(prefix)) {
+    : YamlReader(std::move(node), std::move(file), std::move(prefix), nullptr) {}
+
+YamlReader::YamlReader(YAML::Node node, std::string file, std::string prefix, Overrides overrides)
+    : node_(std::move(node)), file_(std::move(file)), prefix_(std::move(prefix)), overrides_(std::move(overrides)) {
   if (!node_.IsMap())
-    throw InputError(file_ + line_of(node_) + ": " + (prefix_.empty() ? "document" : "key '" + prefix_ + "'") +
+    throw InputError(place(prefix_, node_) + ": " + (prefix_.empty() ? "document" : "key '" + prefix_ + "'") +
                      ": expected a mapping of keys");
+}
+
+// "file:line", or the override a value came from.
+std::string YamlReader::place(const std::string& full, const YAML::Node& n) const {
+  if (overrides_)
+    for (auto it = overrides_->rbegin(); it != overrides_->rend(); ++it) {  // the last override of a key wins
+      const std::string& k = it->first;
+      if (full == k || full.rfind(k + ".", 0) == 0 || full.rfind(k + "[", 0) == 0) return "--set " + it->second;
+    }
+  return file_ + line_of(n);
 }
 
 std::string YamlReader::where(const std::string& key) const {
   const std::string full = prefix_.empty() ? key : prefix_ + "." + key;
   const YAML::Node n = node_[key];
-  return file_ + (n.IsDefined() ? line_of(n) : line_of(node_)) + ": key '" + full + "'";
+  return place(full, n.IsDefined() ? n : node_) + ": key '" + full + "'";
 }
 
 std::string YamlReader::where(const std::string& key, std::size_t index) const {
   const std::string full = (prefix_.empty() ? key : prefix_ + "." + key) + "[" + std::to_string(index) + "]";
   const YAML::Node n = node_[key];
   const YAML::Node e = n.IsDefined() && n.IsSequence() && index < n.size() ? n[index] : n;
-  return file_ + (e.IsDefined() ? line_of(e) : line_of(node_)) + ": key '" + full + "'";
+  return place(full, e.IsDefined() ? e : node_) + ": key '" + full + "'";
 }
 
 void YamlReader::fail(const std::string& key, const std::string& what) const {
@@ -127,6 +140,27 @@ double YamlReader::get_double(const std::string& key, double fallback) const {
   return has(key) ? get_double(key) : fallback;
 }
 long long YamlReader::get_int(const std::string& key) const { return as_int(need(key), where(key)); }
+std::uint64_t YamlReader::get_uint64(const std::string& key, std::uint64_t fallback) const {
+  if (!has(key)) return fallback;
+  const YAML::Node n = need(key);
+  std::uint64_t v = 0;
+  if (!n.IsScalar() || !parse_uint64(n.Scalar(), v))
+    fail(key, "expected an integer in 0..18446744073709551615, got '" + (n.IsScalar() ? n.Scalar() : std::string("a collection")) + "'");
+  return v;
+}
+
+bool parse_uint64(const std::string& text, std::uint64_t& out) {
+  if (text.empty() || text.size() > 20) return false;
+  std::uint64_t v = 0;
+  for (char c : text) {
+    if (c < '0' || c > '9') return false;
+    const auto d = static_cast<std::uint64_t>(c - '0');
+    if (v > (UINT64_MAX - d) / 10) return false;
+    v = v * 10 + d;
+  }
+  out = v;
+  return true;
+}
 long long YamlReader::get_int(const std::string& key, long long fallback) const {
   return has(key) ? get_int(key) : fallback;
 }
@@ -155,7 +189,7 @@ std::vector<double> YamlReader::get_doubles(const std::string& key, std::size_t 
 }
 
 YamlReader YamlReader::child(const std::string& key) const {
-  return YamlReader(need(key), file_, prefix_.empty() ? key : prefix_ + "." + key);
+  return YamlReader(need(key), file_, prefix_.empty() ? key : prefix_ + "." + key, overrides_);
 }
 
 std::vector<YamlReader> YamlReader::children(const std::string& key) const {
@@ -163,7 +197,7 @@ std::vector<YamlReader> YamlReader::children(const std::string& key) const {
   if (!n.IsSequence()) fail(key, "expected a list");
   std::vector<YamlReader> out;
   const std::string base = prefix_.empty() ? key : prefix_ + "." + key;
-  for (std::size_t i = 0; i < n.size(); ++i) out.emplace_back(n[i], file_, base + "[" + std::to_string(i) + "]");
+  for (std::size_t i = 0; i < n.size(); ++i) out.emplace_back(n[i], file_, base + "[" + std::to_string(i) + "]", overrides_);
   return out;
 }
 
@@ -174,7 +208,7 @@ void YamlReader::finish() const {
     const std::string k = it->first.Scalar();
     if (!used_.count(k)) {
       const std::string full = prefix_.empty() ? k : prefix_ + "." + k;
-      throw InputError(file_ + line_of(it->first) + ": unknown key '" + full + "'");
+      throw InputError(place(full, it->first) + ": unknown key '" + full + "'");
     }
   }
 }

@@ -4,6 +4,9 @@
 #include <yaml-cpp/yaml.h>
 
 #include <array>
+#include <memory>
+#include <utility>
+#include <cstdint>
 #include <optional>
 #include <set>
 #include <string>
@@ -14,16 +17,25 @@ namespace rlnav {
 // Parses a YAML document from a file; InputError with the file and line on a syntax error.
 YAML::Node load_yaml_file(const std::string& file);
 
+// Decimal digits only, 0..18446744073709551615; false for anything else (signs, overflow).
+bool parse_uint64(const std::string& text, std::uint64_t& out);
+
 class YamlReader {
  public:
   // `prefix` is the dotted key of `node` within the file ("" for the root).
   YamlReader(YAML::Node node, std::string file, std::string prefix = "");
+  // Dotted key -> "--set key=value": values from overrides are reported as the override, not as
+  // a line of the file (which they are not on).
+  using Overrides = std::shared_ptr<const std::vector<std::pair<std::string, std::string>>>;
+  YamlReader(YAML::Node node, std::string file, std::string prefix, Overrides overrides);
 
   bool has(const std::string& key) const;
   double get_double(const std::string& key) const;
   double get_double(const std::string& key, double fallback) const;
   long long get_int(const std::string& key) const;
   long long get_int(const std::string& key, long long fallback) const;
+  // The whole range of a seed, 0..2^64-1 (get_int stops at 2^63-1).
+  std::uint64_t get_uint64(const std::string& key, std::uint64_t fallback) const;
   bool get_bool(const std::string& key) const;
   bool get_bool(const std::string& key, bool fallback) const;
   std::string get_string(const std::string& key) const;
@@ -52,6 +64,8 @@ class YamlReader {
   std::string file_;
   std::string prefix_;
   mutable std::set<std::string> used_;
+  Overrides overrides_;
+  std::string place(const std::string& full, const YAML::Node& n) const;
   YAML::Node need(const std::string& key) const;
 };
 

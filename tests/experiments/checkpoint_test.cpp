@@ -100,6 +100,18 @@ TEST(Checkpoint, RefusesMissingTruncatedCorruptedAndOtherVersions) {
   EXPECT_FALSE(is_full_checkpoint(f));
 }
 
+// The fuzzer's helper: sealing a written checkpoint's payload again gives the same file.
+TEST(Checkpoint, SealingAPayloadReproducesTheFile) {
+  const auto d = test::temp_dir();
+  const auto l = learner(100);
+  const std::string f = (d / "ck.bin").string();
+  write_checkpoint(f, sections(), l);
+  const std::string good = bytes(f);
+  EXPECT_EQ(seal_checkpoint(std::string_view(good).substr(40)), good);
+  test::write(d / "sealed.bin", seal_checkpoint("garbage that is no section"));
+  expect_input_error((d / "sealed.bin").string(), "corrupted");
+}
+
 // A write that fails (here: the file-size limit a full disk or quota acts like) throws and
 // leaves the previous checkpoint byte for byte, with no temp file.
 TEST(Checkpoint, AFailedWriteLeavesThePreviousCheckpoint) {

@@ -56,6 +56,25 @@ TEST(RunConfig, OverridesAreTypedAndValidated) {
   EXPECT_NE(error_of(paper("grid_q_learning.yaml"), {"agent=3"}).find("mapping"), std::string::npos);
   EXPECT_NE(error_of(paper("grid_improved_ddpg.yaml"), {"agent.noise.kind=pink"}).find("gaussian or ou"),
             std::string::npos);
+  // A bad value from --set is reported as that override, not as a line of the file it is not on;
+  // the file's own keys keep their lines.
+  const std::string e = error_of(paper("grid_q_learning.yaml"), {"agent.alpha=0.5", "agent.gamma=abc"});
+  EXPECT_NE(e.find("--set agent.gamma=abc: key 'agent.gamma'"), std::string::npos) << e;
+  EXPECT_EQ(e.find(".yaml:1"), std::string::npos) << e;
+  const std::string n = error_of(paper("grid_improved_ddpg.yaml"), {"agent.noise={kind: pink}"});
+  EXPECT_NE(n.find("--set agent.noise={kind: pink}: key 'agent.noise.kind'"), std::string::npos) << n;
+  EXPECT_NE(error_of(paper("grid_q_learning.yaml"), {"agent.colour=red"}).find("--set agent.colour=red"), std::string::npos);
+}
+
+// Seeds cover 0..2^64-1 exactly (a signed parse used to stop at 2^63-1 and fold every larger
+// seed into one); anything else is refused.
+TEST(RunConfig, SeedsUseTheWholeUint64Range) {
+  for (const char* s : {"9223372036854775807", "9223372036854775808", "9223372036854775809", "18446744073709551615"})
+    EXPECT_EQ(load_run_config(paper("grid_q_learning.yaml"), {std::string("seed=") + s}).seed, std::stoull(s)) << s;
+  for (const char* s : {"18446744073709551616", "-1", "1.5", "0x10", "[1]"})
+    EXPECT_NE(error_of(paper("grid_q_learning.yaml"), {std::string("seed=") + s}).find("0..18446744073709551615"),
+              std::string::npos)
+        << s;
 }
 
 TEST(RunConfig, MissingWorldAndBadFile) {

@@ -120,6 +120,11 @@ TEST_F(RunTest, CheckpointIntervalThinsCheckpointsWithoutChangingResults) {
   EXPECT_THROW(load_run_config(config(kQ, 30), {"train.checkpoint_interval_s=-1"}), InputError);
   // summary.json splits the env steps: training, demonstrations, tests; steps to converge.
   const auto j = nlohmann::json::parse(read_text_file(d / "every" / "summary.json"));
+  // The variant is named: the config and its overrides, kept in config.resolved.yaml's provenance.
+  EXPECT_EQ(j["schema_version"], 1);
+  EXPECT_EQ(j["config_name"], "c");
+  EXPECT_EQ(j["overrides"], (std::vector<std::string>{"train.checkpoint_every=5", "train.checkpoint_interval_s=0"}));
+  EXPECT_NE(read_text_file(d / "every" / "config.resolved.yaml").find("train.checkpoint_every=5"), std::string::npos);
   EXPECT_EQ(j["demonstration_steps"], 0);
   EXPECT_EQ(j["test_steps"], 0);
   EXPECT_EQ(j["steps_to_converge"].get<long long>(), ra.metrics.steps_to_converge);

@@ -15,6 +15,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <thread>
 
 #include "core/fs.hpp"
@@ -201,6 +202,43 @@ TEST(Cli, RunPrintsTheFolder) {
   EXPECT_EQ(r.status, 0) << r.out;
   EXPECT_NE(r.out.find("run folder"), std::string::npos);
   EXPECT_TRUE(std::filesystem::exists(d / "r" / "summary.json"));
+}
+
+// --seed takes 0..2^64-1 exactly: the largest seeds stay distinct; out of range is exit 2.
+TEST(Cli, SeedsAboveTwoToTheSixtyThirdStayDistinct) {
+  const auto d = rlnav::test::temp_dir();
+  const std::string cfg = src + "/experiments/paper/grid_q_learning.yaml --quiet --set train.episodes=2";
+  for (const char* s : {"9223372036854775808", "18446744073709551615"}) {
+    const auto r = rlnav("run " + cfg + " --seed " + s + " --out " + (d / s).string());
+    ASSERT_EQ(r.status, 0) << r.out;
+    EXPECT_NE(rlnav::read_text_file(d / s / "config.resolved.yaml").find(std::string("seed: ") + s), std::string::npos) << s;
+  }
+  for (const char* s : {"18446744073709551616", "-1", "abc"}) {
+    const auto r = rlnav("run " + cfg + " --seed " + s + " --out " + (d / "bad").string());
+    EXPECT_EQ(r.status, 2) << s << r.out;
+    EXPECT_NE(r.out.find("--seed"), std::string::npos) << r.out;
+  }
+  EXPECT_EQ(rlnav("sense --world " + src + "/worlds/paper30.yaml --seed 18446744073709551616").status, 2);
+}
+
+// Default run folders: three runs of one config and seed started together get three folders;
+// another --set value gets another digest in its name.
+TEST(Cli, DefaultRunFoldersNeverCollide) {
+  const auto d = rlnav::test::temp_dir();
+  const std::string run = std::string(RLNAV_BINARY_DIR) + "/bin/rlnav run " + src +
+                          "/experiments/paper/grid_q_learning.yaml --quiet --set train.episodes=3";
+  const std::string cmd = "cd '" + d.string() + "' && (" + run + " & " + run + " & " + run + " & " + run +
+                          " --set agent.alpha=0.5 & wait) > /dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  std::set<std::string> names, digests;
+  for (const auto& e : std::filesystem::directory_iterator(d / "runs")) {
+    names.insert(e.path().filename().string());
+    EXPECT_TRUE(std::filesystem::exists(e.path() / "summary.json")) << e.path();
+    const std::string n = e.path().filename().string();  // grid_q_learning__seed0__<digest>__<time>[-k]
+    digests.insert(n.substr(std::string("grid_q_learning__seed0__").size(), 8));
+  }
+  EXPECT_EQ(names.size(), 4u);
+  EXPECT_EQ(digests.size(), 2u);
 }
 
 TEST(Cli, EvalAGridAndAPhysicsCheckpoint) {

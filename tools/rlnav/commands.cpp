@@ -28,6 +28,13 @@ namespace rlnav::cli {
 
 namespace fs = std::filesystem;
 
+// --seed: the whole uint64 range, exactly (a long long option saturated every seed >= 2^63 to one).
+static std::uint64_t seed_arg(const std::string& text) {
+  std::uint64_t v = 0;
+  if (!parse_uint64(text, v)) throw InputError("--seed " + text + ": expected an integer in 0..18446744073709551615");
+  return v;
+}
+
 static std::string cell_str(CellXY c) { return "(" + std::to_string(c.x) + ", " + std::to_string(c.y) + ")"; }
 
 static void print_map_summary(const GridMap& m) {
@@ -252,7 +259,7 @@ int sense(const SenseArgs& a) {
     if (!world->map.free(c)) throw InputError("--pose " + a.pose + ": not in a free cell of " + a.world);
     sim.reset({xyz[0], xyz[1], xyz[2]});
   }
-  SensorSuite sensors(sim, sc, static_cast<std::uint64_t>(a.seed));
+  SensorSuite sensors(sim, sc, seed_arg(a.seed));
   Perception perception(sensors, sim);
   nlohmann::json j;
   const LaserScan& s = sensors.lidar();
@@ -370,7 +377,7 @@ int run(const RunArgs& a) {
     }
   } else {
     std::vector<std::string> sets = a.sets;
-    if (a.seed >= 0) sets.push_back("seed=" + std::to_string(a.seed));
+    if (!a.seed.empty()) sets.push_back("seed=" + std::to_string(seed_arg(a.seed)));
     const auto cfg = exp::load_run_config(a.config, sets);
     opt.out_dir = a.out;
     r = exp::run_training(cfg, opt);
@@ -392,7 +399,8 @@ int eval(const EvalArgs& a) {
   auto r = exp::load_checkpoint(a.checkpoint, a.worlds, a.random_pairs);
   const auto t0 = std::chrono::steady_clock::now();
   const std::string rec_dir = a.record > 0 ? (fs::path(a.checkpoint).parent_path() / "eval_recordings").string() : "";
-  const exp::EvalSummary s = exp::evaluate(*r.env, *r.learner, a.episodes, static_cast<std::uint64_t>(a.seed), r.cfg,
+  const std::uint64_t seed = seed_arg(a.seed);
+  const exp::EvalSummary s = exp::evaluate(*r.env, *r.learner, a.episodes, seed, r.cfg,
                                            rec_dir, a.record);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   nlohmann::json j;
@@ -400,7 +408,7 @@ int eval(const EvalArgs& a) {
   j["tier"] = r.cfg.tier;
   j["worlds"] = r.cfg.worlds;
   j["random_pairs"] = a.random_pairs;
-  j["seed"] = a.seed;
+  j["seed"] = seed;
   j["episodes"] = s.episodes;
   j["successes"] = s.successes;
   j["success_rate"] = s.success_rate;

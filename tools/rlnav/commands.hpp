@@ -19,7 +19,7 @@ struct PlanArgs {
 int plan(const PlanArgs& a);
 struct RunArgs {
   std::string config, out, resume;
-  long long seed = -1;
+  std::string seed;  // empty: the config's; parsed by seed_arg (0..2^64-1)
   std::vector<std::string> sets;
   bool quiet = false, allow_config_change = false;
 };
@@ -28,7 +28,7 @@ struct EvalArgs {
   std::string checkpoint;
   std::vector<std::string> worlds;
   int episodes = 100, record = 0;
-  long long seed = 0;
+  std::string seed = "0";
   bool random_pairs = false, json = false;
 };
 int eval(const EvalArgs& a);
@@ -62,7 +62,7 @@ int drive(const DriveArgs& a);
 struct SenseArgs {
   std::string world, pose, noise = "on", robot;
   std::vector<std::string> package_path;
-  long long seed = 0;
+  std::string seed = "0";
   bool json = false;
 };
 int sense(const SenseArgs& a);

@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
   sns->add_option("--world", sa.world, "World file (its robot: and sensors: keys)")->required();
   sns->add_option("--pose", sa.pose, "Robot pose X,Y,YAW (m, m, rad; default: the world's start)");
   sns->add_option("--noise", sa.noise, "Sensor noise: on or off")->check(CLI::IsMember({"on", "off"}));
-  sns->add_option("--seed", sa.seed, "Seed of the noise streams")->check(CLI::NonNegativeNumber);
+  sns->add_option("--seed", sa.seed, "Seed of the noise streams (0..2^64-1)");
   sns->add_option("--robot", sa.robot, "URDF instead of the world's robot");
   sns->add_option("--package-path", sa.package_path, "Folder containing ROS packages for package:// URIs (repeatable)");
   sns->add_flag("--json", sa.json, "One line of JSON: lidar, ultrasonic, imu, encoders, pose, state");
@@ -80,7 +80,7 @@ int main(int argc, char** argv) {
                                      "an error) exactly as if it had not stopped");
   run_config->excludes(run_resume);
   run->add_option("--out", ra.out, "Run folder (default runs/<config>__seed<N>__<time>)")->excludes(run_resume);
-  run->add_option("--seed", ra.seed, "Seed (overrides the config's seed)")->check(CLI::NonNegativeNumber)->excludes(run_resume);
+  run->add_option("--seed", ra.seed, "Seed (overrides the config's seed; 0..2^64-1)")->excludes(run_resume);
   run->add_option("--set", ra.sets, "Override a config key: key.path=value (repeatable)");
   run->add_flag("--allow-config-change", ra.allow_config_change,
                 "With --resume and --set: continue with changed settings (recorded in resume_changes.log)");
@@ -91,7 +91,7 @@ int main(int argc, char** argv) {
   evl->add_option("checkpoint", ea.checkpoint, "RUN_DIR/checkpoint.bin (read with the run folder's config)")->required();
   evl->add_option("--world", ea.worlds, "Evaluate on these worlds instead of the run's (repeatable)");
   evl->add_option("--episodes", ea.episodes, "Test episodes (default 100)")->check(CLI::Range(1, 1000000));
-  evl->add_option("--seed", ea.seed, "Test-set seed (default 0)")->check(CLI::NonNegativeNumber);
+  evl->add_option("--seed", ea.seed, "Test-set seed (default 0; 0..2^64-1)");
   evl->add_flag("--random-pairs", ea.random_pairs, "Random start/goal pairs (physics tier)");
   evl->add_option("--record", ea.record, "Record the first K episodes into RUN_DIR/eval_recordings/")
       ->check(CLI::Range(0, 1000000));

@@ -36,4 +36,35 @@ TEST(Mesh, BadFiles) {
                InputError);
 }
 
+static std::string error_of(const std::string& file) {
+  try {
+    load_mesh(file);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// Found by tests/fuzz/fuzz_mesh: an ASCII PLY on which assimp's importer never returns, and an
+// STL on whose error path it leaks. assimp runs in a child process, so the first is refused after
+// the time limit and the second leaks nothing here; a crash of the child is refused too.
+TEST(Mesh, AssimpHangsCrashesAndLeaksAreRefusedNotFatal) {
+  const std::string reg = test::source_dir() + "/tests/fuzz/regressions/";
+  ::setenv("RLNAV_MESH_TIMEOUT_S", "2", 1);
+  EXPECT_NE(error_of(reg + "mesh_hang.ply").find("did not finish in 2 s"), std::string::npos) << error_of(reg + "mesh_hang.ply");
+  ::unsetenv("RLNAV_MESH_TIMEOUT_S");
+  EXPECT_NE(error_of(reg + "mesh_leak.stl").find("mesh_leak.stl"), std::string::npos);
+  ::setenv("RLNAV_FAULT_MESH_CRASH", "1", 1);
+  const std::string crash = error_of(test::source_dir() + "/robots/turtlebot3_burger/meshes/wheel.obj");
+  ::unsetenv("RLNAV_FAULT_MESH_CRASH");
+  EXPECT_NE(crash.find("crashed on this file (signal "), std::string::npos) << crash;  // 11, or 6 under ASan
+  // Indices and hierarchy are checked on what assimp returns: a face past the vertices is refused.
+  const auto d = test::temp_dir();
+  const std::string ply = test::write(d / "bad_index.ply",
+                                      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                                      "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+                                      "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n");
+  EXPECT_NE(error_of(ply), "");
+}
+
 }  // namespace rlnav

@@ -1,0 +1,30 @@
+agent.gamma=0.9
+train.episodes=3
+
+%%
+world: w.yaml
+# TD3 (Fujimoto et al. 2018), the strong modern baseline: DDPG's settings plus twin critics,
+# target policy smoothing and a delayed actor; no a priori knowledge.
+seed: 0
+agent:
+  type: td3
+  hidden: 64
+  actor_lr: 0.00003           # low rates: higher ones learn faster, then forget (seed sweep in README)
+  critic_lr: 0.0003
+  gamma: 0.97
+  tau: 0.01
+  batch: 64
+  buffer: 100000
+  warmup: 256
+  updates_per_step: 1
+  action_l2: 0.1              # keeps the tanh actor out of saturation (README, "DDPG on the grid")
+  policy_noise: 0.2
+  noise_clip: 0.5
+  policy_delay: 2
+  replay: {kind: uniform}
+  noise: {kind: gaussian, sigma: 0.3}
+  epsilon: {schedule: fixed, value: 0.0}
+reward: {goal: 10.0, collision: -10.0, step: -0.1, shaping: false}
+prior: {filter_illegal: false, demonstrations: 0}
+train:
+  episodes: 200
