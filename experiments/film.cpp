@@ -65,7 +65,7 @@ EpisodeRecord drive_episode(const std::string& world_file, const std::string& ur
   const auto world = load_world(world_file);
   const auto robot = load_world_robot(*world, urdf, package_path_opt);
   if (!std::isfinite(v) || !std::isfinite(omega)) throw InputError("--cmd: V and OMEGA must be finite");
-  if (!std::isfinite(seconds) || seconds <= 0 || seconds > 1e5) throw InputError("--seconds: must be in (0, 1e5]");
+  check_drive_seconds(*world, seconds);
   PhysicsSim sim(world, robot);
   EpisodeRecord r;
   r.tier = "physics";

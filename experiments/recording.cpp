@@ -143,14 +143,17 @@ EpisodeRecord load_record(const std::string& file) {
 std::vector<Frame> to_frames(const EpisodeRecord& r, bool overlay) {
   std::vector<Frame> frames;
   frames.reserve(r.robot_poses.size());
+  auto trail = std::make_shared<std::vector<Eigen::Vector2d>>();
+  trail->reserve(r.robot_poses.size());
+  for (const auto& p : r.robot_poses) trail->emplace_back(p.x, p.y);
   double ret = 0;
   for (std::size_t i = 0; i < r.robot_poses.size(); ++i) {
     if (i > 0) ret += r.rewards[i - 1];
     Frame f;
     f.robot = r.robot_poses[i];
     f.obstacles = r.obstacles[i];
-    f.trail.reserve(i + 1);
-    for (std::size_t k = 0; k <= i; ++k) f.trail.emplace_back(r.robot_poses[k].x, r.robot_poses[k].y);
+    f.shared_trail = trail;
+    f.trail_count = i + 1;
     if (r.has_lidar) {
       f.has_lidar = true;
       const Eigen::Isometry3d X = planar_to_3d(f.robot);

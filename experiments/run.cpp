@@ -67,8 +67,22 @@ std::unique_ptr<agent::Learner> make_learner(const RunConfig& cfg, const EnvSpec
     if (spec.num_states <= 0 || spec.num_actions <= 0)
       throw InputError(cfg.file + ": key 'agent.type': " + cfg.agent.type + " needs a tabular env (the " + spec.tier +
                        " tier has none)");
-    return std::make_unique<agent::TabularLearner>(spec.num_states, spec.num_actions, cfg.agent.tabular, seed);
+    // Sizes are checked before anything is allocated (README, "Limits").
+    if (spec.num_states * spec.num_actions > kMaxTabularEntries)
+      throw InputError(cfg.file + ": key 'env.tabular_state': " + std::to_string(spec.num_states) + " states x " +
+                       std::to_string(spec.num_actions) + " actions exceed the Q-table limit of " +
+                       std::to_string(kMaxTabularEntries) + " entries (the moving obstacles' motion repeats only " +
+                       "after many steps; tabular_state: cell, or simpler speed ratios)");
+    return std::make_unique<agent::TabularLearner>(static_cast<int>(spec.num_states), spec.num_actions, cfg.agent.tabular, seed);
   }
+  // The replay buffer holds s, a, r, s2 and flags per transition as floats (plus PER's tree).
+  const double floats = 2.0 * static_cast<double>(spec.observation.size()) + static_cast<double>(spec.action.size()) + 3.0;
+  const double bytes = static_cast<double>(cfg.agent.ddpg.buffer) * (floats * 4.0 + 16.0);
+  if (bytes > kMaxReplayBytes)
+    throw InputError(cfg.file + ": key 'agent.buffer': " + std::to_string(cfg.agent.ddpg.buffer) + " transitions of " +
+                     std::to_string(spec.observation.size()) + "-float observations take " +
+                     std::to_string(static_cast<long long>(bytes / (1 << 20))) + " MiB; the limit is " +
+                     std::to_string(static_cast<long long>(kMaxReplayBytes / (1 << 20))) + " MiB");
   return agent::make_ddpg(spec.observation.size(), spec.action.size(), cfg.agent.ddpg, seed);
 }
 

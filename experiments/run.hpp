@@ -46,6 +46,9 @@ struct RunResult {
 
 // The env a run config describes (grid or physics tier), built once and reset per episode.
 std::unique_ptr<Env> make_env(const RunConfig& cfg);
+// Limits checked before a learner allocates (README, "Limits").
+inline constexpr long long kMaxTabularEntries = 200'000'000;  // states x actions: 1.6 GB of Q-values
+inline constexpr double kMaxReplayBytes = 8.0 * (1ull << 30);  // the replay buffer
 // The learner for an env: tabular from its state and action counts, DDPG/TD3 from its boxes.
 std::unique_ptr<agent::Learner> make_learner(const RunConfig& cfg, const EnvSpec& spec);
 // The recorder of a run's episodes on `env`.

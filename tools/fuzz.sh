@@ -38,9 +38,15 @@ run)
   for t in ${*:-$ALL}; do
     mkdir -p "$B/corpus/$t"
     echo "== fuzz_$t, $secs s"
+    log="$B/findings/$t.log"
     # shellcheck disable=SC2046
     "$B/bin/fuzz_$t" -max_total_time="$secs" $LIMITS $(dict "$t") -print_final_stats=1 \
-      -artifact_prefix="$B/findings/$t-" "$B/corpus/$t" "tests/fuzz/corpus/$t" 2>&1 | tail -25
+      -artifact_prefix="$B/findings/$t-" "$B/corpus/$t" "tests/fuzz/corpus/$t" > "$log" 2>&1 || true
+    # The summary: executions, coverage (edges) and features at the end, and any finding.
+    execs=$(grep -o 'stat::number_of_executed_units: [0-9]*' "$log" | tail -1 | grep -o '[0-9]*$' || echo 0)
+    cov=$(grep -o 'cov: [0-9]* ft: [0-9]*' "$log" | tail -1 || true)
+    echo "fuzz_$t: $execs executions, $cov"
+    grep -E 'ERROR|Test unit written|fuzz finding' "$log" || true
   done
   ;;
 check)

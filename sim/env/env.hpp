@@ -32,7 +32,7 @@ struct Box {
 struct EnvSpec {
   std::string tier;        // "grid" | "physics"
   Box observation, action;
-  int num_states = 0;      // tabular state count; 0 when the env has none
+  long long num_states = 0;  // tabular state count; 0 when the env has none (cells x phases can be large)
   int num_actions = 0;     // discrete action count; 0 when the env has none
   double control_dt = 0;   // seconds of the world per step
 };

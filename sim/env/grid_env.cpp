@@ -64,8 +64,8 @@ GridEnv::GridEnv(std::shared_ptr<const World> world, GridRewardConfig reward, Ta
   spec_.control_dt = world_->control_dt;
 }
 
-int GridEnv::num_states() const {
-  const int cells = static_cast<int>(world_->map.cells.size());
+long long GridEnv::num_states() const {
+  const auto cells = static_cast<long long>(world_->map.cells.size());
   return tabular_ == TabularState::Cell ? cells : cells * schedule_.num_phases();
 }
 

@@ -54,7 +54,7 @@ class GridEnv final : public Env {
   // Moves the robot to a free cell without stepping time (tests, policy maps).
   TimeStep place(CellXY cell);
 
-  int num_states() const;
+  long long num_states() const;
   int num_actions() const { return 8; }
   int feature_dim() const { return static_cast<int>(feature_names().size()); }
   static const std::vector<std::string>& feature_names();

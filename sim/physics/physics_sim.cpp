@@ -152,6 +152,15 @@ struct PhysicsSim::Impl {
   }
 };
 
+void check_drive_seconds(const World& world, double seconds, const std::string& option) {
+  if (!std::isfinite(seconds) || seconds <= 0) throw InputError(option + ": must be a positive number of seconds");
+  const double steps = seconds / world.physics_dt;
+  if (steps > static_cast<double>(kMaxDrivePhysicsSteps))
+    throw InputError(option + " " + std::to_string(seconds) + ": " + std::to_string(static_cast<long long>(steps)) +
+                     " physics steps at the world's " + std::to_string(static_cast<long long>(std::llround(1.0 / world.physics_dt))) +
+                     " Hz; the limit is " + std::to_string(kMaxDrivePhysicsSteps) + " (" + world.file + ")");
+}
+
 std::shared_ptr<const RobotModel> load_world_robot(const World& world, const std::string& override_urdf,
                                                    const std::vector<std::string>& package_path_opt) {
   const std::string urdf = override_urdf.empty() ? world.robot : override_urdf;

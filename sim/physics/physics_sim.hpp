@@ -46,6 +46,12 @@ struct PhysicsOptions {
 
 // The robot the physics tier drives in `world`: its `robot:` URDF, or `override_urdf` when given;
 // InputError when there is neither.
+// `--seconds` of a constant-command drive (rlnav drive, render --cmd) is bounded in work, not only
+// in simulated time: a fast physics rate makes each simulated second cost more (README, "Limits").
+inline constexpr long long kMaxDrivePhysicsSteps = 2'000'000;
+// InputError naming the option when `seconds` is not finite and positive or needs more physics steps.
+void check_drive_seconds(const World& world, double seconds, const std::string& option = "--seconds");
+
 std::shared_ptr<const RobotModel> load_world_robot(const World& world, const std::string& override_urdf,
                                                    const std::vector<std::string>& package_path_opt);
 

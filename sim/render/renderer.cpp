@@ -341,9 +341,15 @@ const Image& Renderer::render(const Frame& f) {
   Batch& d = g.dynamic;
   d.clear();
   const float res = static_cast<float>(world_->map.resolution);
-  if (f.trail.size() > 1) {
+  if (f.trail_size() > 1) {
     d.begin_part(palette::trail, false);
-    add_ribbon(d.data, f.trail, std::max(0.02f, 0.12f * res), 0.008f);
+    if (f.shared_trail) {
+      const std::vector<Eigen::Vector2d> t(f.shared_trail->begin(),
+                                           f.shared_trail->begin() + static_cast<std::ptrdiff_t>(f.trail_size()));
+      add_ribbon(d.data, t, std::max(0.02f, 0.12f * res), 0.008f);
+    } else {
+      add_ribbon(d.data, f.trail, std::max(0.02f, 0.12f * res), 0.008f);
+    }
     d.end_part();
   }
   if (f.has_lidar && !f.lidar.ranges.empty()) {

@@ -3,7 +3,9 @@
 // cylinders and URDF meshes, the colours, the lighting formula and the cameras. Tests use the
 // same functions to know where and in which colour a thing must appear.
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <array>
+#include <memory>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -24,7 +26,12 @@ struct LidarView {
 struct Frame {
   PlanarPose robot;
   std::vector<PlanarPose> obstacles;
-  std::vector<Eigen::Vector2d> trail;  // robot positions so far (metres)
+  std::vector<Eigen::Vector2d> trail;  // robot positions so far (metres), or, when shared_trail is set,
+  // the first trail_count points of one trail shared by all frames of an episode (to_frames): a
+  // long episode's frames then hold its trail once instead of once per frame (memory n, not n^2).
+  std::shared_ptr<const std::vector<Eigen::Vector2d>> shared_trail;
+  std::size_t trail_count = 0;
+  std::size_t trail_size() const { return shared_trail ? std::min(trail_count, shared_trail->size()) : trail.size(); }
   bool has_lidar = false;
   LidarView lidar;
   std::string text;                    // overlay at the top left; empty: none

@@ -60,6 +60,7 @@ struct SensorConfig {
   ImuConfig imu;
   UltrasonicConfig ultrasonic;
   EncoderConfig encoders;
+  std::string imu_rate_where = "sensors.imu.rate_hz";  // "file:line: key ..." for messages
 };
 
 // The world file's optional `sensors:` section (strict keys; InputError with file:line).

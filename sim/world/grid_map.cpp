@@ -1,6 +1,8 @@
 #include "sim/world/grid_map.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <sstream>
 
@@ -10,6 +12,15 @@
 
 namespace rlnav {
 
+// A character for a message: itself when printable, else its byte value (a UTF-8 BOM, a tab).
+static std::string printable(char c) {
+  const auto u = static_cast<unsigned char>(c);
+  if (u >= 0x20 && u < 0x7f) return "'" + std::string(1, c) + "'";
+  char b[16];
+  std::snprintf(b, sizeof b, "byte 0x%02X", u);
+  return b;
+}
+
 std::size_t GridMap::count(Cell kind) const {
   std::size_t n = 0;
   for (Cell c : cells) n += (c == kind);
@@ -17,8 +28,12 @@ std::size_t GridMap::count(Cell kind) const {
 }
 
 CellXY GridMap::cell_at(double wx, double wy) const {
-  return {static_cast<int>(std::floor((wx - origin_x) / resolution)),
-          static_cast<int>(std::floor((wy - origin_y) / resolution))};
+  // Far outside any map (or not a number): a cell outside it, never an int overflow.
+  auto index = [](double v) {
+    const double f = std::floor(v);
+    return f >= -1e9 && f <= 1e9 ? static_cast<int>(f) : -1000000000;
+  };
+  return {index((wx - origin_x) / resolution), index((wy - origin_y) / resolution)};
 }
 
 GridMap parse_ascii_map(const std::string& text, const std::string& source) {
@@ -41,16 +56,22 @@ GridMap parse_ascii_map(const std::string& text, const std::string& source) {
     rows.push_back(r);
   }
   if (rows.empty()) throw InputError(source + ": map has no rows");
+  // Sizes are checked before the grid is allocated.
+  for (const auto& [ln, s] : rows)
+    if (s.size() != rows[0].second.size())
+      throw InputError(source + ":" + std::to_string(ln) + ": row has " + std::to_string(s.size()) +
+                       " cells, expected " + std::to_string(rows[0].second.size()) + " (rows must have equal length)");
+  const auto width = static_cast<long long>(rows[0].second.size()), height = static_cast<long long>(rows.size());
+  if (width > kMaxMapSide || height > kMaxMapSide || width * height > kMaxMapCells)
+    throw InputError(source + ": map of " + std::to_string(width) + " x " + std::to_string(height) + " cells exceeds the limit (" +
+                     std::to_string(kMaxMapCells) + " cells, sides up to " + std::to_string(kMaxMapSide) + ")");
   GridMap m;
   m.source = source;
-  m.width = static_cast<int>(rows[0].second.size());
-  m.height = static_cast<int>(rows.size());
+  m.width = static_cast<int>(width);
+  m.height = static_cast<int>(height);
   m.cells.assign(static_cast<std::size_t>(m.width) * m.height, Cell::Free);
   for (int r = 0; r < m.height; ++r) {
     const auto& [ln, s] = rows[r];
-    if (static_cast<int>(s.size()) != m.width)
-      throw InputError(source + ":" + std::to_string(ln) + ": row has " + std::to_string(s.size()) +
-                       " cells, expected " + std::to_string(m.width) + " (rows must have equal length)");
     const int y = m.height - 1 - r;
     for (int x = 0; x < m.width; ++x) {
       Cell c = Cell::Free;
@@ -66,8 +87,8 @@ GridMap parse_ascii_map(const std::string& text, const std::string& source) {
           m.goal = CellXY{x, y};
           break;
         default:
-          throw InputError(source + ":" + std::to_string(ln) + ": column " + std::to_string(x + 1) +
-                           ": unknown character '" + std::string(1, s[x]) + "' (expected # . S G)");
+          throw InputError(source + ":" + std::to_string(ln) + ": column " + std::to_string(x + 1) + ": unknown character " +
+                           printable(s[x]) + " (expected # . S G)");
       }
       m.cells[static_cast<std::size_t>(y) * m.width + x] = c;
     }
@@ -108,6 +129,9 @@ struct PgmReader {
 
 }  // namespace
 
+static GridMap read_pgm_map(const std::string& yaml_file, const std::string& ifile, double res,
+                            const std::vector<double>& origin, bool negate, double occ, double fre);
+
 GridMap load_ros_map(const std::string& yaml_file) {
   YamlReader y(load_yaml_file(yaml_file), yaml_file);
   const std::string image = y.get_string("image");
@@ -134,6 +158,16 @@ GridMap load_ros_map(const std::string& yaml_file) {
   std::filesystem::path img = image;
   if (img.is_relative()) img = std::filesystem::path(yaml_file).parent_path() / img;
   const std::string ifile = img.string();
+  // An image error names the chain: this YAML, then the image (whose path starts the message).
+  try {
+    return read_pgm_map(yaml_file, ifile, res, origin, negate, occ, fre);
+  } catch (const InputError& e) {
+    throw InputError(yaml_file + ": image " + e.what());
+  }
+}
+
+static GridMap read_pgm_map(const std::string& yaml_file, const std::string& ifile, double res,
+                            const std::vector<double>& origin, bool negate, double occ, double fre) {
   const std::string d = read_text_file(ifile);
   if (d.size() < 2 || d[0] != 'P' || (d[1] != '5' && d[1] != '2'))
     throw InputError(ifile + ": bad PGM header: expected magic P5 or P2");
@@ -142,8 +176,16 @@ GridMap load_ros_map(const std::string& yaml_file) {
   const long long w = r.token(), h = r.token(), maxval = r.token();
   if (w <= 0 || h <= 0) throw InputError(ifile + ": bad PGM header: non-positive size");
   if (maxval <= 0 || maxval > 65535) throw InputError(ifile + ": bad PGM header: maxval must be 1..65535");
-  if (w * h > 100000000LL) throw InputError(ifile + ": image too large");
+  if (w > kMaxMapSide || h > kMaxMapSide || w * h > kMaxMapCells)
+    throw InputError(ifile + ": image of " + std::to_string(w) + " x " + std::to_string(h) + " pixels exceeds the limit (" +
+                     std::to_string(kMaxMapCells) + " cells, sides up to " + std::to_string(kMaxMapSide) + ")");
   const std::size_t n = static_cast<std::size_t>(w * h);
+  // The header's size is checked against the data before anything is allocated for it: a
+  // pixel takes at least one byte (binary) or two characters (ASCII, with its separator).
+  const std::size_t rest = d.size() - std::min(d.size(), r.pos + (binary ? 1 : 0));  // binary: one whitespace first
+  if (binary ? n > rest : n > rest / 2 + 1)
+    throw InputError(ifile + ": truncated pixel data: the header promises " + std::to_string(w) + " x " + std::to_string(h) +
+                     " pixels, the file has " + std::to_string(rest) + " bytes after it");
   std::vector<int> px(n);
   if (binary) {
     if (r.pos >= d.size() || !std::isspace(static_cast<unsigned char>(d[r.pos])))

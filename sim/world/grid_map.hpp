@@ -51,6 +51,11 @@ struct GridMap {
   }
 };
 
+// Limits for every map (README, "Limits"): what a 2-D navigation study needs, and what keeps a
+// file from making the tool allocate without bound.
+inline constexpr long long kMaxMapSide = 16384;        // cells
+inline constexpr long long kMaxMapCells = 50'000'000;  // width x height
+
 // ASCII grid: '#' occupied, '.' free, 'S' start, 'G' goal; ';' comment lines. Resolution 1, origin 0.
 GridMap load_ascii_map(const std::string& file);
 GridMap parse_ascii_map(const std::string& text, const std::string& source);

@@ -1,6 +1,7 @@
 #include "sim/world/world.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 
@@ -35,10 +36,21 @@ std::vector<CellXY> line_cells(CellXY a, CellXY b) {
 
 static std::string cell_str(CellXY c) { return "(" + std::to_string(c.x) + ", " + std::to_string(c.y) + ")"; }
 
+static std::string number_text(double d) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.17g", d);
+  return b;
+}
+
 static CellXY read_cell(const YamlReader& r, const std::string& key, const std::string& what) {
   const auto v = r.get_doubles(key, 2);
-  for (double d : v)
+  for (double d : v) {
     if (d != std::floor(d)) r.fail(key, what + " cells must be whole numbers");
+    // Checked before the cast: the message shows the value given, not a wrapped int.
+    if (std::abs(d) > static_cast<double>(kMaxMapSide))
+      r.fail(key, what + " cell " + number_text(d) + " is outside any map (sides are at most " +
+                      std::to_string(kMaxMapSide) + " cells)");
+  }
   return {static_cast<int>(v[0]), static_cast<int>(v[1])};
 }
 
@@ -70,7 +82,11 @@ std::shared_ptr<const World> load_world(const std::string& file) {
   auto resolve = [&](const std::string& p) { return fs::path(p).is_relative() ? (dir / p).string() : p; };
 
   w->map_file = resolve(y.get_string("map"));
-  w->map = load_map(w->map_file);
+  try {
+    w->map = load_map(w->map_file);
+  } catch (const InputError& e) {
+    throw InputError(y.where("map") + ": " + e.what());  // the chain: world, map, image
+  }
   const bool ascii = fs::path(w->map_file).extension() == ".txt";
   if (ascii) {
     if (!y.has("cell_size")) y.fail("cell_size", "missing (required for ASCII maps: metres per cell)");
@@ -101,7 +117,7 @@ std::shared_ptr<const World> load_world(const std::string& file) {
   w->goal_radius = y.get_double("goal_radius", 0.2);
   if (w->goal_radius <= 0) y.fail("goal_radius", "must be positive");
   const long long ms = y.get_int("max_steps", 400);
-  if (ms <= 0 || ms > 100000000) y.fail("max_steps", "must be in 1..100000000");
+  if (ms <= 0 || ms > kMaxEpisodeSteps) y.fail("max_steps", "must be in 1.." + std::to_string(kMaxEpisodeSteps));
   w->max_steps = static_cast<int>(ms);
   if (y.has("time_limit_s")) {
     w->time_limit_s = y.get_double("time_limit_s");
@@ -126,6 +142,10 @@ std::shared_ptr<const World> load_world(const std::string& file) {
     w->substeps = static_cast<int>(std::round(n));
     p.finish();
   }
+  if (w->time_limit_s / w->control_dt > static_cast<double>(kMaxEpisodeSteps))
+    y.fail(y.has("time_limit_s") ? "time_limit_s" : "physics", "an episode of " + std::to_string(w->time_limit_s) + " s is " +
+                                  std::to_string(static_cast<long long>(w->time_limit_s / w->control_dt)) +
+                                  " control steps; the limit is " + std::to_string(kMaxEpisodeSteps));
   if (y.has("dynamic_obstacles")) {
     for (const YamlReader& o : y.children("dynamic_obstacles")) {
       DynamicObstacleSpec d;
@@ -144,6 +164,8 @@ std::shared_ptr<const World> load_world(const std::string& file) {
         if (!wps[i].IsSequence() || wps[i].size() != 2) throw InputError(wh + ": expected [x, y]");
         const double fx = YamlReader::as_double(wps[i][0], wh), fy = YamlReader::as_double(wps[i][1], wh);
         if (fx != std::floor(fx) || fy != std::floor(fy)) throw InputError(wh + ": cells must be whole numbers");
+        if (std::abs(fx) > static_cast<double>(kMaxMapSide) || std::abs(fy) > static_cast<double>(kMaxMapSide))
+          throw InputError(wh + ": [" + number_text(fx) + ", " + number_text(fy) + "] is outside the map");
         const CellXY c{static_cast<int>(fx), static_cast<int>(fy)};
         if (!m.free(c)) throw InputError(wh + ": " + cell_str(c) + " is outside the map or not free");
         if (!d.waypoints.empty())

@@ -40,6 +40,10 @@ struct World {
   double time_limit() const { return time_limit_s > 0 ? time_limit_s : max_steps * control_dt; }
 };
 
+// An episode's length in control steps (grid max_steps; physics time_limit_s / control_dt): its
+// actions are kept for resume and its recording in memory (README, "Limits").
+inline constexpr long long kMaxEpisodeSteps = 1'000'000;
+
 std::shared_ptr<const World> load_world(const std::string& file);
 
 // Cells of the 8-connected straight line from a to b, both included (Bresenham).

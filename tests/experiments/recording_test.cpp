@@ -120,7 +120,11 @@ TEST_F(RecordingTest, GridEpisodeRecordsEveryStep) {
   EXPECT_NEAR(r.ranges[0][0], 0.375, 1e-6);
   const auto frames = to_frames(r);
   ASSERT_EQ(frames.size(), 5u);
-  EXPECT_EQ(frames[4].trail.size(), 5u);
+  EXPECT_EQ(frames[4].trail_size(), 5u);
+  EXPECT_EQ(frames[2].trail_size(), 3u);
+  // One trail for the episode, not a copy per frame (a long drive grew as its length squared).
+  EXPECT_EQ(frames[0].shared_trail.get(), frames[4].shared_trail.get());
+  EXPECT_TRUE(frames[4].trail.empty());
   EXPECT_NE(frames[2].text.find("STEP 2/4"), std::string::npos);
   EXPECT_TRUE(frames[0].has_lidar);
 }

@@ -131,6 +131,37 @@ TEST_F(RunTest, CheckpointIntervalThinsCheckpointsWithoutChangingResults) {
   EXPECT_LE(j["steps_to_converge"].get<long long>(), j["total_steps"].get<long long>());
 }
 
+// Learner sizes are checked before anything is allocated: a replay buffer of 1e8 transitions and a
+// Q-table of cells x obstacle phases beyond the limits are exit-2 errors naming the key.
+TEST_F(RunTest, LearnerSizesAreBoundedBeforeAllocating) {
+  const auto big = load_run_config(config("  type: ddpg\n  buffer: 100000000\n", 2));
+  try {
+    make_learner(big, make_env(big)->spec());
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("agent.buffer': 100000000 transitions"), std::string::npos) << e.what();
+  }
+  // Four looping obstacles whose periods (1000, 3000, 7000, 11000 steps) combine to 231,000 phases.
+  std::string rows;
+  for (int y = 0; y < 12; ++y) rows += std::string(12, '.') + "\n";
+  test::write(d / "open.txt", rows);
+  test::write(d / "slow.yaml", "map: open.txt\ncell_size: 0.25\nstart: {cell: [0, 0]}\ngoal: {cell: [11, 11]}\n"
+                               "dynamic_obstacles:\n"
+                               "  - {speed_ratio: 0.998, waypoints: [[5, 5], [6, 5]], loop: true}\n"
+                               "  - {speed_ratio: 0.998, waypoints: [[1, 3], [4, 3]], loop: true}\n"
+                               "  - {speed_ratio: 0.998, waypoints: [[2, 6], [9, 6]], loop: true}\n"
+                               "  - {speed_ratio: 0.998, waypoints: [[0, 9], [11, 9]], loop: true}\n");
+  const auto slow = load_run_config(test::write(d / "s.yaml", "world: slow.yaml\nseed: 1\nagent:\n" + std::string(kQ) +
+                                                                  "train:\n  episodes: 2\n"));
+  try {
+    make_learner(slow, make_env(slow)->spec());
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("env.tabular_state"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("exceed the Q-table limit of 200000000"), std::string::npos) << e.what();
+  }
+}
+
 TEST_F(RunTest, QLearningSolvesASmallMaze) {
   RunOptions o;
   o.quiet = true;

@@ -123,6 +123,19 @@ TEST(Cli, CheckValidatesTheSensorsSection) {
   const auto ok = rlnav("check " + src + "/worlds/paper30.yaml");
   EXPECT_EQ(ok.status, 0);
   EXPECT_NE(ok.out.find("robot turtlebot3_burger"), std::string::npos) << ok.out;
+  // What `sense` refuses, `check` refuses: a lidar frame the robot lacks, an IMU rate that does not
+  // divide the physics rate (named with its file and line).
+  const std::string base = "map: " + src + "/worlds/paper30.txt\ncell_size: 0.25\nstart: {cell: [2, 2]}\n"
+                           "goal: {cell: [26, 2]}\nrobot: " + src + "/robots/turtlebot3_burger/turtlebot3_burger.urdf\n";
+  const auto frame = rlnav("check " + rlnav::test::write(d / "f.yaml", base + "sensors: {lidar: {frame: no_such_link}}\n"));
+  EXPECT_EQ(frame.status, 2);
+  EXPECT_NE(frame.out.find("no link 'no_such_link'"), std::string::npos) << frame.out;
+  const std::string imu = rlnav::test::write(d / "i.yaml", base + "sensors:\n  imu: {rate_hz: 70}\n");
+  const auto rate = rlnav("check " + imu);
+  EXPECT_EQ(rate.status, 2);
+  EXPECT_NE(rate.out.find(imu + ":7: key 'sensors.imu.rate_hz': 70 Hz must divide the physics rate"), std::string::npos)
+      << rate.out;
+  EXPECT_EQ(rlnav("sense --world " + imu).status, 2);
 }
 
 TEST(Cli, DriveIntoAWall) {
@@ -131,6 +144,22 @@ TEST(Cli, DriveIntoAWall) {
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["contact"], "wall");
   EXPECT_GT(j["x"].get<double>(), 0.25);  // the west wall's face at x = 0.25 m
+}
+
+// --seconds bounds the work, not only simulated time: 1000 s at a 10 kHz physics rate is refused at
+// once (it used to run for 13 minutes), naming the limit.
+TEST(Cli, DriveSecondsAreBoundedInPhysicsSteps) {
+  const auto d = rlnav::test::temp_dir();
+  const std::string w = rlnav::test::write(d / "fast.yaml", "map: " + src + "/worlds/paper30.txt\ncell_size: 0.25\n"
+                                           "start: {cell: [2, 2]}\ngoal: {cell: [26, 2]}\nrobot: " + src +
+                                           "/robots/turtlebot3_burger/turtlebot3_burger.urdf\nphysics: {rate_hz: 10000}\n");
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto r = rlnav("drive --world " + w + " --cmd 0.1,0 --seconds 1000");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.out.find("10000000 physics steps at the world's 10000 Hz; the limit is 2000000"), std::string::npos) << r.out;
+  EXPECT_EQ(rlnav("render --world " + w + " --cmd 0.1,0 --seconds 1000 --out " + (d / "x.mp4").string()).status, 2);
+  EXPECT_EQ(rlnav("drive --world " + w + " --cmd 0.1,0 --seconds -1").status, 2);
+  (void)t0;
 }
 
 TEST(Cli, CheckSummarisesAndRejects) {
@@ -158,6 +187,10 @@ TEST(Cli, PlanJsonAndNoPath) {
   const auto n = rlnav("plan --map " + (d / "split.txt").string() + " --start 0,0 --goal 4,0");
   EXPECT_EQ(n.status, 3);
   EXPECT_NE(n.out.find("no path"), std::string::npos);
+  // A YAML file that is a scalar is bad input (exit 2 naming it), not a yaml-cpp failure.
+  const auto sc = rlnav("plan --map " + rlnav::test::write(d / "scalar.yaml", "hello\n") + " --start 0,0 --goal 1,0");
+  EXPECT_EQ(sc.status, 2) << sc.out;
+  EXPECT_NE(sc.out.find("scalar.yaml: expected a mapping"), std::string::npos) << sc.out;
 }
 
 TEST(Cli, PlanOnTheRosMap) {
@@ -306,6 +339,10 @@ TEST(Cli, RenderARecordedEpisodeAndACheckpoint) {
   EXPECT_EQ(c.status, 0) << c.out;
   EXPECT_NE(c.out.find("at 12 fps (grid greedy"), std::string::npos) << c.out;
   // An episode that was not recorded names those that were.
+  // Stray files in recordings/ (a user's notes, a copy) are not recordings and break nothing.
+  rlnav::test::write(std::filesystem::path(run) / "recordings" / "train_abc.json", "{}");
+  rlnav::test::write(std::filesystem::path(run) / "recordings" / "train_000010.json.bak", "{}");
+  rlnav::test::write(std::filesystem::path(run) / "recordings" / "notes.txt", "mine");
   const auto u = rlnav("render " + run + " --episode 3 --out " + (d / "x.mp4").string());
   EXPECT_EQ(u.status, 2);
   EXPECT_NE(u.out.find("recorded: 2, 4, 6"), std::string::npos) << u.out;
@@ -328,6 +365,20 @@ TEST(Cli, RenderBadInputExitsTwo) {
   ::unsetenv("RLNAV_FFMPEG");
   EXPECT_EQ(m.status, 2);
   EXPECT_NE(m.out.find("ffmpeg not found"), std::string::npos) << m.out;
+  // Another mode's options are refused, not ignored.
+  const auto rb = rlnav("render /nonexistent --episode 1 --robot x.urdf" + out);
+  EXPECT_EQ(rb.status, 2);
+  EXPECT_NE(rb.out.find("--robot is for --cmd"), std::string::npos) << rb.out;
+  const auto ev = rlnav("render --world " + w + " --cmd 0.2,0 --seconds 1 --eval" + out);
+  EXPECT_EQ(ev.status, 2);
+  EXPECT_NE(ev.out.find("--eval is for a run folder"), std::string::npos) << ev.out;
+  EXPECT_EQ(rlnav("render --checkpoint /nonexistent/checkpoint.bin --robot x.urdf" + out).status, 2);
+  // --frames into a folder holding an earlier render's frames: refused, nothing deleted.
+  rlnav::test::write(d / "frames" / "frame_000000.png", "old");
+  const auto fr = rlnav("render --world " + w + " --cmd 0.2,0 --seconds 1 --frames " + (d / "frames").string());
+  EXPECT_EQ(fr.status, 2);
+  EXPECT_NE(fr.out.find("already holds frames"), std::string::npos) << fr.out;
+  EXPECT_EQ(rlnav::read_text_file(d / "frames" / "frame_000000.png"), "old");
 }
 
 // ---- Signals and resume through the binary.

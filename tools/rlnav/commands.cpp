@@ -148,10 +148,12 @@ int check(const std::vector<std::string>& files, const std::vector<std::string>&
       std::printf("  physics %g Hz, control step %g s; sensor noise %s\n", 1.0 / w->physics_dt, w->control_dt,
                   sc.noise ? "on" : "off");
       if (!w->robot.empty()) {
-        RobotLoadOptions ro;
-        ro.package_path = rlnav::package_path(package_path);
-        const RobotModel r = load_robot(w->robot, ro);
-        std::printf("  robot %s (%s)\n", r.name.c_str(), w->robot.c_str());
+        // Every validation `sense`, `drive` and the physics tier run: the robot, then the sensors
+        // on it (frames the robot must have, the IMU rate against the physics rate).
+        const auto r = load_world_robot(*w, "", package_path);
+        const PhysicsSim sim(w, r);
+        const SensorSuite sensors(sim, sc, 0);
+        std::printf("  robot %s (%s)\n", r->name.c_str(), w->robot.c_str());
       }
     } else if (n["agent"]) {
       const auto c = exp::load_run_config(f);
@@ -215,8 +217,13 @@ std::pair<double, double> parse_double_pair(const std::string& s, const std::str
 int plan(const PlanArgs& a) {
   GridMap m;
   const std::string ext = fs::path(a.map).extension().string();
-  if ((ext == ".yaml" || ext == ".yml") && !load_yaml_file(a.map)["image"]) m = load_world(a.map)->map;
-  else m = load_map(a.map);
+  if (ext == ".yaml" || ext == ".yml") {
+    const YAML::Node n = load_yaml_file(a.map);
+    if (!n.IsMap()) throw InputError(a.map + ": expected a mapping of keys (a world or a map_server map)");
+    m = n["image"] ? load_map(a.map) : load_world(a.map)->map;
+  } else {
+    m = load_map(a.map);
+  }
   const auto [sx, sy] = parse_int_pair(a.start, "--start");
   const auto [gx, gy] = parse_int_pair(a.goal, "--goal");
   const CellXY s{sx, sy}, g{gx, gy};
@@ -293,7 +300,7 @@ int drive(const DriveArgs& a) {
   const auto world = load_world(a.world);
   auto robot = load_world_robot(*world, a.robot, a.package_path);
   const auto [v, omega] = parse_double_pair(a.cmd, "--cmd");
-  if (!std::isfinite(a.seconds) || a.seconds < 0 || a.seconds > 1e6) throw InputError("--seconds: must be in [0, 1e6]");
+  if (a.seconds != 0) check_drive_seconds(*world, a.seconds);  // 0: place the robot, print its pose
   PhysicsSim sim(world, robot);
   const long long n = std::llround(a.seconds / world->control_dt);
   Contacts seen;
@@ -466,6 +473,21 @@ int render(const RenderArgs& a) {
   check_frame_size(a.width, a.height);  // before any simulation, so a bad size fails at once
   if (a.fps < 0 || a.fps > 1000 || !std::isfinite(a.fps)) throw InputError("--fps: must be in (0, 1000]");
   if (a.camera != "top" && a.camera != "chase") throw InputError("--camera '" + a.camera + "': expected top or chase");
+  // Options of another mode are refused, not ignored.
+  if (!from_cmd && !a.robot.empty())
+    throw InputError("render: --robot is for --cmd (a run folder's or checkpoint's episode keeps its own robot)");
+  if (!from_run && a.eval) throw InputError("render: --eval is for a run folder's recorded episodes");
+  if (from_cmd && a.episode >= 0) throw InputError("render --cmd: --episode is for a run folder");
+  // Frames of an earlier render would mix with this one's: refused (files are never deleted).
+  if (!a.frames.empty() && fs::is_directory(a.frames)) {
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(a.frames, ec)) {
+      const std::string n = e.path().filename().string();
+      if (n.rfind("frame_", 0) == 0 && e.path().extension() == ".png")
+        throw InputError("--frames " + a.frames + ": already holds frames (" + n +
+                         "); choose an empty folder or remove them");
+    }
+  }
   exp::EpisodeRecord rec;
   if (from_run) {
     if (a.episode < 0) throw InputError("render " + a.run_dir + ": --episode N is required");
@@ -476,16 +498,21 @@ int render(const RenderArgs& a) {
     std::snprintf(name, sizeof name, "%s_%06lld.json", a.eval ? "eval" : "train", a.episode);
     const fs::path file = dir / name;
     if (!fs::exists(file)) {
-      std::vector<std::string> have;
+      // Only names the recorder writes (train_NNNNNN.json); anything else there is not a recording.
+      std::vector<std::uint64_t> have;
       std::error_code ec;
+      const std::string prefix = a.eval ? "eval_" : "train_";
       if (fs::is_directory(dir))
         for (const auto& e : fs::directory_iterator(dir, ec)) {
           const std::string n = e.path().filename().string();
-          if (n.rfind(a.eval ? "eval_" : "train_", 0) == 0) have.push_back(std::to_string(std::stoll(n.substr(n.find('_') + 1))));
+          std::uint64_t k = 0;
+          if (n.size() > prefix.size() + 5 && n.rfind(prefix, 0) == 0 && n.substr(n.size() - 5) == ".json" &&
+              parse_uint64(n.substr(prefix.size(), n.size() - prefix.size() - 5), k))
+            have.push_back(k);
         }
-      std::sort(have.begin(), have.end(), [](const std::string& x, const std::string& y) { return std::stoll(x) < std::stoll(y); });
+      std::sort(have.begin(), have.end());
       std::string list;
-      for (const auto& h : have) list += (list.empty() ? "" : ", ") + h;
+      for (const auto h : have) list += (list.empty() ? "" : ", ") + std::to_string(h);
       throw InputError(a.run_dir + ": episode " + std::to_string(a.episode) + (a.eval ? " (eval)" : "") +
                        " was not recorded; recorded: " + (list.empty() ? "none (see the run config's record: key)" : list));
     }

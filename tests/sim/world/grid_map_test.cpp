@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <functional>
 
 #include "core/error.hpp"
+#include "sim/world/world.hpp"
 #include "test_util.hpp"
 
 namespace rlnav {
@@ -102,6 +104,33 @@ TEST_F(RosMap, BadHeaderAndTruncatedData) {
   EXPECT_NE(error_of([&] { load_ros_map(yaml()); }).find("truncated"), std::string::npos);
   test::write(d / "m.pgm", "P5\n2 x\n255\n");
   EXPECT_NE(error_of([&] { load_ros_map(yaml()); }).find("header"), std::string::npos);
+}
+
+// A header promising a huge image is refused before anything is allocated for it, and an image
+// error names the chain: the world, the map YAML, then the image.
+TEST_F(RosMap, HeaderSizesAreCheckedFirstAndErrorsNameTheChain) {
+  test::write(d / "m.pgm", "P5\n5000 5000\n255\n" + std::string(16, 'x'));
+  const std::string big = error_of([&] { load_ros_map(yaml()); });
+  EXPECT_NE(big.find("the header promises 5000 x 5000 pixels, the file has 16 bytes"), std::string::npos) << big;
+  test::write(d / "m.pgm", "P5\n20000 2\n255\n");
+  EXPECT_NE(error_of([&] { load_ros_map(yaml()); }).find("exceeds the limit"), std::string::npos);
+  test::write(d / "m.pgm", "P7\n2 2\n255\n");
+  const std::string m = yaml();
+  const std::string w = test::write(d / "w.yaml", "map: m.yaml\nstart: {cell: [0, 0]}\ngoal: {cell: [1, 1]}\n");
+  const std::string chain = error_of([&] { load_map(w.substr(0, 0) + m); });
+  EXPECT_EQ(chain.rfind(m + ": image " + (d / "m.pgm").string() + ": bad PGM header", 0), 0u) << chain;
+  EXPECT_NE(error_of([&] { load_world(w); }).find("w.yaml:1: key 'map': " + m + ": image "), std::string::npos)
+      << error_of([&] { load_world(w); });
+}
+
+TEST(AsciiMap, SizesAreCheckedBeforeAllocatingAndBytesArePrintable) {
+  // A first row of 100,000 cells and a second of one: refused as ragged before any grid exists.
+  EXPECT_NE(error_of([] { parse_ascii_map(std::string(100000, '.') + "\n.\n", "m.txt"); }).find("m.txt:2: row has 1 cells"),
+            std::string::npos);
+  EXPECT_NE(error_of([] { parse_ascii_map(std::string(20000, '.') + "\n", "m.txt"); }).find("exceeds the limit"),
+            std::string::npos);
+  EXPECT_NE(error_of([] { parse_ascii_map("\xef\xbb\xbf..\n", "m.txt"); }).find("unknown character byte 0xEF"),
+            std::string::npos);
 }
 
 TEST_F(RosMap, BadYamlValues) {

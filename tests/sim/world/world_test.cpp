@@ -81,6 +81,29 @@ TEST_F(WorldFile, ValidationErrors) {
             std::string::npos);
 }
 
+// Episode lengths have a documented maximum, in control steps, whichever way they are given.
+TEST_F(WorldFile, EpisodeLengthsAreBounded) {
+  EXPECT_NE(error_of("map: m.txt\ncell_size: 1\nmax_steps: 2000000\n").find("max_steps': must be in 1..1000000"),
+            std::string::npos);
+  EXPECT_NE(error_of("map: m.txt\ncell_size: 1\ntime_limit_s: 1000000\n").find("10000000 control steps; the limit is 1000000"),
+            std::string::npos);
+  EXPECT_NE(error_of("map: m.txt\ncell_size: 1\ntime_limit_s: 2000\nphysics: {rate_hz: 1000, control_dt: 0.001}\n")
+                .find("2000000 control steps; the limit is 1000000"),
+            std::string::npos);
+  EXPECT_EQ(error_of("map: m.txt\ncell_size: 1\nmax_steps: 1000000\ntime_limit_s: 100000\n"), "");
+}
+
+// Found by tests/fuzz/fuzz_world: a cell coordinate beyond int was cast first (undefined, and the
+// message showed the wrapped value). Now the value given is named; far-off metres too.
+TEST_F(WorldFile, HugeCellCoordinatesAreNamedNotWrapped) {
+  const std::string e = error_of("map: m.txt\ncell_size: 0.25\nstart: {cell: [2222222222221, 1], yaw: 1.57}\n");
+  EXPECT_NE(e.find("cell 2222222222221 is outside any map"), std::string::npos) << e;
+  EXPECT_NE(error_of("map: m.txt\ncell_size: 1\ngoal: {xy: [1.0e300, 0]}\n").find("outside"), std::string::npos);
+  EXPECT_NE(error_of("map: m.txt\ncell_size: 1\ndynamic_obstacles:\n  - {speed_ratio: 0.5, waypoints: [[1.0e12, 0]]}\n")
+                .find("[1000000000000, 0] is outside the map"),
+            std::string::npos);
+}
+
 TEST_F(WorldFile, ClosingLoopSegmentThroughWallIsRejected) {
   test::write(d / "m3.txt", "S...\n.#..\n...G\n");
   // (0, 2) -> (2, 2) -> (2, 0) is clear, but closing back (2, 0) -> (0, 2) passes (1, 1).
