@@ -14,11 +14,12 @@ export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 export LSAN_OPTIONS=suppressions="$PWD/tools/lsan.supp"
 dict() { [ -f "tests/fuzz/$1.dict" ] && echo "-dict=tests/fuzz/$1.dict" || true; }
 # The sanitizer build (tools/run-tests.sh builds its unit tests here too): clang, ASan + UBSan,
-# libFuzzer instrumentation, -O1 -g1 (line numbers in reports, half the compile time of -O2 -g).
+# libFuzzer instrumentation, -O1 -g1 (line numbers in reports, half the compile time of -O2 -g);
+# linked with lld (an ASan test binary links in 0.6 s instead of 2.7 s with ld.bfd).
 configure() {
   CC=clang CXX=clang++ cmake -S . -B "$B" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DRLNAV_FUZZ=ON -DRLNAV_WERROR=ON \
-    -DRLNAV_BUILD_BENCH=OFF -DRLNAV_BUILD_PYTHON=OFF
+    -DRLNAV_BUILD_BENCH=OFF -DRLNAV_BUILD_PYTHON=OFF -DCMAKE_EXE_LINKER_FLAGS=-fuse-ld=lld
 }
 case "${1:-}" in
 configure)

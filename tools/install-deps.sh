@@ -4,7 +4,7 @@ set -eu
 PKGS="cmake make g++ pkg-config git libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev \
 libgtest-dev libgmock-dev libbenchmark-dev libbullet-dev liburdfdom-dev libassimp-dev libosmesa6-dev \
 libpng-dev ffmpeg python3 python3-matplotlib pybind11-dev python3-dev python3-numpy python3-pytest \
-clang libclang-rt-14-dev"
+clang libclang-rt-14-dev lld"
 missing=""
 for p in $PKGS; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"

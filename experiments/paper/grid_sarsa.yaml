@@ -8,4 +8,4 @@ agent:
   epsilon: {schedule: fixed, value: 0.2}   # paper: random action probability 0.2
 reward: {goal: 10.0, collision: -10.0, step: -0.1, shaping: false}
 train:
-  episodes: 200               # the same budget as every algorithm in the comparison
+  episodes: 200               # the paper's budget; experiments/sweeps/paper_grid.yaml gives each algorithm its own

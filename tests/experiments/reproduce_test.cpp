@@ -123,6 +123,30 @@ TEST(Reproduce, ASliceOfThePaperComparisonMatchesItsGoldenTable) {
                                             "regenerate the README's numbers";
 }
 
+// The physics comparison is the shipped sweep experiments/sweeps/paper_physics.yaml too: a slice
+// (two algorithms, one seed, two episodes, two test episodes) gives a sweep folder and the report.
+TEST(Reproduce, ThePhysicsComparisonRunsAsASweep) {
+  if (test::under_sanitizer()) GTEST_SKIP() << "physics runs in child processes: in the Release pass only";
+  if (!have_matplotlib()) GTEST_SKIP() << "python3-matplotlib not installed";
+  const auto d = test::temp_dir();
+  ReproduceOptions o;
+  o.seeds = 1;
+  o.jobs = 2;
+  o.episodes = 2;
+  o.eval_episodes = 2;
+  o.only = {"ddpg", "td3"};
+  o.rlnav_exe = std::string(RLNAV_BINARY_DIR) + "/bin/rlnav";
+  o.out = (d / "phys").string();
+  ASSERT_EQ(reproduce_physics(o), 0);
+  for (const char* f : {"manifest.json", "report.md", "comparison.csv", "trials/ddpg/seed0/summary.json",
+                        "trials/td3/seed0/eval_paper.json.log", "trials.csv"})
+    EXPECT_TRUE(fs::exists(d / "phys" / f)) << f;
+  const std::string csv = read_text_file(d / "phys" / "comparison.csv");
+  EXPECT_NE(csv.find("\nddpg,1,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\ntd3,1,"), std::string::npos) << csv;
+  EXPECT_EQ(read_text_file(d / "phys" / "report.md").find("improved_ddpg_no_"), std::string::npos);
+}
+
 TEST(Reproduce, RefusesAForeignFolderAndUnknownAlgorithms) {
   const auto d = test::temp_dir();
   test::write(d / "rep" / "notes.txt", "mine");
