@@ -963,6 +963,29 @@ void summarize_sweep(const std::string& dir) {
     }
   }
   write_file_atomic(fs::path(dir) / "curves.csv", cc.str());
+  // Performance profiles (Agarwal et al. 2021): per configuration, the fraction of its seeds whose
+  // final success exceeds tau, for tau = 0, 0.05, ..., 1, with a 95% stratified-bootstrap band.
+  std::ostringstream pc;
+  pc << "group,tau,fraction_above,ci_low,ci_high\n";
+  for (const auto& g : order) {
+    const std::vector<double>& v = success[g];
+    if (v.empty()) continue;
+    for (int k = 0; k <= 20; ++k) {
+      const double tau = k / 20.0;
+      const Interval f = stratified_bootstrap(
+          {v},
+          [tau](const std::vector<double>& x) {
+            double above = 0;
+            for (double y : x) above += y > tau;
+            return above / static_cast<double>(x.size());
+          },
+          ++bseed, 500);
+      pc << g << "," << num(tau) << "," << num(f.point) << "," << num(f.lo) << "," << num(f.hi) << "\n";
+    }
+  }
+  write_file_atomic(fs::path(dir) / "profiles.csv", pc.str());
+  md << "\n`profiles.csv`: performance profiles (Agarwal et al. 2021), the fraction of each configuration's seeds whose "
+        "final success exceeds tau = 0, 0.05, ..., 1, with 95% stratified-bootstrap bands.\n";
   const std::string python = find_python();
   const std::string plot = std::string(RLNAV_SOURCE_DIR) + "/tools/plot_sweep.py";
   std::error_code ec;

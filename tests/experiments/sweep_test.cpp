@@ -1,6 +1,8 @@
 #include "experiments/sweep.hpp"
 
 #include <gtest/gtest.h>
+
+#include <map>
 #include <stdlib.h>
 
 #include <fstream>
@@ -218,6 +220,28 @@ TEST(Sweep, AKilledSweepResumesToTheSameResults) {
   fs::remove(d / "cut" / "summary.md");
   summarize_sweep((d / "cut").string());
   EXPECT_EQ(read_text_file(d / "cut" / "summary.md"), before);
+  // Performance profiles: 21 thresholds per configuration, the fraction of seeds above each never
+  // rising with tau, none above 1.
+  const std::string prof = read_text_file(d / "cut" / "profiles.csv");
+  EXPECT_EQ(prof, read_text_file(d / "clean" / "profiles.csv"));
+  std::istringstream in(prof);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "group,tau,fraction_above,ci_low,ci_high");
+  std::map<std::string, std::vector<double>> by_group;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) f.push_back(c);
+    ASSERT_EQ(f.size(), 5u) << line;
+    by_group[f[0]].push_back(std::stod(f[2]));
+  }
+  ASSERT_FALSE(by_group.empty());
+  for (const auto& [g, v] : by_group) {
+    ASSERT_EQ(v.size(), 21u) << g;
+    for (std::size_t k = 1; k < v.size(); ++k) EXPECT_LE(v[k], v[k - 1]) << g;
+    EXPECT_EQ(v.back(), 0.0) << g;
+  }
 }
 
 }  // namespace rlnav::exp
