@@ -12,6 +12,9 @@ LIMITS="-rss_limit_mb=2048 -malloc_limit_mb=2048 -timeout=25"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:allocator_may_return_null=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 export LSAN_OPTIONS=suppressions="$PWD/tools/lsan.supp"
+# assimp hangs on many malformed meshes; the loader gives it 10 s in a child process, the fuzzer 2 s
+# (a hang costs its time limit, and each found one is a refused file, not a finding).
+export RLNAV_MESH_TIMEOUT_S="${RLNAV_MESH_TIMEOUT_S:-2}"
 dict() { [ -f "tests/fuzz/$1.dict" ] && echo "-dict=tests/fuzz/$1.dict" || true; }
 # The sanitizer build (tools/run-tests.sh builds its unit tests here too): clang, ASan + UBSan,
 # libFuzzer instrumentation, -O1 -g1 (line numbers in reports, half the compile time of -O2 -g);
