@@ -64,6 +64,21 @@ int open_regular(const std::filesystem::path& path, std::uint64_t max_bytes, str
 
 }  // namespace
 
+bool input_exists(const std::filesystem::path& path) {
+  std::error_code ec;
+  const bool e = std::filesystem::exists(path, ec);
+  if (ec) throw InputError(path.string() + ": " + ec.message());
+  return e;
+}
+
+bool input_is_directory(const std::filesystem::path& path) {
+  std::error_code ec;
+  const bool d = std::filesystem::is_directory(path, ec);
+  if (ec && ec != std::errc::no_such_file_or_directory && ec != std::errc::not_a_directory)
+    throw InputError(path.string() + ": " + ec.message());
+  return d;
+}
+
 void require_regular_file(const std::filesystem::path& path, std::uint64_t max_bytes) {
   struct stat st {};
   ::close(open_regular(path, max_bytes, st));

@@ -17,6 +17,12 @@ std::string read_text_file(const std::filesystem::path& path, std::uint64_t max_
 // The same checks without reading, for files a library opens itself (meshes through assimp).
 void require_regular_file(const std::filesystem::path& path, std::uint64_t max_bytes = kMaxInputBytes);
 
+// Whether a path a user gave exists (as anything); InputError naming it when the system cannot
+// tell (a name over NAME_MAX, a folder without search permission), never filesystem_error.
+bool input_exists(const std::filesystem::path& path);
+// The same for a folder.
+bool input_is_directory(const std::filesystem::path& path);
+
 // Writes through a temp file in the same folder, fsync, rename: readers see the old or the new
 // content, never a torn file (checkpoints, summaries).
 void write_file_atomic(const std::filesystem::path& path, const std::string& content);

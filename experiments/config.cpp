@@ -6,6 +6,7 @@
 #include <map>
 
 #include "core/error.hpp"
+#include "core/fs.hpp"
 #include "sim/world/yaml_reader.hpp"
 
 namespace rlnav::exp {
@@ -167,13 +168,22 @@ static AgentConfig parse_agent(const YamlReader& r) {
   return a;
 }
 
+// input_exists with the key's place named when the system cannot look the path up.
+static bool exists_at(const std::string& where, const std::string& path) {
+  try {
+    return input_exists(path);
+  } catch (const InputError& e) {
+    throw InputError(where + ": " + e.what());
+  }
+}
+
 static RunConfig parse_config(YAML::Node node, const std::string& file, const YamlReader::Overrides& overrides) {
   RunConfig c;
   c.file = file;
   YamlReader y(node, file, "", overrides);
   std::string world = y.get_string("world");
   if (fs::path(world).is_relative()) world = fs::absolute(fs::path(file).parent_path() / world).lexically_normal().string();
-  if (!fs::exists(world)) y.fail("world", "file not found: " + world);
+  if (!exists_at(y.where("world"), world)) y.fail("world", "file not found: " + world);
   c.world = world;
   const std::uint64_t seed = y.get_uint64("seed", 0);
   c.seed = static_cast<std::uint64_t>(seed);
@@ -200,7 +210,7 @@ static RunConfig parse_config(YAML::Node node, const std::string& file, const Ya
         if (!wl[i].IsScalar()) throw InputError(e.where("worlds", i) + ": expected a world file");
         std::string wf = wl[i].Scalar();
         if (fs::path(wf).is_relative()) wf = fs::absolute(fs::path(file).parent_path() / wf).lexically_normal().string();
-        if (!fs::exists(wf)) throw InputError(e.where("worlds", i) + ": file not found: " + wf);
+        if (!exists_at(e.where("worlds", i), wf)) throw InputError(e.where("worlds", i) + ": file not found: " + wf);
         c.worlds.push_back(wf);
       }
     }

@@ -1,11 +1,16 @@
 #include "experiments/film.hpp"
 
+#include <unistd.h>
+
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 
 #include "core/error.hpp"
+#include "core/fs.hpp"
 #include "sim/physics/physics_sim.hpp"
 #include "sim/render/video.hpp"
 
@@ -17,7 +22,7 @@ FilmResult film(const EpisodeRecord& r, const FilmOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   if (o.mp4.empty() && o.frames_dir.empty() && o.last_png.empty())
     throw InputError("nothing to write: give an MP4 file, a frames folder or both");
-  if (!fs::exists(r.world)) throw InputError("the recording's world " + r.world + " is not there any more");
+  if (!input_exists(r.world)) throw InputError("the recording's world " + r.world + " is not there any more");
   const auto world = load_world(r.world);
   std::shared_ptr<const RobotModel> robot;
   if (r.tier == "physics") {
@@ -33,13 +38,17 @@ FilmResult film(const EpisodeRecord& r, const FilmOptions& o) {
   // The renderer checks the size; ffmpeg is started before any frame is drawn, so a missing
   // one fails at once.
   Renderer renderer(world, robot, o.render);
-  std::unique_ptr<Mp4Writer> video;
-  if (!o.mp4.empty()) video = std::make_unique<Mp4Writer>(o.mp4, o.render.width, o.render.height, o.fps > 0 ? o.fps : r.fps);
+  // Every output checked before the first frame is drawn: a bad path costs no rendering.
+  if (!o.last_png.empty()) require_writable_output(o.last_png, ".png");
   if (!o.frames_dir.empty()) {
     std::error_code ec;
     fs::create_directories(o.frames_dir, ec);
     if (ec) throw InputError(o.frames_dir + ": cannot create (" + ec.message() + ")");
+    if (::access(o.frames_dir.c_str(), W_OK | X_OK) != 0)
+      throw InputError(o.frames_dir + ": the frames folder is not writable (" + std::strerror(errno) + ")");
   }
+  std::unique_ptr<Mp4Writer> video;
+  if (!o.mp4.empty()) video = std::make_unique<Mp4Writer>(o.mp4, o.render.width, o.render.height, o.fps > 0 ? o.fps : r.fps);
   FilmResult res;
   res.gl = renderer.gl_description();
   const auto frames = to_frames(r, o.overlay);

@@ -892,14 +892,14 @@ RunResult resume_training(const std::string& dir, const ResumeOptions& r, const 
 LoadedRun load_checkpoint(const std::string& checkpoint, const std::vector<std::string>& worlds, bool random_pairs) {
   const fs::path dir = fs::path(checkpoint).parent_path();
   const std::string cfg_file = (dir / "config.resolved.yaml").string();
-  if (!fs::exists(checkpoint)) throw InputError(checkpoint + ": checkpoint not found");
-  if (!fs::exists(cfg_file))
+  if (!input_exists(checkpoint)) throw InputError(checkpoint + ": checkpoint not found");
+  if (!input_exists(cfg_file))
     throw InputError(checkpoint + ": no config.resolved.yaml beside it (a checkpoint is read with its run folder's config)");
   LoadedRun r;
   r.cfg = load_run_config(cfg_file);
   if (!worlds.empty()) {
     for (const auto& w : worlds)
-      if (!fs::exists(w)) throw InputError("--world " + w + ": file not found");
+      if (!input_exists(w)) throw InputError("--world " + w + ": file not found");
     r.cfg.world = fs::absolute(worlds.front()).lexically_normal().string();
     r.cfg.worlds.clear();
     for (const auto& w : worlds) r.cfg.worlds.push_back(fs::absolute(w).lexically_normal().string());

@@ -13,10 +13,18 @@ std::string find_ffmpeg();
 // Any executable by name on PATH; empty when absent.
 std::string find_on_path(const std::string& name);
 
+// Before any work: `file` ends in `extension` (".mp4", ".png"), is not a folder, and its folder
+// exists or can be made and is writable; InputError naming the file otherwise.
+void require_writable_output(const std::string& file, const std::string& extension);
+// A finished MP4's top-level boxes: ftyp first, a moov, none running past the end (a file cut
+// short by a full disk); std::runtime_error naming the file otherwise.
+void check_mp4(const std::string& file);
+
 class Mp4Writer {
  public:
-  // InputError (exit 2) when ffmpeg is missing or the size is odd; std::runtime_error when it
-  // cannot be started.
+  // InputError (exit 2) when ffmpeg is missing, the size is odd or `file` is not a writable .mp4
+  // path (require_writable_output); std::runtime_error when it cannot be started. FILE appears
+  // only after a successful close(), whole and checked (check_mp4).
   Mp4Writer(const std::string& file, int width, int height, double fps);
   ~Mp4Writer();  // closes without waiting for errors; call close() to know
   Mp4Writer(const Mp4Writer&) = delete;
@@ -28,11 +36,12 @@ class Mp4Writer {
   int frames() const { return frames_; }
 
  private:
-  std::string file_, log_;
+  std::string file_, tmp_, log_;
   int width_, height_, frames_ = 0;
   int fd_ = -1;
   pid_t pid_ = -1;
   std::string fail_message();
+  void discard();  // removes the temp video and log
 };
 
 }  // namespace rlnav

@@ -140,7 +140,7 @@ bool write_all(int fd, const void* p, std::size_t n) {
 }  // namespace
 
 TriMesh load_mesh(const std::string& file, const Eigen::Vector3f& scale) {
-  if (!std::filesystem::exists(file)) throw InputError(file + ": mesh file not found");
+  if (!input_exists(file)) throw InputError(file + ": mesh file not found");
   require_regular_file(file);
   if (!(scale.array() > 0).all() || !scale.allFinite()) throw InputError(file + ": mesh scale must be positive");
   // assimp runs in a child process: a crash, a hang or a leak of its importers on a malformed

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "core/error.hpp"
+#include "core/fs.hpp"
 #include "sim/world/yaml_reader.hpp"
 
 namespace rlnav {
@@ -125,7 +126,13 @@ std::shared_ptr<const World> load_world(const std::string& file) {
   }
   if (y.has("robot")) {
     w->robot = resolve(y.get_string("robot"));
-    if (!fs::exists(w->robot)) y.fail("robot", "file not found: " + w->robot);
+    bool found = false;
+    try {
+      found = input_exists(w->robot);
+    } catch (const InputError& e) {
+      y.fail("robot", e.what());
+    }
+    if (!found) y.fail("robot", "file not found: " + w->robot);
   }
   if (y.has("sensors")) (void)y.raw("sensors");  // read by load_sensor_config (sim/sensors)
   if (y.has("physics")) {

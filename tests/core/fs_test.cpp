@@ -60,4 +60,22 @@ TEST(Fs, RefusesWhatIsNotARegularFileAndFilesOverTheLimit) {
   EXPECT_NO_THROW(require_regular_file(big));
 }
 
+// Found by fuzz_config (tests/fuzz/regressions/config_long_world_path): a name over NAME_MAX made
+// std::filesystem::exists throw filesystem_error (exit 1). Queries on user paths name the path.
+TEST(Fs, QueriesOnUserPathsNameThePathTheSystemCannotLookUp) {
+  const auto d = test::temp_dir();
+  EXPECT_TRUE(input_exists(d));
+  EXPECT_TRUE(input_is_directory(d));
+  EXPECT_FALSE(input_exists(d / "missing"));
+  EXPECT_FALSE(input_is_directory(d / "missing" / "deeper"));
+  const std::string long_name = (d / std::string(300, 'w')).string() + ".yaml";
+  try {
+    (void)input_exists(long_name);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("w.yaml: File name too long"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW((void)input_is_directory(long_name), InputError);
+}
+
 }  // namespace rlnav

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "core/error.hpp"
+#include "core/fs.hpp"
 #include "test_util.hpp"
 
 namespace rlnav::exp {
@@ -66,6 +67,20 @@ TEST(RunConfig, OverridesAreTypedAndValidated) {
   EXPECT_NE(error_of(paper("grid_q_learning.yaml"), {"agent.colour=red"}).find("--set agent.colour=red"), std::string::npos);
 }
 
+// The physics filter's escape options: physics only, in range, and never a silent no-op.
+TEST(RunConfig, FilterLeadAndReverseArePhysicsOptions) {
+  const auto c = load_run_config(paper("physics_improved_ddpg.yaml"), {"prior.filter_lead_s=0.5", "prior.filter_reverse=true"});
+  EXPECT_DOUBLE_EQ(c.robot.safety.lead_s, 0.5);
+  EXPECT_TRUE(c.robot.filter_reverse);
+  EXPECT_NE(error_of(paper("grid_improved_ddpg.yaml"), {"prior.filter_reverse=true"}).find("only for the physics tier"),
+            std::string::npos);
+  EXPECT_NE(error_of(paper("physics_improved_ddpg.yaml"), {"prior.filter_lead_s=-1"}).find("prior.filter_lead_s"),
+            std::string::npos);
+  EXPECT_NE(error_of(paper("physics_improved_ddpg.yaml"), {"env.reverse=true", "prior.filter_reverse=true"})
+                .find("already reverses"),
+            std::string::npos);
+}
+
 // Seeds cover 0..2^64-1 exactly (a signed parse used to stop at 2^63-1 and fold every larger
 // seed into one); anything else is refused.
 TEST(RunConfig, SeedsUseTheWholeUint64Range) {
@@ -84,6 +99,21 @@ TEST(RunConfig, MissingWorldAndBadFile) {
   const std::string g = test::write(d / "g.yaml", "world: [unclosed\n");
   EXPECT_NE(error_of(g, {}).find("g.yaml"), std::string::npos);
   EXPECT_NE(error_of((d / "absent.yaml").string(), {}).find("absent.yaml"), std::string::npos);
+}
+
+// fuzz_config's finding (tests/fuzz/regressions/config_long_world_path): a world path over the
+// file system's name limit was filesystem_error (exit 1); now the key and the reason are named.
+TEST(RunConfig, AWorldPathTheSystemCannotLookUpNamesTheKey) {
+  const auto d = test::temp_dir();
+  const std::string f = test::write(d / "c.yaml", "world: " + std::string(300, 'w') + ".yaml\nagent: {type: q_learning}\n");
+  const std::string e = error_of(f, {});
+  EXPECT_NE(e.find("world"), std::string::npos) << e;
+  EXPECT_NE(e.find("File name too long"), std::string::npos) << e;
+  const std::string found = read_text_file(test::source_dir() + "/tests/fuzz/regressions/config_long_world_path");
+  const auto k = found.find("\n%%\n");
+  ASSERT_NE(k, std::string::npos);
+  const std::string g = test::write(d / "found.yaml", found.substr(k + 4));
+  EXPECT_THROW(load_run_config(g, {found.substr(0, k)}), InputError);
 }
 
 // config.resolved.yaml is written from the structs: reading it back gives the same config, for

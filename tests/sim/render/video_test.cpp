@@ -2,8 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <signal.h>
+#include <sys/resource.h>
+
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <vector>
 
 #include "core/error.hpp"
 #include "test_util.hpp"
@@ -74,19 +80,107 @@ TEST(Video, OddSizeAndMissingFfmpegAreInputErrors) {
   ::unsetenv("RLNAV_FFMPEG");
 }
 
-TEST(Video, AnFfmpegThatFailsIsReportedWithItsMessage) {
-  NEED_FFMPEG();
-  // A folder where the file should be: ffmpeg cannot open it for writing.
+// The files in a folder, by name.
+std::vector<std::string> files_in(const std::filesystem::path& d) {
+  std::vector<std::string> out;
+  for (const auto& e : std::filesystem::directory_iterator(d)) out.push_back(e.path().filename().string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+TEST(Video, AnFfmpegThatFailsIsReportedWithItsMessageAndLeavesNoFile) {
   const auto d = test::temp_dir();
-  std::filesystem::create_directories(d / "taken.mp4");
+  const std::string fake = test::write(d / "ffmpeg", "#!/bin/sh\necho 'boom: no encoder' >&2\ncat >/dev/null\nexit 1\n");
+  std::filesystem::permissions(fake, std::filesystem::perms::owner_all);
+  ::setenv("RLNAV_FFMPEG", fake.c_str(), 1);
+  std::filesystem::create_directories(d / "out");
   try {
-    Mp4Writer w((d / "taken.mp4").string(), 160, 96, 10);
+    Mp4Writer w((d / "out" / "v.mp4").string(), 160, 96, 10);
     for (int k = 0; k < 3; ++k) w.write(frame(160, 96, k));
     w.close();
     ADD_FAILURE() << "no error";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("ffmpeg"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("ffmpeg failed: boom: no encoder"), std::string::npos) << e.what();
   }
+  ::unsetenv("RLNAV_FFMPEG");
+  EXPECT_TRUE(files_in(d / "out").empty());  // neither the video nor a temp file
+}
+
+// A full disk: ffmpeg 5.1 prints "Error writing trailer" and exits 0 with a file cut short. The
+// file size limit (RLIMIT_FSIZE, SIGXFSZ ignored: writes fail with EFBIG) stands in for it.
+TEST(Video, AFullDiskIsAnErrorAndKeepsThePreviousVideo) {
+  NEED_FFMPEG();
+  const auto d = test::temp_dir();
+  const std::string f = test::write(d / "v.mp4", "the previous video");
+  std::vector<Image> frames;
+  std::uint32_t x = 12345;
+  for (int k = 0; k < 20; ++k) {
+    Image img(160, 96);
+    for (auto& b : img.rgb) b = static_cast<std::uint8_t>((x = x * 1664525u + 1013904223u) >> 24);  // noise: no compression
+    frames.push_back(std::move(img));
+  }
+  struct rlimit old {};
+  ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &old), 0);
+  const auto old_handler = ::signal(SIGXFSZ, SIG_IGN);
+  struct rlimit lim = old;
+  lim.rlim_cur = 64 * 1024;
+  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &lim), 0);
+  std::string error;
+  try {
+    Mp4Writer w(f, 160, 96, 10);
+    for (const Image& img : frames) w.write(img);
+    w.close();
+  } catch (const std::runtime_error& e) {
+    error = e.what();
+  }
+  ::setrlimit(RLIMIT_FSIZE, &old);
+  ::signal(SIGXFSZ, old_handler);
+  EXPECT_NE(error.find("v.mp4: ffmpeg failed"), std::string::npos) << error;
+  EXPECT_EQ(test::read(f), "the previous video");
+  EXPECT_EQ(files_in(d), std::vector<std::string>{"v.mp4"});
+}
+
+TEST(Video, ABrokenMp4IsRecognised) {
+  NEED_FFMPEG();
+  const auto d = test::temp_dir();
+  const std::string f = (d / "v.mp4").string();
+  Mp4Writer w(f, 160, 96, 10);
+  for (int k = 0; k < 5; ++k) w.write(frame(160, 96, k));
+  w.close();
+  EXPECT_NO_THROW(check_mp4(f));
+  const std::string whole = test::read(f);
+  const std::string cut = test::write(d / "cut.mp4", whole.substr(0, whole.size() - 100));
+  EXPECT_THROW(check_mp4(cut), std::runtime_error);
+  // ftyp, free and an mdat that says "to the end" but no moov: what a full disk left (above).
+  const std::string no_moov = test::write(d / "no_moov.mp4", whole.substr(0, 32) + std::string("\0\0\0\x08" "free\0\0\0\0mdat", 16));
+  EXPECT_THROW(check_mp4(no_moov), std::runtime_error);
+  EXPECT_THROW(check_mp4(test::write(d / "empty.mp4", "")), std::runtime_error);
+}
+
+// Checked before any frame is drawn; files the writer did not create are left alone.
+TEST(Video, OutputPathsAreCheckedFirstAndOtherFilesLeftAlone) {
+  const auto d = test::temp_dir();
+  auto message = [](const std::string& f) {
+    try {
+      Mp4Writer w(f, 160, 96, 10);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message((d / "plot.png").string()).find("plot.png: the file name must end in .mp4"), std::string::npos);
+  std::filesystem::create_directories(d / "taken.mp4");
+  EXPECT_NE(message((d / "taken.mp4").string()).find("is a folder"), std::string::npos);
+  test::write(d / "file", "x");
+  EXPECT_NE(message((d / "file" / "v.mp4").string()).find("cannot create its folder"), std::string::npos);
+  EXPECT_THROW(require_writable_output((d / "a.mp4").string(), ".png"), InputError);
+  EXPECT_NO_THROW(require_writable_output((d / "new" / "A.PNG").string(), ".png"));
+  if (find_ffmpeg().empty()) return;
+  const std::string log = test::write(d / "v.mp4.ffmpeg.log", "the user's own notes");
+  Mp4Writer w((d / "v.mp4").string(), 160, 96, 10);
+  for (int k = 0; k < 3; ++k) w.write(frame(160, 96, k));
+  w.close();
+  EXPECT_EQ(test::read(log), "the user's own notes");
 }
 
 }  // namespace
