@@ -2,7 +2,7 @@ add_library(rlnav_sim STATIC
   world/yaml_reader.cpp world/grid_map.cpp world/world.cpp
   plan/astar.cpp
   env/obstacle_track.cpp env/grid_env.cpp env/nav_task.cpp env/safety_filter.cpp env/robot_env.cpp
-  robot/mesh.cpp robot/robot_model.cpp
+  robot/mesh.cpp robot/robot_model.cpp robot/urdf_text.cpp
   physics/wall_boxes.cpp physics/diff_drive.cpp physics/robot_bodies.cpp physics/obstacle_path.cpp
   physics/physics_sim.cpp
   sensors/raycast.cpp sensors/sensors.cpp

@@ -7,11 +7,14 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <mutex>
 #include <optional>
+#include <utility>
 
 #include "core/error.hpp"
 #include "core/fs.hpp"
+#include "sim/robot/urdf_text.hpp"
 
 namespace rlnav {
 
@@ -29,67 +32,6 @@ class CaptureLog : public console_bridge::OutputHandler {
 };
 
 std::mutex parse_mutex;  // console_bridge's handler is global
-
-// The value of attribute `name` inside one XML tag, or nullopt.
-std::optional<std::string> attribute(const std::string& tag, const std::string& name) {
-  const std::string key = name + "=\"";
-  for (std::size_t p = tag.find(key); p != std::string::npos; p = tag.find(key, p + 1)) {
-    if (p > 0 && !std::isspace(static_cast<unsigned char>(tag[p - 1]))) continue;
-    const auto b = p + key.size(), e = tag.find('"', b);
-    if (e == std::string::npos) return std::nullopt;
-    return tag.substr(b, e - b);
-  }
-  return std::nullopt;
-}
-
-// Every <prefix ...> tag of the document.
-std::vector<std::string> tags(const std::string& xml, const std::string& prefix) {
-  std::vector<std::string> out;
-  for (std::size_t p = xml.find(prefix); p != std::string::npos; p = xml.find(prefix, p + 1)) {
-    const auto e = xml.find('>', p);
-    if (e == std::string::npos) break;
-    out.push_back(xml.substr(p, e - p));
-  }
-  return out;
-}
-
-// Resolves the xacro leftovers that published URDFs carry: <xacro:arg name default>,
-// <xacro:property name value> with literal values or $(arg X), and ${name} uses of them.
-// (Hand-parsed: std::regex trips GCC 12's -Wmaybe-uninitialized under the sanitizers.)
-std::string expand_xacro_leftovers(std::string xml, const std::string& file) {
-  std::map<std::string, std::string> args, props;
-  for (const auto& t : tags(xml, "<xacro:arg ")) {
-    const auto n = attribute(t, "name"), d = attribute(t, "default");
-    if (n && d) args[*n] = *d;
-  }
-  for (const auto& t : tags(xml, "<xacro:property ")) {
-    const auto n = attribute(t, "name");
-    auto v = attribute(t, "value");
-    if (!n || !v) continue;
-    if (v->rfind("$(arg ", 0) == 0 && v->back() == ')') {
-      std::string a = v->substr(6, v->size() - 7);
-      while (!a.empty() && std::isspace(static_cast<unsigned char>(a.back()))) a.pop_back();
-      if (!args.count(a)) throw InputError(file + ": xacro property '" + *n + "' uses unknown arg '" + a + "'");
-      v = args[a];
-    }
-    props[*n] = *v;
-  }
-  std::string out;
-  std::size_t pos = 0;
-  for (;;) {
-    const auto s = xml.find("${", pos);
-    if (s == std::string::npos) break;
-    const auto e = xml.find('}', s);
-    if (e == std::string::npos) throw InputError(file + ": unterminated '${' expression");
-    const std::string name = xml.substr(s + 2, e - s - 2);
-    if (!props.count(name))
-      throw InputError(file + ": xacro expression '${" + name + "}' cannot be resolved (run xacro on this file first)");
-    out += xml.substr(pos, s - pos) + props[name];
-    pos = e + 1;
-  }
-  out += xml.substr(pos);
-  return out;
-}
 
 Eigen::Isometry3d to_iso(const urdf::Pose& p) {
   double x, y, z, w;
@@ -154,10 +96,11 @@ std::vector<std::string> RobotModel::sensor_frames() const {
 
 RobotModel load_robot(const std::string& file, const RobotLoadOptions& opt) {
   const std::string xml = expand_xacro_leftovers(read_text_file(file), file);
+  const std::map<std::string, int> declared = urdf_link_elements(xml, file);  // and the depth bounded
   urdf::ModelInterfaceSharedPtr m;
+  CaptureLog cap;
   {
     std::lock_guard<std::mutex> lock(parse_mutex);
-    CaptureLog cap;
     console_bridge::useOutputHandler(&cap);
     m = urdf::parseURDF(xml);
     console_bridge::restorePreviousOutputHandler();
@@ -177,7 +120,7 @@ RobotModel load_robot(const std::string& file, const RobotLoadOptions& opt) {
       const std::string pkg = rest.substr(0, slash);
       const std::string tail = slash == std::string::npos ? "" : rest.substr(slash + 1);
       for (const auto& p : packages)
-        if (fs::is_directory(fs::path(p) / pkg)) return (fs::path(p) / pkg / tail).string();
+        if (input_is_directory(fs::path(p) / pkg)) return (fs::path(p) / pkg / tail).string();
       throw InputError(file + ": " + where + ": package '" + pkg + "' not found on the package path (" +
                        std::to_string(packages.size()) + " folders; use --package-path or RLNAV_PACKAGE_PATH)");
     }
@@ -248,6 +191,16 @@ RobotModel load_robot(const std::string& file, const RobotLoadOptions& opt) {
     RobotLink L;
     L.name = l->name;
     const std::string lw = "link '" + l->name + "'";
+    // urdfdom skips a <collision> or <visual> whose geometry it cannot read (box size="nan 1 1"):
+    // the robot would lose its chassis without a word.
+    for (const auto& [kind, got] : {std::pair<std::string, std::size_t>{"collision", l->collision_array.size()},
+                                    std::pair<std::string, std::size_t>{"visual", l->visual_array.size()}}) {
+      const auto it = declared.find(l->name + "/" + kind);
+      const std::size_t want = it == declared.end() ? 0 : static_cast<std::size_t>(it->second);
+      if (got != want)
+        throw InputError(file + ": " + lw + ": " + std::to_string(want) + " <" + kind + "> element(s), of which urdfdom read " +
+                         std::to_string(got) + (cap.lines.empty() ? " (check their <geometry> and <origin>)" : ": " + cap.lines));
+    }
     if (l->inertial) {
       const auto& in = *l->inertial;
       if (!(std::isfinite(in.mass) && in.mass > 0))

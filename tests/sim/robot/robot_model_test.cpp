@@ -48,6 +48,23 @@ TEST(RobotModel, RobotisBurgerLoadsFromThePackagePath) {
   EXPECT_THROW(load_robot(f), InputError);  // no package path: package not found
 }
 
+// Its URDF keeps xacro leftovers (properties and arithmetic in comments, ${namespace}): it loads,
+// with its wheels; the meshes not in testdata are warnings. (It drives and senses:
+// tests/sim/sensors/sensors_test.cpp.)
+TEST(RobotModel, RobotisWaffleLoadsWithItsWheels) {
+  const std::string root = test::testdata_dir() + "/turtlebot3";
+  const std::string f = root + "/turtlebot3_description/urdf/turtlebot3_waffle.urdf";
+  if (!std::filesystem::exists(f)) GTEST_SKIP() << "shared testdata absent";
+  RobotLoadOptions o;
+  o.package_path = {root};
+  const RobotModel r = load_robot(f, o);
+  ASSERT_TRUE(r.wheels);
+  EXPECT_DOUBLE_EQ(r.wheels->radius, 0.033);
+  EXPECT_NEAR(r.wheels->separation, 0.288, 1e-9);  // its wheel joints at y = +-0.144
+  EXPECT_NEAR(r.total_mass(), 1.5539, 1e-3);
+  EXPECT_TRUE(r.link("base_scan") && r.link("imu_link"));
+}
+
 class BadUrdf : public ::testing::Test {
  protected:
   std::filesystem::path d;
@@ -103,6 +120,13 @@ TEST_F(BadUrdf, ErrorsNameTheProblem) {
             std::string::npos);
   EXPECT_NE(error_of("<link name=\"${unknown}a\"/>").find("${unknown}"), std::string::npos);
   EXPECT_NE(error_of("<link name=\"a\"/>").find("no link with mass"), std::string::npos);
+  // urdfdom drops a <collision> it cannot read without failing: the chassis must not vanish.
+  const std::string nan_box = error_of(link("a", "1", "ixx=\"0.1\" ixy=\"0\" ixz=\"0\" iyy=\"0.1\" iyz=\"0\" izz=\"0.1\"",
+                                            "<collision><geometry><box size=\"nan 1 1\"/></geometry></collision>"));
+  EXPECT_NE(nan_box.find("link 'a': 1 <collision> element(s), of which urdfdom read 0"), std::string::npos) << nan_box;
+  std::string deep;
+  for (int i = 0; i < 5000; ++i) deep += "<x>";
+  EXPECT_NE(error_of(link("a") + deep).find("nest deeper than 64"), std::string::npos);
 }
 
 TEST_F(BadUrdf, MissingVisualMeshIsAWarning) {

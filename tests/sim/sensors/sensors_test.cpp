@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <numbers>
 
 #include "core/error.hpp"
@@ -230,6 +231,35 @@ TEST(Encoders, TicksFollowTheWheels) {
   EXPECT_EQ(s.encoders().left, static_cast<std::int64_t>(std::floor(sim.wheel_angle_left() * per_rad)));
   EXPECT_EQ(s.encoders().right, static_cast<std::int64_t>(std::floor(sim.wheel_angle_right() * per_rad)));
   EXPECT_GT(s.encoders().left, 3000);  // about 0.36 m / (2 pi 0.033) * 4096
+}
+
+// The ROBOTIS Waffle from testdata (its URDF's xacro leftovers resolved): it drives and its lidar
+// and IMU read what the geometry and gravity say.
+TEST(Sensors, RobotisWaffleDrivesAndSenses) {
+  const std::string root = test::testdata_dir() + "/turtlebot3";
+  const std::string f = root + "/turtlebot3_description/urdf/turtlebot3_waffle.urdf";
+  if (!std::filesystem::exists(f)) GTEST_SKIP() << "shared testdata absent";
+  RobotLoadOptions o;
+  o.package_path = {root};
+  const auto waffle = std::make_shared<const RobotModel>(load_robot(f, o));
+  auto w = load_world(room_file());
+  PhysicsSim sim(w, waffle);
+  sim.reset({1.5, 1.5, 0.0});  // clear of the hole's row
+  SensorConfig c = quiet();
+  c.ultrasonic.frames.clear();  // the Waffle has no sonars
+  SensorSuite s(sim, c, 1);
+  EXPECT_NEAR(s.imu().linear_acceleration[2], 9.81, 0.05);
+  const double x0 = sim.pose().x;
+  for (int k = 0; k < 20; ++k) {
+    sim.step(0.2, 0.0, &s);
+    s.sense();
+  }
+  EXPECT_NEAR(sim.pose().x - x0, 0.36, 0.05);  // 2 s at 0.2 m/s after the ramp
+  EXPECT_NEAR(sim.pose().y, 1.5, 0.01);
+  EXPECT_GT(s.encoders().left, 3000);
+  const LaserScan& scan = s.lidar();
+  EXPECT_NEAR(scan.ranges[0], room_distance(scan.x, scan.y, scan.yaw), 1e-3);  // the east wall ahead
+  EXPECT_NEAR(scan.ranges[180], room_distance(scan.x, scan.y, scan.yaw + std::numbers::pi), 1e-3);
 }
 
 TEST(Sensors, DeterministicWithNoiseAndASeed) {

@@ -1,0 +1,282 @@
+#include "sim/robot/urdf_text.hpp"
+
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
+#include <numbers>
+#include <optional>
+#include <vector>
+
+#include "core/error.hpp"
+
+namespace rlnav {
+
+namespace {
+
+// The value of attribute `name` inside one XML tag, or nullopt.
+std::optional<std::string> attribute(const std::string& tag, const std::string& name) {
+  const std::string key = name + "=\"";
+  for (std::size_t p = tag.find(key); p != std::string::npos; p = tag.find(key, p + 1)) {
+    if (p > 0 && !std::isspace(static_cast<unsigned char>(tag[p - 1]))) continue;
+    const auto b = p + key.size(), e = tag.find('"', b);
+    if (e == std::string::npos) return std::nullopt;
+    return tag.substr(b, e - b);
+  }
+  return std::nullopt;
+}
+
+// Where the comment starting at p ends (past "-->"); npos when it never does.
+std::size_t comment_end(const std::string& xml, std::size_t p) {
+  const auto e = xml.find("-->", p + 4);
+  return e == std::string::npos ? e : e + 3;
+}
+
+// Every <prefix ...> tag outside comments.
+std::vector<std::string> tags(const std::string& xml, const std::string& prefix) {
+  std::vector<std::string> out;
+  std::size_t p = 0;
+  while ((p = xml.find('<', p)) != std::string::npos) {
+    if (xml.compare(p, 4, "<!--") == 0) {
+      p = comment_end(xml, p);
+      if (p == std::string::npos) break;
+      continue;
+    }
+    if (xml.compare(p, prefix.size(), prefix) == 0) {
+      const auto e = xml.find('>', p);
+      if (e == std::string::npos) break;
+      out.push_back(xml.substr(p, e - p));
+    }
+    ++p;
+  }
+  return out;
+}
+
+bool name_start(char c) { return std::isalpha(static_cast<unsigned char>(c)) || c == '_'; }
+bool name_char(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
+
+std::string trim(const std::string& s) {
+  std::size_t b = 0, e = s.size();
+  while (b < e && std::isspace(static_cast<unsigned char>(s[b]))) ++b;
+  while (e > b && std::isspace(static_cast<unsigned char>(s[e - 1]))) --e;
+  return s.substr(b, e - b);
+}
+
+std::string shortest(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+class Xacro {
+ public:
+  Xacro(const std::string& file, std::map<std::string, std::string> props) : file_(file), props_(std::move(props)) {}
+
+  // The text of ${expr}.
+  std::string expression(const std::string& expr, int depth = 0) {
+    const std::string e = trim(expr);
+    if (depth > 32) fail(e, "properties refer to each other in a cycle");
+    if (!e.empty() && name_start(e[0])) {
+      std::size_t k = 1;
+      while (k < e.size() && name_char(e[k])) ++k;
+      if (k == e.size() && props_.count(e)) return expand(props_.at(e), depth + 1);  // a property's text
+    }
+    Parser p{this, e, 0, depth};
+    const double v = p.sum();
+    p.skip();
+    if (p.i != e.size()) fail(e, "unexpected '" + e.substr(p.i, 1) + "'");
+    if (!std::isfinite(v)) fail(e, "the result is not finite");
+    return shortest(v);
+  }
+
+  // Text with every ${...} outside comments replaced.
+  std::string expand(const std::string& xml, int depth = 0) {
+    std::string out;
+    std::size_t pos = 0;
+    for (;;) {
+      const auto s = xml.find("${", pos), c = xml.find("<!--", pos);
+      if (c != std::string::npos && (s == std::string::npos || c < s)) {
+        const auto ce = comment_end(xml, c);
+        if (ce == std::string::npos) break;
+        out += xml.substr(pos, ce - pos);
+        pos = ce;
+        continue;
+      }
+      if (s == std::string::npos) break;
+      const auto e = xml.find('}', s);
+      if (e == std::string::npos) throw InputError(file_ + ": unterminated '${' expression");
+      out += xml.substr(pos, s - pos) + expression(xml.substr(s + 2, e - s - 2), depth);
+      pos = e + 1;
+    }
+    out += xml.substr(pos);
+    return out;
+  }
+
+ private:
+  [[noreturn]] void fail(const std::string& expr, const std::string& what) const {
+    throw InputError(file_ + ": xacro expression '${" + expr + "}': " + what + " (run xacro on this file first)");
+  }
+
+  double number_of(const std::string& name, const std::string& expr, int depth) {
+    if (!props_.count(name)) {
+      if (name == "pi") return std::numbers::pi;
+      fail(expr, "'" + name + "' cannot be resolved");
+    }
+    const std::string t = trim(expand(props_.at(name), depth + 1));
+    double v = 0;
+    const auto r = std::from_chars(t.data(), t.data() + t.size(), v);
+    if (t.empty() || r.ec != std::errc() || r.ptr != t.data() + t.size())
+      fail(expr, "property '" + name + "' is not a number ('" + t + "')");
+    return v;
+  }
+
+  struct Parser {
+    Xacro* x;
+    const std::string& s;
+    std::size_t i;
+    int depth;
+    int nesting = 0;
+    void skip() {
+      while (i < s.size() && std::isspace(static_cast<unsigned char>(s[i]))) ++i;
+    }
+    double sum() {
+      double v = product();
+      for (;;) {
+        skip();
+        if (i < s.size() && (s[i] == '+' || s[i] == '-')) {
+          const char op = s[i++];
+          const double r = product();
+          v = op == '+' ? v + r : v - r;
+        } else {
+          return v;
+        }
+      }
+    }
+    double product() {
+      double v = unary();
+      for (;;) {
+        skip();
+        if (i < s.size() && (s[i] == '*' || s[i] == '/')) {
+          const char op = s[i++];
+          const double r = unary();
+          if (op == '/' && r == 0) x->fail(s, "division by zero");
+          v = op == '*' ? v * r : v / r;
+        } else {
+          return v;
+        }
+      }
+    }
+    double unary() {
+      skip();
+      if (i < s.size() && (s[i] == '-' || s[i] == '+')) {
+        const char op = s[i++];
+        if (++nesting > 64) x->fail(s, "nested too deeply");
+        const double v = unary();
+        --nesting;
+        return op == '-' ? -v : v;
+      }
+      return primary();
+    }
+    double primary() {
+      skip();
+      if (i >= s.size()) x->fail(s, "ends early");
+      if (s[i] == '(') {
+        ++i;
+        if (++nesting > 64) x->fail(s, "nested too deeply");
+        const double v = sum();
+        --nesting;
+        skip();
+        if (i >= s.size() || s[i] != ')') x->fail(s, "a '(' is not closed");
+        ++i;
+        return v;
+      }
+      if (name_start(s[i])) {
+        const std::size_t b = i;
+        while (i < s.size() && name_char(s[i])) ++i;
+        return x->number_of(s.substr(b, i - b), s, depth);
+      }
+      double v = 0;
+      const auto r = std::from_chars(s.data() + i, s.data() + s.size(), v);
+      if (r.ec != std::errc()) x->fail(s, "expected a number, a property or '(' at '" + s.substr(i, 1) + "'");
+      i = static_cast<std::size_t>(r.ptr - s.data());
+      return v;
+    }
+  };
+
+  std::string file_;
+  std::map<std::string, std::string> props_;
+};
+
+}  // namespace
+
+std::string expand_xacro_leftovers(const std::string& xml, const std::string& file) {
+  std::map<std::string, std::string> args, props;
+  for (const auto& t : tags(xml, "<xacro:arg ")) {
+    const auto n = attribute(t, "name"), d = attribute(t, "default");
+    if (n && d) args[*n] = *d;
+  }
+  for (const auto& t : tags(xml, "<xacro:property ")) {
+    const auto n = attribute(t, "name");
+    auto v = attribute(t, "value");
+    if (!n || !v) continue;
+    if (v->rfind("$(arg ", 0) == 0 && v->back() == ')') {
+      const std::string a = trim(v->substr(6, v->size() - 7));
+      if (!args.count(a)) throw InputError(file + ": xacro property '" + *n + "' uses unknown arg '" + a + "'");
+      v = args[a];
+    }
+    props[*n] = *v;
+  }
+  return Xacro(file, std::move(props)).expand(xml);
+}
+
+std::map<std::string, int> urdf_link_elements(const std::string& xml, const std::string& file) {
+  std::map<std::string, int> out;
+  std::vector<std::string> open;  // element names from the root down
+  std::string link;               // the name of the <link> open at depth 2
+  std::size_t p = 0;
+  while ((p = xml.find('<', p)) != std::string::npos) {
+    if (xml.compare(p, 4, "<!--") == 0) {
+      p = comment_end(xml, p);
+      if (p == std::string::npos) break;
+      continue;
+    }
+    if (xml.compare(p, 9, "<![CDATA[") == 0) {
+      p = xml.find("]]>", p);
+      if (p == std::string::npos) break;
+      continue;
+    }
+    if (xml.compare(p, 2, "<?") == 0 || xml.compare(p, 2, "<!") == 0) {
+      p = xml.find('>', p);
+      if (p == std::string::npos) break;
+      continue;
+    }
+    // The tag's end, past quoted attribute values (which may hold '>').
+    std::size_t e = p + 1;
+    char quote = 0;
+    while (e < xml.size() && (quote || xml[e] != '>')) {
+      if (quote && xml[e] == quote) quote = 0;
+      else if (!quote && (xml[e] == '"' || xml[e] == '\'')) quote = xml[e];
+      ++e;
+    }
+    if (e >= xml.size()) break;  // urdfdom reports the broken tag
+    const std::string tag = xml.substr(p, e - p);
+    p = e + 1;
+    if (tag.size() > 1 && tag[1] == '/') {
+      if (!open.empty()) open.pop_back();
+      continue;
+    }
+    std::size_t k = 1;
+    while (k < tag.size() && !std::isspace(static_cast<unsigned char>(tag[k])) && tag[k] != '/') ++k;
+    const std::string name = tag.substr(1, k - 1);
+    const bool closed = tag.back() == '/';
+    if (open.size() == 1 && name == "link") link = attribute(tag, "name").value_or("");
+    if (open.size() == 2 && open[1] == "link" && (name == "collision" || name == "visual")) ++out[link + "/" + name];
+    if (closed) continue;
+    open.push_back(name);
+    if (static_cast<int>(open.size()) > kMaxUrdfDepth)
+      throw InputError(file + ": elements nest deeper than " + std::to_string(kMaxUrdfDepth) + " levels (a URDF needs 4)");
+  }
+  return out;
+}
+
+}  // namespace rlnav
