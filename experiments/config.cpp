@@ -277,6 +277,15 @@ static RunConfig parse_config(YAML::Node node, const std::string& file, const Ya
     c.prior.filter_horizon_s = p.get_double("filter_horizon_s", c.prior.filter_horizon_s);
     if (!(c.prior.filter_horizon_s >= 0.05 && c.prior.filter_horizon_s <= 10)) p.fail("filter_horizon_s", "must be in [0.05, 10] seconds");
     c.robot.safety.horizon_s = c.prior.filter_horizon_s;
+    if (p.has("filter_lead_s") && !phys) p.fail("filter_lead_s", "only for the physics tier");
+    c.prior.filter_lead_s = p.get_double("filter_lead_s", c.prior.filter_lead_s);
+    if (!(c.prior.filter_lead_s >= 0 && c.prior.filter_lead_s <= 10)) p.fail("filter_lead_s", "must be in [0, 10] seconds");
+    c.robot.safety.lead_s = c.prior.filter_lead_s;
+    if (p.has("filter_reverse") && !phys) p.fail("filter_reverse", "only for the physics tier");
+    c.prior.filter_reverse = p.get_bool("filter_reverse", c.prior.filter_reverse);
+    if (c.prior.filter_reverse && c.robot.reverse)
+      p.fail("filter_reverse", "the action box already reverses (env.reverse: true)");
+    c.robot.filter_reverse = c.prior.filter_reverse;
     c.prior.demonstrations = count(p, "demonstrations", 0, 0, 100000);
     p.finish();
   }
@@ -452,7 +461,11 @@ YAML::Node to_yaml(const RunConfig& c) {
   }
   y["reward"] = rw;
   y["prior"]["filter_illegal"] = c.prior.filter_illegal;
-  if (phys) y["prior"]["filter_horizon_s"] = real(c.prior.filter_horizon_s);
+  if (phys) {
+    y["prior"]["filter_horizon_s"] = real(c.prior.filter_horizon_s);
+    y["prior"]["filter_lead_s"] = real(c.prior.filter_lead_s);
+    y["prior"]["filter_reverse"] = c.prior.filter_reverse;
+  }
   y["prior"]["demonstrations"] = c.prior.demonstrations;
   const TrainConfig& t = c.train;
   y["train"]["episodes"] = t.episodes;

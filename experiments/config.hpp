@@ -26,6 +26,8 @@ struct AgentConfig {
 struct PriorConfig {
   bool filter_illegal = false;  // replace actions the static map says are illegal by the nearest legal one
   double filter_horizon_s = 0.4;  // physics: the predicted arc's length (README, "The physics environment")
+  double filter_lead_s = 0.0;     // physics: unmapped lidar points grow as if already moving this long
+  bool filter_reverse = false;    // physics: replacements may reverse (forward-only action box)
   int demonstrations = 0;       // planner (A*) episodes fed to the learner before training
 };
 

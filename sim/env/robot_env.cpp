@@ -20,6 +20,7 @@ double wrap(double a) { return std::remainder(a, 2 * kPi); }
 
 // The filter's lattice over the action box: 9 speeds x 17 turn rates, k = speed * 17 + turn.
 constexpr int kLattice = 9 * 17;
+constexpr int kLatticeReverse = 17 * 17;  // with filter_reverse: speeds -v_max .. v_max in v_max / 8
 std::vector<float> lattice_action(int k) {
   return {-1.0f + 0.25f * static_cast<float>(k / 17), -1.0f + 0.125f * static_cast<float>(k % 17)};
 }
@@ -269,7 +270,8 @@ void RobotEnv::update_filter_points() {
   const LaserScan& s = R.sensors->lidar();
   const PlanarPose est = R.perception->ekf().pose();
   const SafetyConfig& c = R.safety->config();
-  const double reach = cfg_.physics.limits.v_max * c.horizon_s + c.radius_m + c.margin_m + c.obstacle_speed * c.horizon_s + 0.1;
+  const double reach = cfg_.physics.limits.v_max * c.horizon_s + c.radius_m + c.margin_m +
+                       c.obstacle_speed * (c.horizon_s + c.lead_s) + 0.1;
   double ox, oy;
   robot_to_world(est, R.X_RS.translation().x(), R.X_RS.translation().y(), ox, oy);
   const double yaw0 = est.yaw + std::atan2(R.X_RS.linear()(1, 0), R.X_RS.linear()(0, 0));
@@ -324,20 +326,42 @@ TimeStep RobotEnv::step(const EnvAction& a) {
       // The nearest safe command on a 9 x 17 lattice of the action box (ties: lattice order).
       // A change of speed counts 4 times a change of turn: like the grid's nearest legal move, the
       // robot is steered past a wall rather than stopped in front of it (where a policy that
-      // keeps pushing would stand for good).
+      // keeps pushing would stand for good). With filter_reverse the lattice also holds the 8
+      // reverse speeds the Burger can drive though the action box has none: a forward-only robot
+      // cannot back out of the moving obstacle's way in time (it must first turn round).
+      const DiffDriveLimits& L = cfg_.physics.limits;
+      const bool rev = cfg_.filter_reverse && !cfg_.reverse;
+      const int n = rev ? kLatticeReverse : kLattice;
+      const auto candidate = [&](int k, double& cv, double& cw) {
+        if (rev) {
+          cv = L.v_max * (-1.0 + 0.125 * (k / 17));
+          cw = L.omega_max * (-1.0 + 0.125 * (k % 17));
+        } else {
+          command_of(lattice_action(k), cv, cw);
+        }
+        R.sim->drive().limit(cv, cw);
+      };
       const std::vector<float> p = action_of(v, omega);
-      std::array<std::pair<float, int>, kLattice> order;
-      for (int k = 0; k < kLattice; ++k) {
-        const std::vector<float> c = lattice_action(k);
-        order[static_cast<std::size_t>(k)] = {4 * (c[0] - p[0]) * (c[0] - p[0]) + (c[1] - p[1]) * (c[1] - p[1]), k};
+      std::array<std::pair<float, int>, kLatticeReverse> order;
+      for (int k = 0; k < n; ++k) {
+        float d;
+        if (rev) {
+          double cv, cw;
+          candidate(k, cv, cw);
+          const double dv = (cv - v) / L.v_max, dw = (cw - omega) / L.omega_max;
+          d = static_cast<float>(16 * dv * dv + dw * dw);  // 4 x (2 dv)^2: the action box's scale
+        } else {
+          const std::vector<float> c = lattice_action(k);
+          d = 4 * (c[0] - p[0]) * (c[0] - p[0]) + (c[1] - p[1]) * (c[1] - p[1]);
+        }
+        order[static_cast<std::size_t>(k)] = {d, k};
       }
-      std::sort(order.begin(), order.end());
+      std::sort(order.begin(), order.begin() + n);
       bool found = false;
       double bv = 0, bw = 0;
-      for (const auto& [d, k] : order) {
+      for (int j = 0; j < n; ++j) {
         double cv, cw;
-        command_of(lattice_action(k), cv, cw);
-        R.sim->drive().limit(cv, cw);
+        candidate(order[static_cast<std::size_t>(j)].second, cv, cw);
         if (command_safe(cv, cw)) {
           bv = cv, bw = cw;
           found = true;
@@ -348,10 +372,9 @@ TimeStep RobotEnv::step(const EnvAction& a) {
       if (!found) {
         double best = -1e18;
         const PlanarPose est = R.perception->ekf().pose();
-        for (int k = 0; k < kLattice; ++k) {
+        for (int k = 0; k < n; ++k) {
           double cv, cw;
-          command_of(lattice_action(k), cv, cw);
-          R.sim->drive().limit(cv, cw);
+          candidate(k, cv, cw);
           const double sc = R.safety->score(est, R.sim->drive().v(), R.sim->drive().omega(), cv, cw);
           if (sc > best) best = sc, bv = cv, bw = cw;
         }

@@ -49,6 +49,8 @@ struct RobotEnvConfig {
   bool lidar_motion = false;
   SafetyConfig safety;          // radius_m is set from the robot's footprint
   bool filter = false;
+  // The filter may replace a command by a reverse one although the action box drives forward only.
+  bool filter_reverse = false;
   PhysicsOptions physics;
 };
 

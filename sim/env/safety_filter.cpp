@@ -8,7 +8,7 @@
 namespace rlnav {
 
 SafetyFilter::SafetyFilter(const GridMap& map, SafetyConfig c, DiffDriveLimits lim) : map_(map), c_(c), lim_(lim) {
-  RLNAV_CHECK(c_.horizon_s > 0 && c_.dt > 0 && c_.radius_m > 0 && c_.margin_m >= 0);
+  RLNAV_CHECK(c_.horizon_s > 0 && c_.dt > 0 && c_.radius_m > 0 && c_.margin_m >= 0 && c_.lead_s >= 0);
 }
 
 void SafetyFilter::set_points(std::vector<double> still, std::vector<double> moving) {
@@ -41,12 +41,15 @@ static double to_rect(const SafetyConfig& c, double dx, double dy, double cth, d
   return std::sqrt(ex * ex + ey * ey);
 }
 
-double SafetyFilter::point_distance(double x, double y, double yaw) const {
+static double nearest(const SafetyConfig& c, const std::vector<double>& v, double x, double y, double yaw) {
   double best = 1e9;
   const double ct = std::cos(yaw), st = std::sin(yaw);
-  for (const auto* v : {&still_, &moving_})
-    for (std::size_t k = 0; k + 1 < v->size(); k += 2) best = std::min(best, to_rect(c_, (*v)[k] - x, (*v)[k + 1] - y, ct, st));
+  for (std::size_t k = 0; k + 1 < v.size(); k += 2) best = std::min(best, to_rect(c, v[k] - x, v[k + 1] - y, ct, st));
   return best;
+}
+
+double SafetyFilter::point_distance(double x, double y, double yaw) const {
+  return std::min(nearest(c_, still_, x, y, yaw), nearest(c_, moving_, x, y, yaw));
 }
 
 double SafetyFilter::score(const PlanarPose& pose, double v0, double w0, double v, double w, bool stop_early) const {
@@ -54,6 +57,12 @@ double SafetyFilter::score(const PlanarPose& pose, double v0, double w0, double 
   const double want = c_.radius_m + c_.margin_m;
   const double rw = std::min(want, wall_distance(pose.x, pose.y, want) - 1e-3);
   const double rp = std::max(0.0, std::min(c_.margin_m, point_distance(pose.x, pose.y, pose.yaw) - 1e-3));
+  // With a lead, unmapped points start from margin + their growth over the lead, or from where they
+  // are now if nearer: an arc must then move away at least as fast as they may come. (Lead 0 keeps
+  // the rule the shipped results were measured with.)
+  const double rm0 = c_.lead_s > 0 ? std::max(0.0, std::min(c_.margin_m + c_.obstacle_speed * c_.lead_s,
+                                                            nearest(c_, moving_, pose.x, pose.y, pose.yaw) - 1e-3))
+                                   : rp;
   double x = pose.x, y = pose.y, th = pose.yaw, cv = v0, cw = w0;
   double worst = 1e9;
   const int n = static_cast<int>(std::ceil(c_.horizon_s / c_.dt - 1e-9));
@@ -65,7 +74,7 @@ double SafetyFilter::score(const PlanarPose& pose, double v0, double w0, double 
     y += cv * c_.dt * std::sin(mid);
     th += cw * c_.dt;
     if (rw > 0) worst = std::min(worst, wall_distance(x, y, rw + 0.01) - rw);
-    const double ct = std::cos(th), st = std::sin(th), rm = rp + c_.obstacle_speed * i * c_.dt;
+    const double ct = std::cos(th), st = std::sin(th), rm = rm0 + c_.obstacle_speed * i * c_.dt;
     for (std::size_t k = 0; k + 1 < still_.size(); k += 2)
       worst = std::min(worst, to_rect(c_, still_[k] - x, still_[k + 1] - y, ct, st) - rp);
     for (std::size_t k = 0; k + 1 < moving_.size(); k += 2)

@@ -25,6 +25,9 @@ struct SafetyConfig {
   double x_min = -0.12, x_max = 0.12, y_min = -0.12, y_max = 0.12;
   double margin_m = 0.05;           // covers the pose estimate's drift over a long episode (a few cm)
   double obstacle_speed = 0.11;      // m/s: unmapped points may move this fast towards the arc
+  // Unmapped points grow as if they had moved for this long already when the arc starts: room to
+  // get out of the way of an obstacle that keeps coming (0: only over the arc itself).
+  double lead_s = 0.0;
 };
 
 class SafetyFilter {

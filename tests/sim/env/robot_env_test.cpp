@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "sim/sim_test_util.hpp"
 
@@ -92,6 +93,36 @@ TEST(RobotEnv, TheFilterLeavesSafeCommandsAlone) {
     env.command_of(act(0.5f, 0.1f), v, w);
     EXPECT_FLOAT_EQ(ts.info.executed[0], static_cast<float>(v));
     EXPECT_FLOAT_EQ(ts.info.executed[1], static_cast<float>(w));
+  }
+}
+
+// The squeeze the paper30 policies met at the barrier's tip: a robot that stands in the moving
+// obstacle's way, facing it. The obstacle never stops, so only getting out of its way helps: with
+// a lead (room for its motion) and reverse replacements the filter backs the robot away every
+// time; forward-only, it can only turn round first, too slow (the obstacle hits it).
+TEST(RobotEnv, TheFilterBacksAWaitingRobotOutOfTheMovingObstaclesWay) {
+  const auto s = room("dynamic_obstacles:\n  - {radius: 0.1, speed_ratio: 0.5, waypoints: [[10, 2], [10, 6]], loop: true}\n", true);
+  for (bool escape : {false, true}) {
+    RobotEnvConfig c;
+    c.filter = true;
+    c.filter_reverse = escape;
+    c.safety.lead_s = escape ? 1.0 : 0.0;
+    RobotEnv env({s}, c);
+    env.place({2.625, 1.2, -std::numbers::pi / 2});  // 0.39 m above the obstacle, which comes up at 0.11 m/s
+    Outcome out = Outcome::None;
+    int reversed = 0;
+    for (int i = 0; i < 300 && !env.done(); ++i) {
+      const TimeStep ts = env.step({-1, act(-1, 0)});  // "stand still", as a waiting policy would
+      reversed += ts.info.executed[0] < 0;
+      out = ts.info.outcome;
+    }
+    if (escape) {
+      EXPECT_EQ(out, Outcome::None) << "with reverse escapes";
+      EXPECT_GT(reversed, 0);
+    } else {
+      EXPECT_EQ(out, Outcome::Obstacle);
+      EXPECT_EQ(reversed, 0);
+    }
   }
 }
 
