@@ -335,15 +335,6 @@ RunConfig load_run_config(const std::string& file, const std::vector<std::string
   return c;
 }
 
-std::string shortest_text(double v) {
-  char b[40];
-  for (int prec : {6, 10, 15, 16, 17}) {
-    std::snprintf(b, sizeof b, "%.*g", prec, v);
-    if (std::strtod(b, nullptr) == v) break;
-  }
-  return b;
-}
-
 namespace {
 
 YAML::Node real(double v) { return YAML::Node(shortest_text(v)); }

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "agent/ddpg.hpp"
+#include "core/text.hpp"  // shortest_text, used with configs
 #include "agent/tabular.hpp"
 #include "experiments/recording.hpp"
 #include "sim/env/grid_env.hpp"
@@ -70,8 +71,6 @@ RunConfig load_run_config(const std::string& file, const std::vector<std::string
 // YAML), so a run re-run or resumed later uses the values it started with even when a default
 // changes. parse_run_config(to_yaml(c)) gives c back; doubles are written to round-trip exactly.
 YAML::Node to_yaml(const RunConfig& c);
-// The shortest decimal text that reads back to exactly v (6, 10, 15, 16 or 17 digits).
-std::string shortest_text(double v);
 // to_yaml as text (the config part of config.resolved.yaml and of checkpoints).
 std::string canonical_yaml(const RunConfig& c);
 // "key: old -> new" for every key that differs between two canonical configs.

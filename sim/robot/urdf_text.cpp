@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "core/text.hpp"
 
 namespace rlnav {
 
@@ -62,12 +63,6 @@ std::string trim(const std::string& s) {
   return s.substr(b, e - b);
 }
 
-std::string shortest(double v) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-
 class Xacro {
  public:
   Xacro(const std::string& file, std::map<std::string, std::string> props) : file_(file), props_(std::move(props)) {}
@@ -86,7 +81,7 @@ class Xacro {
     p.skip();
     if (p.i != e.size()) fail(e, "unexpected '" + e.substr(p.i, 1) + "'");
     if (!std::isfinite(v)) fail(e, "the result is not finite");
-    return shortest(v);
+    return shortest_text(v);
   }
 
   // Text with every ${...} outside comments replaced.

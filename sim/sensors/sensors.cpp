@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "core/error.hpp"
+#include "core/text.hpp"
 #include "sim/world/yaml_reader.hpp"
 
 namespace rlnav {
@@ -148,12 +149,6 @@ double range_ultrasonic(const Raycaster2D& rc, const UltrasonicConfig& c, const 
   return best <= c.range_max ? best : kInf;
 }
 
-static std::string shortest(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%g", v);
-  return b;
-}
-
 SensorSuite::SensorSuite(const PhysicsSim& sim, SensorConfig cfg, std::uint64_t seed)
     : sim_(sim), cfg_(std::move(cfg)), rc_(sim.world().map) {
   const RobotModel& r = sim.robot();
@@ -171,9 +166,9 @@ SensorSuite::SensorSuite(const PhysicsSim& sim, SensorConfig cfg, std::uint64_t 
     const double k = phys_rate / cfg_.imu.rate_hz;
     if (std::abs(k - std::round(k)) > 1e-6 * k || std::round(k) < 1 ||
         sim.world().substeps % static_cast<int>(std::round(k)) != 0)
-      throw InputError(cfg_.imu_rate_where + ": " + shortest(cfg_.imu.rate_hz) + " Hz must divide the physics rate (" +
-                       shortest(phys_rate) + " Hz) and be a multiple of the control rate (" +
-                       shortest(1.0 / sim.world().control_dt) + " Hz)");
+      throw InputError(cfg_.imu_rate_where + ": " + shortest_text(cfg_.imu.rate_hz) + " Hz must divide the physics rate (" +
+                       shortest_text(phys_rate) + " Hz) and be a multiple of the control rate (" +
+                       shortest_text(1.0 / sim.world().control_dt) + " Hz)");
     imu_every_ = static_cast<int>(std::round(k));
   } else {
     imu_every_ = 1;

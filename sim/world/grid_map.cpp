@@ -148,7 +148,7 @@ GridMap load_ros_map(const std::string& yaml_file) {
   const double fre = y.get_double("free_thresh");
   const std::string mode = y.get_string("mode", "trinary");
   y.finish();
-  if (res <= 0) y.fail("resolution", "must be positive");
+  if (!(res >= kMinCellSize && res <= kMaxCellSize)) y.fail("resolution", "must be in [0.001, 1000] metres per pixel");
   if (occ < 0 || occ > 1) y.fail("occupied_thresh", "must be in [0, 1]");
   if (fre < 0 || fre > 1) y.fail("free_thresh", "must be in [0, 1]");
   if (fre > occ) y.fail("free_thresh", "must not exceed occupied_thresh");

@@ -55,6 +55,7 @@ struct GridMap {
 // file from making the tool allocate without bound.
 inline constexpr long long kMaxMapSide = 16384;        // cells
 inline constexpr long long kMaxMapCells = 50'000'000;  // width x height
+inline constexpr double kMinCellSize = 0.001, kMaxCellSize = 1000;  // metres per cell (cell_size, resolution)
 
 // ASCII grid: '#' occupied, '.' free, 'S' start, 'G' goal; ';' comment lines. Resolution 1, origin 0.
 GridMap load_ascii_map(const std::string& file);

@@ -7,6 +7,7 @@
 
 #include "core/error.hpp"
 #include "core/fs.hpp"
+#include "core/text.hpp"
 #include "sim/world/yaml_reader.hpp"
 
 namespace rlnav {
@@ -37,19 +38,13 @@ std::vector<CellXY> line_cells(CellXY a, CellXY b) {
 
 static std::string cell_str(CellXY c) { return "(" + std::to_string(c.x) + ", " + std::to_string(c.y) + ")"; }
 
-static std::string number_text(double d) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.17g", d);
-  return b;
-}
-
 static CellXY read_cell(const YamlReader& r, const std::string& key, const std::string& what) {
   const auto v = r.get_doubles(key, 2);
   for (double d : v) {
     if (d != std::floor(d)) r.fail(key, what + " cells must be whole numbers");
     // Checked before the cast: the message shows the value given, not a wrapped int.
     if (std::abs(d) > static_cast<double>(kMaxMapSide))
-      r.fail(key, what + " cell " + number_text(d) + " is outside any map (sides are at most " +
+      r.fail(key, what + " cell " + shortest_text(d) + " is outside any map (sides are at most " +
                       std::to_string(kMaxMapSide) + " cells)");
   }
   return {static_cast<int>(v[0]), static_cast<int>(v[1])};
@@ -92,13 +87,14 @@ std::shared_ptr<const World> load_world(const std::string& file) {
   if (ascii) {
     if (!y.has("cell_size")) y.fail("cell_size", "missing (required for ASCII maps: metres per cell)");
     w->map.resolution = y.get_double("cell_size");
-    if (w->map.resolution <= 0) y.fail("cell_size", "must be positive");
+    if (!(w->map.resolution >= kMinCellSize && w->map.resolution <= kMaxCellSize))
+      y.fail("cell_size", "must be in [0.001, 1000] metres, got " + shortest_text(w->map.resolution));
   } else if (y.has("cell_size")) {
     y.fail("cell_size", "only for ASCII maps; a map_server map carries its own resolution");
   }
   const GridMap& m = w->map;
   w->wall_height = y.get_double("wall_height", 0.5);
-  if (w->wall_height <= 0) y.fail("wall_height", "must be positive");
+  if (!(w->wall_height >= 0.01 && w->wall_height <= 100)) y.fail("wall_height", "must be in [0.01, 100] metres");
 
   if (y.has("start")) {
     w->start = read_place(y, "start", m, &w->start_yaw);
@@ -116,7 +112,7 @@ std::shared_ptr<const World> load_world(const std::string& file) {
   }
   if (w->start == w->goal) y.fail("goal", "equals the start");
   w->goal_radius = y.get_double("goal_radius", 0.2);
-  if (w->goal_radius <= 0) y.fail("goal_radius", "must be positive");
+  if (!(w->goal_radius >= 0.001 && w->goal_radius <= 1000)) y.fail("goal_radius", "must be in [0.001, 1000] metres");
   const long long ms = y.get_int("max_steps", 400);
   if (ms <= 0 || ms > kMaxEpisodeSteps) y.fail("max_steps", "must be in 1.." + std::to_string(kMaxEpisodeSteps));
   w->max_steps = static_cast<int>(ms);
@@ -172,7 +168,7 @@ std::shared_ptr<const World> load_world(const std::string& file) {
         const double fx = YamlReader::as_double(wps[i][0], wh), fy = YamlReader::as_double(wps[i][1], wh);
         if (fx != std::floor(fx) || fy != std::floor(fy)) throw InputError(wh + ": cells must be whole numbers");
         if (std::abs(fx) > static_cast<double>(kMaxMapSide) || std::abs(fy) > static_cast<double>(kMaxMapSide))
-          throw InputError(wh + ": [" + number_text(fx) + ", " + number_text(fy) + "] is outside the map");
+          throw InputError(wh + ": [" + shortest_text(fx) + ", " + shortest_text(fy) + "] is outside the map");
         const CellXY c{static_cast<int>(fx), static_cast<int>(fy)};
         if (!m.free(c)) throw InputError(wh + ": " + cell_str(c) + " is outside the map or not free");
         if (!d.waypoints.empty())

@@ -5,6 +5,7 @@
 
 #include "core/error.hpp"
 #include "core/fs.hpp"
+#include "core/text.hpp"
 
 namespace rlnav {
 
@@ -107,13 +108,11 @@ YAML::Node YamlReader::need(const std::string& key) const {
 
 double YamlReader::as_double(const YAML::Node& n, const std::string& w) {
   if (!n.IsScalar()) throw InputError(w + ": expected a number");
-  double v;
-  try {
-    v = n.as<double>();
-  } catch (const YAML::Exception&) {
-    throw InputError(w + ": expected a number, got '" + n.Scalar() + "'");
-  }
-  if (!std::isfinite(v)) throw InputError(w + ": must be a finite number, got '" + n.Scalar() + "'");
+  // Our parser, not yaml-cpp's stream: the same on every standard library, and a denormal is a
+  // number, not "not a number".
+  double v = 0;
+  std::string why;
+  if (!parse_double(n.Scalar(), v, why)) throw InputError(w + ": expected a finite number, got '" + n.Scalar() + "' (" + why + ")");
   return v;
 }
 

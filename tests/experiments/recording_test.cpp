@@ -87,6 +87,28 @@ TEST_F(RecordingTest, MalformedFilesAreInputErrors) {
   }
 }
 
+// Found by the probe: a JSON nested 100,000 deep and an episode of no steps. The first is an
+// error (no stack overflow while parsing or describing it), the second one frame.
+TEST_F(RecordingTest, DeepNestingIsAnErrorAndAnEmptyEpisodeIsOneFrame) {
+  for (const std::string& text : {std::string(100000, '[') + std::string(100000, ']'),
+                                 std::string("{\"format\": ") + std::string(100000, '[') + std::string(100000, ']') + "}"}) {
+    const std::string f = test::write(d / "deep.json", text);
+    EXPECT_THROW(load_record(f), InputError);
+  }
+  EpisodeRecord r;
+  r.tier = "grid";
+  r.kind = "train";
+  r.world = world;
+  r.episode = 1;
+  r.fps = 5;
+  r.robot_poses = {{0.125, 0.125, 0}};
+  r.obstacles = {{{0.875, 0.125, 0}}};
+  save_record((d / "empty.json").string(), r);
+  const EpisodeRecord b = load_record((d / "empty.json").string());
+  EXPECT_TRUE(b.actions.empty());
+  EXPECT_EQ(to_frames(b, true).size(), 1u);
+}
+
 TEST_F(RecordingTest, GridEpisodeRecordsEveryStep) {
   const auto w = load_world(world);
   GridEnv env(w);

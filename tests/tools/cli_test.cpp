@@ -80,6 +80,11 @@ TEST(Cli, DriveJson) {
   EXPECT_EQ(rlnav("drive --world " + src + "/worlds/paper30.yaml --cmd 0.2 --seconds 1").status, 2);
   EXPECT_EQ(rlnav("drive --world " + src + "/worlds/paper30.yaml --cmd 0.2,x --seconds 1").status, 2);
   EXPECT_EQ(rlnav("drive --world " + src + "/worlds/paper30.yaml --cmd 0.2,0 --seconds -1").status, 2);
+  // A denormal is a number (it drives as 0); a number beyond double's range is named as such.
+  EXPECT_EQ(rlnav("drive --world " + src + "/worlds/paper30.yaml --cmd 1e-310,0 --seconds 0.1").status, 0);
+  const auto big = rlnav("drive --world " + src + "/worlds/paper30.yaml --cmd 1e999,0 --seconds 1");
+  EXPECT_EQ(big.status, 2);
+  EXPECT_NE(big.out.find("'1e999' is out of range"), std::string::npos) << big.out;
   const auto d = rlnav::test::temp_dir();
   rlnav::test::write(d / "w.yaml", "map: " + src + "/worlds/paper30.txt\ncell_size: 0.25\nstart: {cell: [2, 2]}\n"
                                    "goal: {cell: [26, 2]}\n");
@@ -320,6 +325,12 @@ TEST(Cli, RenderADriveToMp4AndFrames) {
   EXPECT_EQ(rlnav::test::probe_video(mp4), "h264,320,240,yuv420p,16\n");
   EXPECT_TRUE(std::filesystem::exists(d / "f" / "frame_000015.png"));
   EXPECT_FALSE(std::filesystem::exists(d / "f" / "frame_000016.png"));
+  // A wrong output name is refused before anything is drawn.
+  const auto png = rlnav("render --world " + src + "/worlds/paper30.yaml --cmd 0.2,0.2 --seconds 1 --out " +
+                         (d / "plot.png").string());
+  EXPECT_EQ(png.status, 2);
+  EXPECT_NE(png.out.find("plot.png: the file name must end in .mp4"), std::string::npos) << png.out;
+  EXPECT_FALSE(std::filesystem::exists(d / "plot.png"));
 }
 
 TEST(Cli, RenderARecordedEpisodeAndACheckpoint) {

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
+#include "core/text.hpp"
 #include "experiments/config.hpp"
 #include "experiments/film.hpp"
 #include "experiments/reproduce.hpp"
@@ -180,15 +181,9 @@ std::vector<double> parse_doubles(const std::string& s, const std::string& optio
   while (true) {
     const std::size_t comma = s.find(',', start);
     const std::string t = s.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    std::size_t used = 0;
     double v = 0;
-    try {
-      v = std::stod(t, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (t.empty() || used != t.size() || !std::isfinite(v))
-      throw InputError(option + " '" + s + "': '" + t + "' is not a finite number");
+    std::string why;
+    if (!parse_double(t, v, why)) throw InputError(option + " '" + s + "': '" + t + "' is " + why);
     out.push_back(v);
     if (comma == std::string::npos) break;
     start = comma + 1;
@@ -201,14 +196,9 @@ std::pair<double, double> parse_double_pair(const std::string& s, const std::str
   const auto comma = s.find(',');
   if (comma == std::string::npos) throw InputError(option + " '" + s + "': expected X,Y");
   auto num = [&](const std::string& t) {
-    std::size_t used = 0;
-    double v;
-    try {
-      v = std::stod(t, &used);
-    } catch (const std::exception&) {
-      throw InputError(option + " '" + s + "': '" + t + "' is not a number");
-    }
-    if (used != t.size() || !std::isfinite(v)) throw InputError(option + " '" + s + "': '" + t + "' is not a finite number");
+    double v = 0;
+    std::string why;
+    if (!parse_double(t, v, why)) throw InputError(option + " '" + s + "': '" + t + "' is " + why);
     return v;
   };
   return {num(s.substr(0, comma)), num(s.substr(comma + 1))};

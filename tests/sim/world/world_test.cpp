@@ -61,7 +61,14 @@ TEST_F(WorldFile, PhysicsSteps) {
 
 TEST_F(WorldFile, ValidationErrors) {
   EXPECT_NE(error_of("map: m.txt\n").find("cell_size"), std::string::npos);
-  EXPECT_NE(error_of("map: m.txt\ncell_size: 0\n").find("positive"), std::string::npos);
+  EXPECT_NE(error_of("map: m.txt\ncell_size: 0\n").find("must be in [0.001, 1000] metres"), std::string::npos);
+  // A denormal is a number out of range, not "not a number"; a number beyond double's range says so.
+  EXPECT_NE(error_of("map: m.txt\ncell_size: 1e-310\n").find("'cell_size': must be in [0.001, 1000] metres, got 1e-310"),
+            std::string::npos)
+      << error_of("map: m.txt\ncell_size: 1e-310\n");
+  EXPECT_NE(error_of("map: m.txt\ncell_size: 1e999\n").find("'1e999' (out of range"), std::string::npos);
+  EXPECT_NE(error_of("map: m.txt\ncell_size: 0x10\n").find("(not a number)"), std::string::npos);
+  EXPECT_NE(error_of("map: m.txt\ncell_size: 1\ngoal_radius: 4.9e-324\n").find("'goal_radius': must be in"), std::string::npos);
   EXPECT_NE(error_of("map: m.txt\ncell_size: .nan\n").find("finite"), std::string::npos);
   EXPECT_NE(error_of("map: m.txt\ncell_size: 1\nstart: {cell: [9, 9]}\n").find("outside"), std::string::npos);
   EXPECT_NE(error_of("map: m.txt\ncell_size: 1\ngoal: {cell: [1, 1]}\n").find("not a free cell"), std::string::npos);
@@ -100,7 +107,7 @@ TEST_F(WorldFile, HugeCellCoordinatesAreNamedNotWrapped) {
   EXPECT_NE(e.find("cell 2222222222221 is outside any map"), std::string::npos) << e;
   EXPECT_NE(error_of("map: m.txt\ncell_size: 1\ngoal: {xy: [1.0e300, 0]}\n").find("outside"), std::string::npos);
   EXPECT_NE(error_of("map: m.txt\ncell_size: 1\ndynamic_obstacles:\n  - {speed_ratio: 0.5, waypoints: [[1.0e12, 0]]}\n")
-                .find("[1000000000000, 0] is outside the map"),
+                .find("[1e+12, 0] is outside the map"),
             std::string::npos);
 }
 

@@ -1,0 +1,17 @@
+#pragma once
+// Numbers as text, the same on every standard library: read with strtod in the "C" locale's
+// format, written as the shortest %g text that reads back to the same double.
+#include <string>
+
+namespace rlnav {
+
+// The shortest of %.6g, %.10g, %.15g, %.16g, %.17g that reads back as v.
+std::string shortest_text(double v);
+
+// A finite decimal number (optional sign, digits, point, exponent; no hex, inf, nan, spaces).
+// Values too small for a normal double (denormals, 1e-400) are numbers: they read as the nearest
+// double, and the caller's range check names them. On failure `why` says what the text is:
+// "not a number" or "out of range (beyond +-1.8e308)".
+bool parse_double(const std::string& text, double& out, std::string& why);
+
+}  // namespace rlnav

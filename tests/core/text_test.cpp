@@ -1,0 +1,42 @@
+#include "core/text.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cfloat>
+#include <cmath>
+
+namespace rlnav {
+
+TEST(Text, ShortestTextReadsBackExactly) {
+  for (double v : {0.1, 1e-4, 0.027999999999999997, 1.0 / 3, 2.5e-310, 1e300, -0.0, 123456789.0}) {
+    const std::string t = shortest_text(v);
+    EXPECT_EQ(std::strtod(t.c_str(), nullptr), v) << t;
+  }
+  EXPECT_EQ(shortest_text(0.1), "0.1");
+  EXPECT_EQ(shortest_text(1e-4), "0.0001");
+}
+
+TEST(Text, ParseDoubleAcceptsDecimalsAndNamesWhatElseItGot) {
+  double v = 0;
+  std::string why;
+  EXPECT_TRUE(parse_double("1.5e-3", v, why));
+  EXPECT_EQ(v, 1.5e-3);
+  EXPECT_TRUE(parse_double("-2", v, why));
+  EXPECT_EQ(v, -2);
+  EXPECT_TRUE(parse_double("+.5", v, why));
+  EXPECT_EQ(v, 0.5);
+  // Denormals and underflows are numbers (the caller's range check speaks about them).
+  EXPECT_TRUE(parse_double("1e-310", v, why));
+  EXPECT_GT(v, 0);
+  EXPECT_LT(v, DBL_MIN);
+  EXPECT_TRUE(parse_double("1e-400", v, why));
+  EXPECT_EQ(v, 0);
+  EXPECT_FALSE(parse_double("1e400", v, why));
+  EXPECT_EQ(why, "out of range (beyond +-1.8e308)");
+  for (const char* bad : {"", " 1", "1 ", "abc", "0x10", "inf", "nan", "1e", "--1", "1,5", "."}) {
+    EXPECT_FALSE(parse_double(bad, v, why)) << bad;
+    EXPECT_EQ(why, "not a number") << bad;
+  }
+}
+
+}  // namespace rlnav
