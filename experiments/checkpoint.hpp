@@ -11,7 +11,8 @@
 
 namespace rlnav::exp {
 
-inline constexpr std::uint32_t kCheckpointVersion = 2;  // 2: the loop state counts demonstration and test steps
+// 2: the loop state counts demonstration and test steps; 3: it holds the kept policy (train.keep_best).
+inline constexpr std::uint32_t kCheckpointVersion = 3;
 
 // The small sections; the learner's state is streamed after them.
 struct CheckpointSections {

@@ -296,6 +296,8 @@ static RunConfig parse_config(YAML::Node node, const std::string& file, const Ya
     c.train.progress_every = count(t, "progress_every", 0, 0, 100000000);
     c.train.test_every = count(t, "test_every", c.train.test_every, 0, 100000000);
     c.train.test_episodes = count(t, "test_episodes", c.train.test_episodes, 1, 100000);
+    c.train.keep_best = t.get_bool("keep_best", c.train.keep_best);
+    if (c.train.keep_best && c.train.test_every <= 0) t.fail("keep_best", "needs train.test_every > 0 (the tests it chooses by)");
     c.train.stats_every = count(t, "stats_every", c.train.stats_every, 1, 100000000);
     c.train.checkpoint_every = count(t, "checkpoint_every", c.train.checkpoint_every, 1, 100000000);
     c.train.checkpoint_interval_s = t.get_double("checkpoint_interval_s", c.train.checkpoint_interval_s);
@@ -463,6 +465,7 @@ YAML::Node to_yaml(const RunConfig& c) {
   y["train"]["eval_every"] = t.eval_every;
   y["train"]["test_every"] = t.test_every;
   y["train"]["test_episodes"] = t.test_episodes;
+  y["train"]["keep_best"] = t.keep_best;
   y["train"]["stats_every"] = t.stats_every;
   y["train"]["progress_every"] = t.progress_every;
   y["train"]["checkpoint_every"] = t.checkpoint_every;

@@ -38,6 +38,9 @@ struct TrainConfig {
   // eval.csv: every test_every episodes (0: never), test_episodes greedy episodes on a fixed test set.
   int test_every = 0;
   int test_episodes = 10;
+  // End the run with the policy of the best test (success, then SPL; ties: the later): model
+  // selection on the training-time test set, whose seeds are apart from rlnav eval's.
+  bool keep_best = false;
   int stats_every = 100;    // train.csv: learner statistics every N updates
   int progress_every = 0;   // plain progress line every N episodes when stderr is not a terminal; 0: 10%
   int checkpoint_every = 25;  // full checkpoint every N episodes (and at the end, and on SIGINT/SIGTERM)

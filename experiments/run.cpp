@@ -216,7 +216,12 @@ static std::string timestamp() {
 
 namespace {
 
-constexpr std::uint32_t kLoopMagic = 0x4c4f5032;  // "LOP2"
+// The training-time test set (eval.csv, train.keep_best) has seeds of its own, apart from those
+// `rlnav eval --seed S` draws for any S a user would pick, so a kept policy is never chosen on the
+// episodes it is then scored on.
+std::uint64_t validation_seed(std::uint64_t run_seed) { return derive_seed(run_seed, "validation"); }
+
+constexpr std::uint32_t kLoopMagic = 0x4c4f5033;  // "LOP3": with the kept policy
 const char* const kRunFiles[] = {"episodes.csv", "train.csv", "eval.csv", "checkpoint.bin", "summary.json",
                                  "config.resolved.yaml"};
 
@@ -233,6 +238,10 @@ struct LoopState {
   long long total_steps = 0, env_steps_all = 0;
   long long demo_steps = 0, test_steps = 0;  // parts of env_steps_all
   std::vector<EpisodeRow> rows;
+  // train.keep_best: the policy (Learner::save) of the best test so far, and its scores.
+  std::string best_policy;
+  int best_episode = 0;
+  double best_success = -1, best_spl = -1;
 };
 
 void put_row(std::ostream& o, const EpisodeRow& r) {
@@ -311,6 +320,10 @@ std::string encode_loop(const LoopState& L) {
   put(o, L.test_steps);
   put<std::uint64_t>(o, L.rows.size());
   for (const auto& r : L.rows) put_row(o, r);
+  put_string(o, L.best_policy);
+  put(o, L.best_episode);
+  put(o, L.best_success);
+  put(o, L.best_spl);
   return o.str();
 }
 
@@ -340,6 +353,12 @@ LoopState decode_loop(const std::string& s, const RunConfig& cfg) {
   const auto nr = get<std::uint64_t>(i);
   if (nr > static_cast<std::uint64_t>(cfg.train.episodes)) throw std::runtime_error("loop state has more rows than episodes");
   for (std::uint64_t k = 0; k < nr; ++k) L.rows.push_back(get_row(i));
+  L.best_policy = get_string(i, 1ull << 32);
+  get(i, L.best_episode);
+  get(i, L.best_success);
+  get(i, L.best_spl);
+  if (L.best_episode < 0 || L.best_episode >= L.episode + 1 || (L.best_episode > 0) != !L.best_policy.empty())
+    throw std::runtime_error("loop state has an inconsistent kept policy");
   if (L.episode < 1 || L.episode > cfg.train.episodes + 1 || L.rows.size() != static_cast<std::size_t>(L.episode - 1) ||
       L.demos_done < 0 || L.demos_done > cfg.prior.demonstrations)
     throw std::runtime_error("loop state is inconsistent with the config (episode " + std::to_string(L.episode) + ")");
@@ -621,8 +640,20 @@ class Trainer {
       std::string eval_line;
       if (test_env_ && ep % cfg_.train.test_every == 0) {
         ctl.interrupted = false;
-        const EvalSummary t = evaluate(*test_env_, *learner_, cfg_.train.test_episodes, cfg_.seed, cfg_, {}, 0, &ctl);
+        const EvalSummary t =
+            evaluate(*test_env_, *learner_, cfg_.train.test_episodes, validation_seed(cfg_.seed), cfg_, {}, 0, &ctl);
         if (t.interrupted) return interrupt({}, "the test evaluation after episode " + std::to_string(ep));
+        // Ties go to the later policy: it has trained longer on as good a record.
+        const double spl_now = std::isfinite(t.spl) ? t.spl : 0.0;
+        if (cfg_.train.keep_best &&
+            (t.success_rate > L_.best_success || (t.success_rate == L_.best_success && spl_now >= L_.best_spl))) {
+          std::ostringstream pol;
+          learner_->save(pol);
+          L_.best_policy = pol.str();
+          L_.best_episode = ep;
+          L_.best_success = t.success_rate;
+          L_.best_spl = spl_now;
+        }
         L_.env_steps_all += t.steps;
         L_.test_steps += t.steps;
         std::ostringstream e;
@@ -651,6 +682,12 @@ class Trainer {
       ++L_.episode;
       progress.update(ep, L_.recent_sum / static_cast<double>(std::min(ep, kConvergeRun)));
       const bool last = ep == cfg_.train.episodes;
+      // train.keep_best: the run ends with the best tested policy (its replay, optimiser state and
+      // schedules as they ended), so the final checkpoint is the policy the record chose.
+      if (last && cfg_.train.keep_best && !L_.best_policy.empty()) {
+        std::istringstream pol(L_.best_policy);
+        learner_->load(pol);
+      }
       bool wrote = false;
       if (last || (ep % cfg_.train.checkpoint_every == 0 &&
                    wall_now() - last_checkpoint_wall_ >= cfg_.train.checkpoint_interval_s)) {
@@ -823,6 +860,11 @@ class Trainer {
     // Every env step of the run (demonstrations, training, evaluations) over its wall time.
     j["env_steps"] = L_.env_steps_all;
     j["demonstration_steps"] = L_.demo_steps;
+    if (cfg_.train.keep_best) {
+      // The final checkpoint's policy: that of the best test (null when no test ran).
+      j["kept_policy_episode"] = L_.best_episode > 0 ? nlohmann::json(L_.best_episode) : nlohmann::json(nullptr);
+      j["kept_policy_test_success"] = L_.best_episode > 0 ? nlohmann::json(L_.best_success) : nlohmann::json(nullptr);
+    }
     j["test_steps"] = L_.test_steps;
     j["steps_to_converge"] = m.steps_to_converge;
     j["steps_per_second"] = lastrow.wall_time_s > 0 ? static_cast<double>(L_.env_steps_all) / lastrow.wall_time_s : 0.0;

@@ -376,6 +376,60 @@ const char* kDdpgGrid =
 
 }  // namespace
 
+// train.keep_best: the final checkpoint holds the policy of the best test (success, then SPL; ties:
+// the later), the very policy a run stopped after that episode ends with.
+TEST_F(RunTest, KeepBestEndsWithTheBestTestedPolicy) {
+  // An open room where small DDPGs learn and unlearn within 30 episodes: the first seed whose
+  // best test is not the last one.
+  test::write(d / "open.txt", "......\nS...G.\n......\n");
+  test::write(d / "open.yaml", "map: open.txt\ncell_size: 0.25\nmax_steps: 20\n");
+  auto cfg = [&](std::uint64_t seed, int episodes, bool keep) {
+    return test::write(d / "k.yaml", "world: open.yaml\nseed: " + std::to_string(seed) + "\nagent:\n" + kDdpgGrid +
+                                         "train:\n  episodes: " + std::to_string(episodes) +
+                                         "\n  test_every: 2\n  test_episodes: 3\n  keep_best: " + (keep ? "true" : "false") + "\n");
+  };
+  int k = 0;
+  std::uint64_t seed = 0;
+  double bs = -1;
+  for (seed = 1; seed <= 8; ++seed) {
+    fs::remove_all(d / "a");
+    run_training(load_run_config(cfg(seed, 30, true)), quiet_to(d / "a"));
+    const auto j = nlohmann::json::parse(read_text_file(d / "a" / "summary.json"));
+    k = j["kept_policy_episode"].get<int>();
+    // The best row of eval.csv, the later of equals.
+    std::istringstream in(read_text_file(d / "a" / "eval.csv"));
+    std::string line;
+    std::getline(in, line);
+    int best = 0;
+    double bspl = -1;
+    bs = -1;
+    while (std::getline(in, line)) {
+      std::vector<std::string> f;
+      std::stringstream ss(line);
+      for (std::string c; std::getline(ss, c, ',');) f.push_back(c);
+      const double sr = std::stod(f[2]), spl = f[9].empty() || f[9] == "nan" ? 0.0 : std::stod(f[9]);
+      if (sr > bs || (sr == bs && spl >= bspl)) best = std::stoi(f[0]), bs = sr, bspl = spl;
+    }
+    EXPECT_EQ(k, best) << "seed " << seed;
+    EXPECT_DOUBLE_EQ(j["kept_policy_test_success"].get<double>(), bs);
+    if (k < 30) break;
+  }
+  ASSERT_LT(k, 30) << "no seed in 1..8 has a best test before the last: the test shows nothing";
+  // The kept policy is the one a run of k episodes ends with.
+  fs::remove_all(d / "b");
+  run_training(load_run_config(cfg(seed, k, false)), quiet_to(d / "b"));
+  std::ostringstream pa, pb;
+  load_checkpoint((d / "a" / "checkpoint.bin").string()).learner->save(pa);
+  load_checkpoint((d / "b" / "checkpoint.bin").string()).learner->save(pb);
+  EXPECT_TRUE(pa.str() == pb.str());
+  try {
+    load_run_config(config(kDdpgGrid, 5, "  keep_best: true\n"));
+    ADD_FAILURE() << "keep_best without tests accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("needs train.test_every"), std::string::npos) << e.what();
+  }
+}
+
 TEST_F(RunTest, ResumeAfterKillsIsBitExactTabular) {
   const char* dyna = "  type: dyna_q\n  alpha: 0.5\n  gamma: 0.95\n  planning_steps: 5\n  epsilon: {schedule: fixed, value: 0.2}\n";
   kill_and_resume(config(dyna, 30, "  checkpoint_every: 4\n  checkpoint_interval_s: 0\nrecord: {every: 7}\n"), d / "ref", d / "run",
@@ -388,7 +442,7 @@ TEST_F(RunTest, ResumeAfterKillsIsBitExactSarsaMidEpisode) {
 }
 
 TEST_F(RunTest, ResumeAfterKillsIsBitExactGridDdpgPrioritized) {
-  kill_and_resume(config(kDdpgGrid, 24, "  checkpoint_every: 5\n  checkpoint_interval_s: 0\n  test_every: 6\n  test_episodes: 2\nrecord: {every: 5}\n"),
+  kill_and_resume(config(kDdpgGrid, 24, "  checkpoint_every: 5\n  checkpoint_interval_s: 0\n  test_every: 6\n  test_episodes: 2\n  keep_best: true\nrecord: {every: 5}\n"),
                   d / "ref", d / "run", {{kSteps, 0.2}, {kInCheckpoint, 2}, {kSteps, 0.3}, {kInCheckpoint, 1}});
 }
 
