@@ -16,6 +16,15 @@ std::string shortest_text(double v) {
   return b;
 }
 
+static std::string printed(double v, const char* format) {
+  char b[64];
+  std::snprintf(b, sizeof b, format, v);
+  return b;
+}
+
+std::string csv_number(double v, const char* format) { return std::isfinite(v) ? printed(v, format) : ""; }
+std::string md_number(double v, const char* format) { return std::isfinite(v) ? printed(v, format) : "-"; }
+
 bool parse_double(const std::string& text, double& out, std::string& why) {
   why = "not a number";
   // strtod also reads hex, inf, nan and leading spaces: refuse them before it sees the text.

@@ -8,6 +8,11 @@ namespace rlnav {
 // The shortest of %.6g, %.10g, %.15g, %.16g, %.17g that reads back as v.
 std::string shortest_text(double v);
 
+// Missing values, one spelling per format (README, "Results files"): an empty CSV field, JSON null
+// (at the caller), "-" in Markdown. These print a finite v with printf's `format`, else that.
+std::string csv_number(double v, const char* format = "%.9g");
+std::string md_number(double v, const char* format = "%.3f");
+
 // A finite decimal number (optional sign, digits, point, exponent; no hex, inf, nan, spaces).
 // Values too small for a normal double (denormals, 1e-400) are numbers: they read as the nearest
 // double, and the caller's range check names them. On failure `why` says what the text is:

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "core/error.hpp"
+#include "core/text.hpp"
 
 namespace rlnav::exp {
 
@@ -25,11 +26,7 @@ std::string csv_header() {
   return h + "\n";
 }
 
-static std::string num(double v) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.9g", v);
-  return b;
-}
+static std::string num(double v) { return csv_number(v); }
 
 std::string csv_row(const EpisodeRow& r) {
   std::string s;

@@ -17,6 +17,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/text.hpp"
 #include "core/fs.hpp"
 #include "experiments/config.hpp"
 #include "experiments/film.hpp"
@@ -90,11 +91,16 @@ std::vector<EpisodeRow> read_episodes(const std::string& file) {
 
 namespace {
 
+// Markdown ("-" when missing) and CSV (empty when missing).
 std::string fmt(double v, int prec = 3) {
-  if (!std::isfinite(v)) return "nan";
-  char b[64];
-  std::snprintf(b, sizeof b, "%.*f", prec, v);
-  return b;
+  char f[16];
+  std::snprintf(f, sizeof f, "%%.%df", prec);
+  return md_number(v, f);
+}
+std::string csv_num(double v, int prec) {
+  char f[16];
+  std::snprintf(f, sizeof f, "%%.%df", prec);
+  return csv_number(v, f);
 }
 
 }  // namespace
@@ -337,11 +343,11 @@ int reproduce_paper(const ReproduceOptions& o) {
     a.illegal = mean(ill);
     a.ret = mean(ret);
     csv << v.name << "," << v.panel << "," << a.budget << "," << a.seeds << "," << a.converged;
-    for (const Interval* i : {&a.etc_iqm, &a.etc_mean}) csv << "," << fmt(i->point, 2) << "," << fmt(i->lo, 2) << "," << fmt(i->hi, 2);
-    csv << "," << fmt(a.steps.point, 1) << "," << fmt(a.steps.lo, 1) << "," << fmt(a.steps.hi, 1);
-    csv << "," << fmt(a.success.point, 4) << "," << fmt(a.success.lo, 4) << "," << fmt(a.success.hi, 4);
-    csv << "," << fmt(a.path_ratio, 4) << "," << fmt(a.illegal, 4) << "," << fmt(a.ret, 3);
-    csv << "," << fmt(a.cpu.point, 3) << "," << fmt(a.cpu.lo, 3) << "," << fmt(a.cpu.hi, 3) << "\n";
+    for (const Interval* i : {&a.etc_iqm, &a.etc_mean}) csv << "," << csv_num(i->point, 2) << "," << csv_num(i->lo, 2) << "," << csv_num(i->hi, 2);
+    csv << "," << csv_num(a.steps.point, 1) << "," << csv_num(a.steps.lo, 1) << "," << csv_num(a.steps.hi, 1);
+    csv << "," << csv_num(a.success.point, 4) << "," << csv_num(a.success.lo, 4) << "," << csv_num(a.success.hi, 4);
+    csv << "," << csv_num(a.path_ratio, 4) << "," << csv_num(a.illegal, 4) << "," << csv_num(a.ret, 3);
+    csv << "," << csv_num(a.cpu.point, 3) << "," << csv_num(a.cpu.lo, 3) << "," << csv_num(a.cpu.hi, 3) << "\n";
     res.push_back(std::move(a));
   }
   write_file_atomic(out / "comparison.csv", csv.str());

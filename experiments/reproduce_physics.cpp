@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/text.hpp"
 #include "core/fs.hpp"
 #include "experiments/config.hpp"
 #include "experiments/film.hpp"
@@ -26,11 +27,16 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// Markdown ("-" when missing) and CSV (empty when missing).
 std::string fmt(double v, int prec = 2) {
-  if (!std::isfinite(v)) return "-";
-  char b[64];
-  std::snprintf(b, sizeof b, "%.*f", prec, v);
-  return b;
+  char f[16];
+  std::snprintf(f, sizeof f, "%%.%df", prec);
+  return md_number(v, f);
+}
+std::string csv_num(double v, int prec) {
+  char f[16];
+  std::snprintf(f, sizeof f, "%%.%df", prec);
+  return csv_number(v, f);
 }
 
 nlohmann::json last_json_line(const std::string& file) {
@@ -205,11 +211,11 @@ int reproduce_physics(const ReproduceOptions& o) {
         evaluated &= rows[e].evaluated;
       }
       const auto [rl, rh] = bootstrap_ci(rv, ++bseed, 1000);
-      curves << a.name << "," << e + 1 << "," << fmt(mean(wv), 3) << "," << fmt(mean(rv), 4) << "," << fmt(rl, 4) << ","
-             << fmt(rh, 4) << ",";
+      curves << a.name << "," << e + 1 << "," << csv_num(mean(wv), 3) << "," << csv_num(mean(rv), 4) << "," << csv_num(rl, 4) << ","
+             << csv_num(rh, 4) << ",";
       if (evaluated) {
         const auto [sl, sh] = bootstrap_ci(sv, ++bseed, 1000);
-        curves << fmt(mean(sv), 4) << "," << fmt(sl, 4) << "," << fmt(sh, 4) << "\n";
+        curves << csv_num(mean(sv), 4) << "," << csv_num(sl, 4) << "," << csv_num(sh, 4) << "\n";
       } else {
         curves << ",,\n";
       }
@@ -225,10 +231,10 @@ int reproduce_physics(const ReproduceOptions& o) {
            "steps/s |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& l : lines) {
     const auto [lo, hi] = bootstrap_ci(l.paper, ++bseed);
-    csv << l.name << "," << l.seeds << "," << fmt(mean(l.fs), 4) << "," << fmt(mean(l.etc), 1) << "," << l.converged << ","
-        << fmt(mean(l.paper), 4) << "," << fmt(lo, 4) << "," << fmt(hi, 4) << "," << fmt(mean(l.paper_spl), 4) << ","
-        << fmt(mean(l.paper_wall), 4) << "," << fmt(mean(l.paper_obst), 4) << "," << fmt(mean(l.random), 4) << ","
-        << fmt(mean(l.random_spl), 4) << "," << fmt(mean(l.wall_s), 1) << "," << fmt(mean(l.sps), 0) << "\n";
+    csv << l.name << "," << l.seeds << "," << csv_num(mean(l.fs), 4) << "," << csv_num(mean(l.etc), 1) << "," << l.converged << ","
+        << csv_num(mean(l.paper), 4) << "," << csv_num(lo, 4) << "," << csv_num(hi, 4) << "," << csv_num(mean(l.paper_spl), 4) << ","
+        << csv_num(mean(l.paper_wall), 4) << "," << csv_num(mean(l.paper_obst), 4) << "," << csv_num(mean(l.random), 4) << ","
+        << csv_num(mean(l.random_spl), 4) << "," << csv_num(mean(l.wall_s), 1) << "," << csv_num(mean(l.sps), 0) << "\n";
     table << "| " << l.name << " | " << l.seeds << " | " << fmt(mean(l.paper)) << " [" << fmt(lo) << ", " << fmt(hi)
           << "] | " << fmt(mean(l.paper_spl)) << " | " << fmt(mean(l.paper_wall)) << " / " << fmt(mean(l.paper_obst))
           << " | " << fmt(mean(l.random)) << " | " << fmt(mean(l.random_spl)) << " | " << fmt(mean(l.fs)) << " | "

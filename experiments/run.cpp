@@ -23,6 +23,7 @@
 #include <streambuf>
 
 #include "core/error.hpp"
+#include "core/text.hpp"
 #include "core/fs.hpp"
 #include "core/serial.hpp"
 #include "experiments/checkpoint.hpp"
@@ -198,12 +199,7 @@ EpisodeStats run_episode(Env& env, agent::Learner& learner, EpisodeMode mode, st
   return s;
 }
 
-static std::string num(double v) {
-  if (!std::isfinite(v)) return "";
-  char b[40];
-  std::snprintf(b, sizeof b, "%.9g", v);
-  return b;
-}
+static std::string num(double v) { return csv_number(v); }
 
 static std::string timestamp() {
   const std::time_t t = std::time(nullptr);

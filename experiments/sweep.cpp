@@ -19,6 +19,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/text.hpp"
 #include "core/fs.hpp"
 #include "core/rng.hpp"
 #include "core/serial.hpp"
@@ -829,12 +830,7 @@ void summarize_sweep(const std::string& dir) {
     by_group[r.e->t.group];
     if (r.done) by_group[r.e->t.group].push_back(&r);
   }
-  auto num = [](double v) {
-    if (!std::isfinite(v)) return std::string("nan");
-    char b[40];
-    std::snprintf(b, sizeof b, "%.6g", v);
-    return std::string(b);
-  };
+  auto num = [](double v) { return csv_number(v, "%.6g"); };
   std::ostringstream tc;
   tc << "id,group,seed,status,attempts,overrides,final_success,episodes_to_converge,converged,path_ratio,"
         "mean_return_last,wall_time_s,steps_per_second,dir\n";
@@ -876,7 +872,8 @@ void summarize_sweep(const std::string& dir) {
      << "| configuration | seeds done | converged | success mean [95% CI] | success IQM [95% CI] | episodes to converge IQM "
         "[95% CI] | path ratio IQM | return IQM |\n|---|---|---|---|---|---|---|---|\n";
   std::uint64_t bseed = 1;
-  auto fmt = [&](const Interval& i) { return num(i.point) + " [" + num(i.lo) + ", " + num(i.hi) + "]"; };
+  auto mdn = [](double v) { return md_number(v, "%.6g"); };
+  auto fmt = [&](const Interval& i) { return mdn(i.point) + " [" + mdn(i.lo) + ", " + mdn(i.hi) + "]"; };
   std::map<std::string, std::vector<double>> success;
   for (const auto& g : order) {
     const auto& rs = by_group[g];
@@ -898,7 +895,7 @@ void summarize_sweep(const std::string& dir) {
     }
     sc << "\n";
     md << "| " << g << " | " << rs.size() << "/" << total << " | " << conv << " | " << fmt(iq[1]) << " | " << fmt(iq[0])
-       << " | " << fmt(iq[2]) << " | " << num(iq[3].point) << " | " << num(iq[4].point) << " |\n";
+       << " | " << fmt(iq[2]) << " | " << mdn(iq[3].point) << " | " << mdn(iq[4].point) << " |\n";
   }
   write_file_atomic(fs::path(dir) / "summary.csv", sc.str());
   if (order.size() >= 2) {

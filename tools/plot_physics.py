@@ -13,6 +13,11 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+
+def num(text):
+    """A CSV field: empty means missing (README, "Results files")."""
+    return float(text) if text else float("nan")
+
 PAPER = ("ddpg", "td3", "improved_ddpg")
 
 
@@ -35,16 +40,16 @@ def main(argv):
         width = 2.2 if name == "improved_ddpg" else 1.3
         for row_i, xkey in ((0, "episode"), (1, "wall_time_s_mean")):
             ax = axes[row_i][col]
-            x = [float(r[xkey]) for r in rows]
-            m = [float(r["eval_success_mean"]) for r in rows]
-            lo = [float(r["eval_success_ci_low"]) for r in rows]
-            hi = [float(r["eval_success_ci_high"]) for r in rows]
+            x = [num(r[xkey]) for r in rows]
+            m = [num(r["eval_success_mean"]) for r in rows]
+            lo = [num(r["eval_success_ci_low"]) for r in rows]
+            hi = [num(r["eval_success_ci_high"]) for r in rows]
             ax.plot(x, m, color=colour, lw=width, label=name)
             ax.fill_between(x, lo, hi, color=colour, alpha=0.15, lw=0)
         if name == "improved_ddpg":  # the reference line in the ablation panels too
             for row_i, xkey in ((0, "episode"), (1, "wall_time_s_mean")):
-                x = [float(r[xkey]) for r in rows]
-                axes[row_i][1].plot(x, [float(r["eval_success_mean"]) for r in rows], color=colour, lw=2.2,
+                x = [num(r[xkey]) for r in rows]
+                axes[row_i][1].plot(x, [num(r["eval_success_mean"]) for r in rows], color=colour, lw=2.2,
                                     label=name if row_i == 0 else None)
     axes[0][0].set_title("The paper's algorithms")
     axes[0][1].set_title("Improved DDPG ablations (one component off)")

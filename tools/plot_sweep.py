@@ -15,6 +15,11 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 
+def num(text):
+    """A CSV field: empty means missing (README, "Results files")."""
+    return float(text) if text else float("nan")
+
+
 def main(argv):
     if len(argv) != 3:
         sys.stderr.write("usage: plot_sweep.py CURVES_CSV OUT_PNG\n")
@@ -25,7 +30,7 @@ def main(argv):
             panels.setdefault(row.get("panel", ""), {}).setdefault(row["group"], []).append(row)
     if not panels:
         panels[""] = {}
-    last = [float(rows[-1]["episode"]) for groups in panels.values() for rows in groups.values()]
+    last = [num(rows[-1]["episode"]) for groups in panels.values() for rows in groups.values()]
     log_x = bool(last) and max(last) > 20 * min(last)
     fig, axes = plt.subplots(len(panels), 3, figsize=(18, 5.2 * len(panels)), squeeze=False)
     cmap = plt.get_cmap("tab10")
@@ -38,10 +43,10 @@ def main(argv):
             style = "-" if i < 10 else "--"
             for c, (metric, xkey, ylabel, xlabel) in enumerate(columns):
                 ax = axes[r][c]
-                x = [float(q[xkey]) for q in rows]
-                y = [float(q[metric + "_iqm"]) for q in rows]
-                lo = [float(q[metric + "_lo"]) for q in rows]
-                hi = [float(q[metric + "_hi"]) for q in rows]
+                x = [num(q[xkey]) for q in rows]
+                y = [num(q[metric + "_iqm"]) for q in rows]
+                lo = [num(q[metric + "_lo"]) for q in rows]
+                hi = [num(q[metric + "_hi"]) for q in rows]
                 ax.plot(x, y, style, color=color, label=name if c == 0 else None, linewidth=1.5)
                 ax.fill_between(x, lo, hi, color=color, alpha=0.15, linewidth=0)
                 ax.set_ylabel(ylabel + ", IQM over seeds")

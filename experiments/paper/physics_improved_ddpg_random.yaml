@@ -21,6 +21,12 @@ agent:
   noise: {kind: ou, sigma: 0.15, theta: 0.15}
   epsilon: {schedule: adaptive, min: 0.0, max: 0.1, adapt_rate: 0.1}
 reward: {goal: 10, collision: -10, progress: 0.0, time: -0.1, shaping: true, shaping_scale: 2.0}
-prior: {filter_illegal: true, demonstrations: 20}
-train: {episodes: 600, eval_every: 10, test_every: 0}
+# The filter gives unmapped lidar points (the moving obstacle) 1 s of worst-case motion (0.11 m
+# at 0.11 m/s) and may back the robot out of their way; without (lead 0, forward only) the
+# obstacle pinned waiting policies against the barrier's tip (README, "The physics comparison").
+prior: {filter_illegal: true, filter_lead_s: 1.0, filter_reverse: true, demonstrations: 20}
+# keep_best: the policy of one episode is often not that of the next (greedy success flips between
+# evaluations): the run ends with the policy of its best test (5 episodes every 20, seeds apart
+# from rlnav eval's).
+train: {episodes: 600, eval_every: 10, test_every: 20, test_episodes: 5, keep_best: true}
 record: {every: 0, last: true, eval: true, lidar: true}

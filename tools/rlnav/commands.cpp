@@ -423,10 +423,10 @@ int eval(const EvalArgs& a) {
     std::printf("%s\n", j.dump().c_str());
   } else {
     std::printf("%d episodes (%s tier%s): success %.3f [95%% CI %.3f, %.3f], wall %.3f, obstacle %.3f, time limit %.3f, "
-                "diverged %.3f\nSPL %.3f, mean path %.2f m, mean time to goal %.1f s (%.1f s wall)\n",
+                "diverged %.3f\nSPL %.3f, mean path %s m, mean time to goal %s s (%.1f s wall)\n",
                 s.episodes, r.cfg.tier.c_str(), a.random_pairs ? ", random pairs" : "", s.success_rate, s.success_lo,
                 s.success_hi, s.rate(s.wall), s.rate(s.obstacle), s.rate(s.time_limit), s.rate(s.diverged), s.spl,
-                s.mean_path_m, s.mean_time_to_goal_s, secs);
+                md_number(s.mean_path_m, "%.2f").c_str(), md_number(s.mean_time_to_goal_s, "%.1f").c_str(), secs);
   }
   return 0;
 }
