@@ -151,6 +151,123 @@ TEST(Lidar, NoiseStatisticsMatchTheConfiguration) {
   EXPECT_NEAR(drops / 10000.0, 0.1, 0.1 * 0.05);
 }
 
+namespace {
+struct Moments {
+  double n = 0, sum = 0, sq = 0;
+  void add(double v) { n += 1, sum += v, sq += v * v; }
+  double mean() const { return sum / n; }
+  double sd() const { return std::sqrt(sq / n - mean() * mean()); }
+};
+}  // namespace
+
+// White noise at rest, bias walks off: each axis scatters by its sigma about the truth (zero turn
+// rate, gravity up). The samples of a control step stay readable after sense().
+TEST(Imu, WhiteNoiseMatchesTheConfiguration) {
+  auto w = load_world(room_file());
+  PhysicsSim sim(w, burger());
+  SensorConfig c;
+  c.imu.gyro_bias_walk = c.imu.accel_bias_walk = 0;
+  c.imu.gyro_sigma = 0.01;
+  c.imu.accel_sigma = 0.05;
+  SensorSuite s(sim, c, 3);
+  Moments gx, gz, ax, az;
+  for (int k = 0; k < 400; ++k) {
+    sim.step(0.0, 0.0, &s);
+    s.sense();
+    ASSERT_EQ(s.imu_samples().size(), static_cast<std::size_t>(w->substeps));  // one per physics step
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const ImuReading& m : s.imu_samples()) {
+      gx.add(m.angular_velocity.x()), gz.add(m.angular_velocity.z());
+      ax.add(m.linear_acceleration.x()), az.add(m.linear_acceleration.z());
+      mean += m.linear_acceleration / static_cast<double>(s.imu_samples().size());
+    }
+    EXPECT_NEAR((s.imu_mean().linear_acceleration - mean).norm(), 0, 1e-12);
+  }
+  // 2000 samples: the sd is known to about 1.6%, the mean to sigma / 45.
+  EXPECT_NEAR(gx.sd(), 0.01, 0.001);
+  EXPECT_NEAR(gz.sd(), 0.01, 0.001);
+  EXPECT_NEAR(ax.sd(), 0.05, 0.005);
+  EXPECT_NEAR(az.sd(), 0.05, 0.005);
+  EXPECT_NEAR(gx.mean(), 0, 0.01 / 10);
+  EXPECT_NEAR(az.mean(), 9.80665, 0.05 / 10);
+}
+
+// Bias random walks, white noise off: after T seconds each bias has spread b sqrt(T) over seeds.
+TEST(Imu, BiasWalksSpreadAsTheSquareRootOfTime) {
+  auto w = load_world(room_file());
+  PhysicsSim sim(w, burger());
+  SensorConfig c;
+  c.imu.gyro_sigma = c.imu.accel_sigma = 0;
+  c.imu.gyro_bias_walk = 1e-3;   // rad/s per sqrt(s), far above the physics' residual at rest
+  c.imu.accel_bias_walk = 1e-2;  // m/s^2 per sqrt(s)
+  Moments g, a;
+  const int steps = 20;  // 2 s
+  for (std::uint64_t seed = 1; seed <= 300; ++seed) {
+    sim.reset();
+    SensorSuite s(sim, c, seed);
+    for (int k = 0; k < steps; ++k) {
+      sim.step(0.0, 0.0, &s);
+      s.sense();
+    }
+    g.add(s.imu().angular_velocity.y());
+    a.add(s.imu().linear_acceleration.x());
+  }
+  const double T = steps * w->control_dt;
+  // 300 seeds: the sd is known to about 4%.
+  EXPECT_NEAR(g.sd(), 1e-3 * std::sqrt(T), 0.15 * 1e-3 * std::sqrt(T));
+  EXPECT_NEAR(a.sd(), 1e-2 * std::sqrt(T), 0.15 * 1e-2 * std::sqrt(T));
+  EXPECT_NEAR(g.mean(), 0, 3 * 1e-3 * std::sqrt(T / 300));
+}
+
+// The sonar's white noise, 2.0 m from a wall straight ahead.
+TEST(Ultrasonic, NoiseMatchesTheConfiguration) {
+  const GridMap m = load_world(room_file())->map;
+  const Raycaster2D rc(m);
+  UltrasonicConfig c;
+  c.sigma = 0.01;
+  c.rays = 1;
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(1.75, 1.0, 0.1);
+  Rng rng(11);
+  Moments r;
+  for (int i = 0; i < 10000; ++i) r.add(range_ultrasonic(rc, c, X, {}, &rng));
+  EXPECT_NEAR(r.mean(), 2.0, 0.01 * 0.05);
+  EXPECT_NEAR(r.sd(), 0.01, 0.01 * 0.05);
+  EXPECT_DOUBLE_EQ(range_ultrasonic(rc, c, X, {}, nullptr), 2.0);
+}
+
+// Encoder slip: each increment is scaled by (1 + N(0, slip_sigma)), so over n equal increments d
+// the count strays from the true one by slip_sigma d sqrt(n) (in radians; ticks add quantisation).
+TEST(Encoders, SlipNoiseGrowsAsTheSquareRootOfTheIncrements) {
+  auto w = load_world(room_file());
+  SensorConfig c;
+  c.lidar.beams = 4;
+  c.encoders.slip_sigma = 0.05;
+  c.encoders.ticks_per_rev = 1 << 20;  // quantisation far below the slip
+  Moments err;
+  double d = 0;
+  const int steps = 10;
+  for (std::uint64_t seed = 1; seed <= 200; ++seed) {
+    PhysicsSim sim(w, burger());
+    SensorSuite s(sim, c, seed);
+    std::vector<double> inc;
+    double prev = sim.wheel_angle_left();
+    for (int k = 0; k < steps; ++k) {
+      sim.step(0.2, 0.0, &s);
+      s.sense();
+      inc.push_back(sim.wheel_angle_left() - prev);
+      prev = sim.wheel_angle_left();
+    }
+    double sq = 0;
+    for (double v : inc) sq += v * v;
+    d = std::sqrt(sq);  // the same for every seed: physics is deterministic
+    const double per_rad = c.encoders.ticks_per_rev / (2 * std::numbers::pi);
+    err.add(static_cast<double>(s.encoders().left) / per_rad - sim.wheel_angle_left());
+  }
+  EXPECT_NEAR(err.sd(), 0.05 * d, 0.15 * 0.05 * d);
+  EXPECT_NEAR(err.mean(), 0, 3 * 0.05 * d / std::sqrt(200.0));
+}
+
 TEST(Imu, AtRestReadsGravityAndNoRotation) {
   auto w = load_world(room_file());
   PhysicsSim sim(w, burger());
