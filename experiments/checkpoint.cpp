@@ -24,6 +24,16 @@ constexpr char kMagic[8] = {'R', 'L', 'N', 'A', 'V', 'C', 'K', '\n'};
 constexpr std::uint32_t kEndian = 0x01020304;
 constexpr std::size_t kHeader = 40;  // magic, version, endian, payload length, payload hash, state hash
 
+// The header's fields in order: magic, version, byte order, payload length, checksum, state hash.
+void put_header(char* h, std::uint64_t len, std::uint64_t payload_hash, std::uint64_t state_hash) {
+  std::memcpy(h, kMagic, 8);
+  std::memcpy(h + 8, &kCheckpointVersion, 4);
+  std::memcpy(h + 12, &kEndian, 4);
+  std::memcpy(h + 16, &len, 8);
+  std::memcpy(h + 24, &payload_hash, 8);
+  std::memcpy(h + 32, &state_hash, 8);
+}
+
 // An output buffer onto a file descriptor that hashes what passes through it.
 class HashingFdBuf final : public std::streambuf {
  public:
@@ -138,12 +148,7 @@ CheckpointWriteStats write_checkpoint(const std::string& file, const CheckpointS
     if (!lout || !lbuf.flush_all()) fail("write failed", lbuf.error() ? lbuf.error() : EIO);
     const std::uint64_t len = done + lbuf.written();
     const std::uint64_t sh = state.digest(), ph = payload_checksum(sh, len, s.times);
-    std::memcpy(header.data(), kMagic, 8);
-    std::memcpy(header.data() + 8, &kCheckpointVersion, 4);
-    std::memcpy(header.data() + 12, &kEndian, 4);
-    std::memcpy(header.data() + 16, &len, 8);
-    std::memcpy(header.data() + 24, &ph, 8);
-    std::memcpy(header.data() + 32, &sh, 8);
+    put_header(header.data(), len, ph, sh);
   }
   if (::pwrite(fd, header.data(), header.size(), 0) != static_cast<ssize_t>(header.size())) fail("write failed", errno);
   if (::fsync(fd) != 0) fail("fsync failed", errno);
@@ -250,12 +255,7 @@ std::string seal_checkpoint(std::string_view payload) {
   state.update(payload.data() + times_end, payload.size() - times_end);
   const std::uint64_t len = payload.size(), sh = state.digest(), ph = payload_checksum(sh, len, times);
   std::string out(kHeader, '\0');
-  std::memcpy(out.data(), kMagic, 8);
-  std::memcpy(out.data() + 8, &kCheckpointVersion, 4);
-  std::memcpy(out.data() + 12, &kEndian, 4);
-  std::memcpy(out.data() + 16, &len, 8);
-  std::memcpy(out.data() + 24, &ph, 8);
-  std::memcpy(out.data() + 32, &sh, 8);
+  put_header(out.data(), len, ph, sh);
   return out + std::string(payload);
 }
 
