@@ -934,10 +934,24 @@ LoadedRun load_checkpoint(const std::string& checkpoint, const std::vector<std::
   if (!input_exists(cfg_file))
     throw InputError(checkpoint + ": no config.resolved.yaml beside it (a checkpoint is read with its run folder's config)");
   LoadedRun r;
-  r.cfg = load_run_config(cfg_file);
+  // --world replaces the run's worlds before its config is read, so a run folder copied from
+  // elsewhere, whose worlds are not at their old paths, still loads.
+  std::vector<std::string> sets;
   if (!worlds.empty()) {
-    for (const auto& w : worlds)
+    std::vector<std::string> abs;
+    for (const auto& w : worlds) {
       if (!input_exists(w)) throw InputError("--world " + w + ": file not found");
+      abs.push_back(fs::absolute(w).lexically_normal().string());
+    }
+    YAML::Emitter one, list;
+    one << abs.front();
+    list << YAML::Flow << abs;
+    sets.push_back(std::string("world=") + one.c_str());
+    const YAML::Node n = YAML::Load(read_text_file(cfg_file));
+    if (n["env"] && n["env"]["worlds"]) sets.push_back(std::string("env.worlds=") + list.c_str());
+  }
+  r.cfg = load_run_config(cfg_file, sets);
+  if (!worlds.empty()) {
     r.cfg.world = fs::absolute(worlds.front()).lexically_normal().string();
     r.cfg.worlds.clear();
     for (const auto& w : worlds) r.cfg.worlds.push_back(fs::absolute(w).lexically_normal().string());

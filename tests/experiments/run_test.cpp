@@ -430,6 +430,27 @@ TEST_F(RunTest, KeepBestEndsWithTheBestTestedPolicy) {
   }
 }
 
+// A run folder whose world has moved (copied from a cluster): its checkpoint loads with --world.
+TEST_F(RunTest, WorldRescuesACheckpointWhoseWorldMoved) {
+  fs::create_directories(d / "w");
+  test::write(d / "w" / "maze.txt", read_text_file(d / "maze.txt"));
+  test::write(d / "w" / "maze.yaml", read_text_file(d / "maze.yaml"));
+  const std::string c = test::write(d / "w" / "c.yaml", "world: maze.yaml\nseed: 1\nagent:\n" + std::string(kQ) + "train:\n  episodes: 5\n");
+  run_training(load_run_config(c), quiet_to(d / "run"));
+  fs::rename(d / "w", d / "moved");
+  const std::string ck = (d / "run" / "checkpoint.bin").string();
+  try {
+    load_checkpoint(ck);
+    ADD_FAILURE() << "a missing world was not noticed";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("maze.yaml"), std::string::npos) << e.what();
+  }
+  const LoadedRun r = load_checkpoint(ck, {(d / "moved" / "maze.yaml").string()});
+  EXPECT_EQ(r.cfg.world, (d / "moved" / "maze.yaml").lexically_normal().string());
+  const EvalSummary s = evaluate(*r.env, *r.learner, 2, 0, r.cfg);
+  EXPECT_EQ(s.episodes, 2);
+}
+
 TEST_F(RunTest, ResumeAfterKillsIsBitExactTabular) {
   const char* dyna = "  type: dyna_q\n  alpha: 0.5\n  gamma: 0.95\n  planning_steps: 5\n  epsilon: {schedule: fixed, value: 0.2}\n";
   kill_and_resume(config(dyna, 30, "  checkpoint_every: 4\n  checkpoint_interval_s: 0\nrecord: {every: 7}\n"), d / "ref", d / "run",

@@ -359,6 +359,33 @@ TEST(Cli, RenderARecordedEpisodeAndACheckpoint) {
   EXPECT_NE(u.out.find("recorded: 2, 4, 6"), std::string::npos) << u.out;
 }
 
+// A run folder copied from elsewhere, its world no longer where it was: --world rescues both the
+// checkpoint (eval, render --checkpoint) and the recorded episodes (render RUN).
+TEST(Cli, WorldRescuesARunFolderWhoseWorldMoved) {
+  const auto d = rlnav::test::temp_dir();
+  std::string world = rlnav::read_text_file(src + "/worlds/paper30.yaml");
+  world.erase(world.find("robot: "), world.find('\n', world.find("robot: ")) - world.find("robot: ") + 1);
+  rlnav::test::write(d / "w" / "paper30.yaml", world);
+  rlnav::test::write(d / "w" / "paper30.txt", rlnav::read_text_file(src + "/worlds/paper30.txt"));
+  std::string cfg = rlnav::read_text_file(src + "/experiments/paper/grid_q_learning.yaml");
+  cfg.replace(cfg.find("../../worlds/paper30.yaml"), 25, "w/paper30.yaml");
+  const std::string c = rlnav::test::write(d / "c.yaml", cfg);
+  const std::string run = (d / "r").string();
+  ASSERT_EQ(rlnav("run " + c + " --quiet --set train.episodes=4 --set record.every=2 --out " + run).status, 0);
+  std::filesystem::rename(d / "w", d / "moved");
+  const std::string moved = (d / "moved" / "paper30.yaml").string();
+  EXPECT_EQ(rlnav("eval " + run + "/checkpoint.bin --episodes 2").status, 2);
+  const auto e = rlnav("eval " + run + "/checkpoint.bin --episodes 2 --world " + moved + " --json");
+  ASSERT_EQ(e.status, 0) << e.out;
+  EXPECT_EQ(nlohmann::json::parse(e.out)["episodes"], 2);
+  if (!have_ffmpeg()) return;
+  const auto gone = rlnav("render " + run + " --episode 2 --frames " + (d / "f0").string());
+  EXPECT_EQ(gone.status, 2);
+  EXPECT_NE(gone.out.find("is not there any more"), std::string::npos) << gone.out;
+  EXPECT_EQ(rlnav("render " + run + " --episode 2 --world " + moved + " --frames " + (d / "f1").string()).status, 0);
+  EXPECT_EQ(rlnav("render --checkpoint " + run + "/checkpoint.bin --world " + moved + " --frames " + (d / "f2").string()).status, 0);
+}
+
 TEST(Cli, RenderBadInputExitsTwo) {
   const auto d = rlnav::test::temp_dir();
   const std::string w = src + "/worlds/paper30.yaml", out = " --out " + (d / "x.mp4").string();

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
+#include "core/fs.hpp"
 #include "core/text.hpp"
 #include "experiments/config.hpp"
 #include "experiments/film.hpp"
@@ -481,7 +482,7 @@ int render(const RenderArgs& a) {
   exp::EpisodeRecord rec;
   if (from_run) {
     if (a.episode < 0) throw InputError("render " + a.run_dir + ": --episode N is required");
-    if (!a.world.empty() || a.seconds > 0) throw InputError("render " + a.run_dir + ": --world and --seconds are for --cmd");
+    if (a.seconds > 0) throw InputError("render " + a.run_dir + ": --seconds is for --cmd");
     const fs::path dir = fs::path(a.run_dir) / "recordings";
     if (!fs::is_directory(a.run_dir)) throw InputError(a.run_dir + ": no such run folder");
     char name[64];
@@ -507,6 +508,17 @@ int render(const RenderArgs& a) {
                        " was not recorded; recorded: " + (list.empty() ? "none (see the run config's record: key)" : list));
     }
     rec = exp::load_record(file.string());
+    if (!a.world.empty()) {
+      // A run folder copied from elsewhere: the world (and, when it is not at its old path
+      // either, the robot) from here.
+      if (!input_exists(a.world)) throw InputError("--world " + a.world + ": file not found");
+      rec.world = fs::absolute(a.world).lexically_normal().string();
+      if (rec.tier == "physics" && !input_exists(rec.robot)) {
+        const auto w = load_world(rec.world);
+        if (w->robot.empty()) throw InputError("--world " + a.world + ": names no robot, and the recording's " + rec.robot + " is gone");
+        rec.robot = w->robot;
+      }
+    }
     if (a.lidar && !rec.has_lidar)
       throw InputError(file.string() + ": recorded without lidar (set record.lidar: true in the run config)");
   } else if (from_cmd) {

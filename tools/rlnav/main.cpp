@@ -57,7 +57,7 @@ int main(int argc, char** argv) {
   rnd->add_option("run_dir", rd.run_dir, "Run folder whose recorded episode to film (with --episode)");
   rnd->add_option("--episode", rd.episode, "Recorded training episode number")->check(CLI::NonNegativeNumber);
   rnd->add_flag("--eval", rd.eval, "The greedy evaluation recorded after that episode instead");
-  rnd->add_option("--world", rd.world, "World file: with --cmd, or the world for --checkpoint");
+  rnd->add_option("--world", rd.world, "World file: with --cmd; or in place of the world of --checkpoint or of a recorded episode (a run folder whose world moved)");
   rnd->add_option("--cmd", rd.cmd, "Film the physics robot driving V,OMEGA (m/s, rad/s) from the world's start");
   rnd->add_option("--seconds", rd.seconds, "Duration with --cmd");
   rnd->add_option("--checkpoint", rd.checkpoint, "Film one greedy episode of a run's checkpoint.bin");
