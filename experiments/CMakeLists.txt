@@ -5,7 +5,7 @@ add_custom_target(rlnav_git_revision
   COMMENT "git revision")
 
 add_library(rlnav_experiments STATIC config.cpp metrics.cpp checkpoint.cpp run.cpp progress.cpp reproduce.cpp reproduce_physics.cpp stats.cpp
-  recording.cpp film.cpp sweep.cpp)
+  recording.cpp film.cpp sweep.cpp soak.cpp)
 add_library(rlnav::experiments ALIAS rlnav_experiments)
 add_dependencies(rlnav_experiments rlnav_git_revision)
 target_include_directories(rlnav_experiments PRIVATE ${CMAKE_BINARY_DIR}/generated)

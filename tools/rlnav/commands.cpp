@@ -18,6 +18,7 @@
 #include "experiments/film.hpp"
 #include "experiments/reproduce.hpp"
 #include "experiments/run.hpp"
+#include "experiments/soak.hpp"
 #include "experiments/sweep.hpp"
 #include "sim/fusion/pipeline.hpp"
 #include "sim/physics/physics_sim.hpp"
@@ -390,6 +391,26 @@ int run(const RunArgs& a) {
   std::printf("run folder: %s\n", r.dir.c_str());
   std::printf("final_success %.3f  converged %s at episode %d  path_ratio %.4f  cpu %.3fs\n", m.final_success,
               m.converged ? "yes" : "no", m.episodes_to_converge, m.path_ratio, r.rows.back().cpu_time_s);
+  return 0;
+}
+
+int soak(const SoakArgs& a) {
+  const exp::RunConfig cfg = exp::load_run_config(a.config, a.sets);
+  const exp::SoakResult r = exp::soak(cfg, a.steps, a.episodes, seed_arg(a.seed));
+  if (a.json) {
+    nlohmann::json j;
+    j["steps"] = r.steps;
+    j["episodes"] = r.episodes;
+    j["rss_start_mb"] = r.rss_start_mb;
+    j["rss_warm_mb"] = r.rss_warm_mb;
+    j["rss_end_mb"] = r.rss_end_mb;
+    j["seconds"] = r.seconds;
+    std::printf("%s\n", j.dump().c_str());
+  } else {
+    std::printf("%lld steps, %lld episodes (%s tier) in %.1f s: resident memory %.1f MiB at start, %.1f after a tenth, "
+                "%.1f at the end\n",
+                r.steps, r.episodes, cfg.tier.c_str(), r.seconds, r.rss_start_mb, r.rss_warm_mb, r.rss_end_mb);
+  }
   return 0;
 }
 

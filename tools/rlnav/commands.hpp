@@ -32,6 +32,14 @@ struct EvalArgs {
   bool random_pairs = false, json = false;
 };
 int eval(const EvalArgs& a);
+struct SoakArgs {
+  std::string config;
+  std::vector<std::string> sets;
+  long long steps = 1000000, episodes = 1000000000;
+  std::string seed = "0";
+  bool json = false;
+};
+int soak(const SoakArgs& a);
 struct ReproduceArgs {
   std::string what = "paper", out, backend = "local", spec;
   int seeds = 0, jobs = 0, episodes = 0, eval_episodes = 100;

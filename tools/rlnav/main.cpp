@@ -97,6 +97,15 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 1000000));
   evl->add_flag("--json", ea.json, "Print JSON (keys in the README)");
 
+  cli::SoakArgs sk;
+  auto* soak = app.add_subcommand("soak", "Random actions through many episodes; resident memory at start, after warm-up, at end");
+  soak->add_option("config", sk.config, "Run config (its env: the world, tier, sensors)")->required();
+  soak->add_option("--set", sk.sets, "Override a config key (repeatable)");
+  soak->add_option("--steps", sk.steps, "Stop after this many steps (default 1000000)")->check(CLI::Range(1LL, 10000000000LL));
+  soak->add_option("--episodes", sk.episodes, "... or this many episodes")->check(CLI::Range(1LL, 10000000000LL));
+  soak->add_option("--seed", sk.seed, "Seed of the actions and episodes (default 0)");
+  soak->add_flag("--json", sk.json, "Print JSON: steps, episodes, rss_start_mb, rss_warm_mb, rss_end_mb, seconds");
+
   cli::ReproduceArgs rp;
   auto* repro = app.add_subcommand("reproduce", "Regenerate a published comparison (report, table, plots)");
   repro->add_option("what", rp.what, "Which comparison: paper (the grid tier) or physics")
@@ -161,6 +170,7 @@ int main(int argc, char** argv) {
     else if (*sns) status = cli::sense(sa);
     else if (*run) status = cli::run(ra);
     else if (*evl) status = cli::eval(ea);
+    else if (*soak) status = cli::soak(sk);
     else if (*rnd) status = cli::render(rd);
     else if (*repro) status = cli::reproduce(rp, argv[0]);
     else if (*sw_status) status = cli::sweep_status(sw);
