@@ -216,16 +216,10 @@ std::string interval(const Interval& i, int prec) { return fmt(i.point, prec) + 
 
 }  // namespace
 
-int reproduce_paper(const ReproduceOptions& o) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const std::string spec_file =
-      o.spec.empty() ? std::string(RLNAV_SOURCE_DIR) + "/experiments/sweeps/paper_grid.yaml" : o.spec;
-  if (find_python().empty())
-    throw std::runtime_error("no python3 with matplotlib found (install Debian's python3-matplotlib, or set RLNAV_PYTHON)");
-  if (find_ffmpeg().empty())
-    throw InputError("ffmpeg not found (install Debian's ffmpeg, or point RLNAV_FFMPEG at one): the report's video needs it");
-
-  SweepSpec spec = load_sweep_spec(spec_file);
+Comparison load_comparison(const std::string& spec_file, const ReproduceOptions& o) {
+  Comparison cmp;
+  SweepSpec& spec = cmp.spec;
+  spec = load_sweep_spec(spec_file);
   for (const Variant& v : spec.variants)
     if (v.config.empty()) throw InputError(spec_file + ": variant " + v.name + ": a comparison's variants name their configs");
   if (spec.variants.empty() || !spec.configs.empty() || !spec.grid.empty() || spec.random_samples > 0)
@@ -249,15 +243,44 @@ int reproduce_paper(const ReproduceOptions& o) {
   }
   if (o.episodes > 0)
     for (Variant& v : spec.variants) v.overrides.push_back("train.episodes=" + std::to_string(o.episodes));
-  // One world for the whole comparison.
-  std::map<std::string, RunConfig> cfgs;
   for (const Variant& v : spec.variants) {
     try {
-      cfgs.emplace(v.name, load_run_config(v.config, v.overrides));
+      cmp.cfgs.emplace(v.name, load_run_config(v.config, v.overrides));
     } catch (const InputError& e) {
       throw InputError(spec_file + ": " + v.name + ": " + e.what());
     }
   }
+  return cmp;
+}
+
+void run_comparison(const Comparison& cmp, const ReproduceOptions& o) {
+  SweepOptions so;
+  so.out = o.out;
+  so.jobs = o.jobs;
+  so.backend = o.backend;
+  so.rlnav_exe = o.rlnav_exe;
+  const int rc = run_sweep(cmp.spec, so);
+  if (o.backend == "slurm") {
+    if (!wait_for_slurm(o.out, 5.0, o.stop))
+      throw std::runtime_error("stopped waiting for the Slurm jobs (they go on); run the same command again to wait "
+                               "for them and write the report");
+  } else if (rc != 0) {
+    throw std::runtime_error("some runs did not finish (listed above); run the same command again to continue them");
+  }
+}
+
+int reproduce_paper(const ReproduceOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::string spec_file =
+      o.spec.empty() ? std::string(RLNAV_SOURCE_DIR) + "/experiments/sweeps/paper_grid.yaml" : o.spec;
+  if (find_python().empty())
+    throw std::runtime_error("no python3 with matplotlib found (install Debian's python3-matplotlib, or set RLNAV_PYTHON)");
+  if (find_ffmpeg().empty())
+    throw InputError("ffmpeg not found (install Debian's ffmpeg, or point RLNAV_FFMPEG at one): the report's video needs it");
+
+  const Comparison study = load_comparison(spec_file, o);
+  const std::map<std::string, RunConfig>& cfgs = study.cfgs;
+  // One world for the whole comparison.
   const std::string world_file = cfgs.begin()->second.world;
   for (const auto& [n, c] : cfgs) {
     if (fs::weakly_canonical(c.world) != fs::weakly_canonical(world_file))
@@ -268,20 +291,9 @@ int reproduce_paper(const ReproduceOptions& o) {
   const auto opt = astar(world->map, world->start, world->goal);
   if (!opt) throw NoAnswer(world_file + ": goal unreachable");
 
-  SweepOptions so;
-  so.out = o.out;
-  so.jobs = o.jobs;
-  so.backend = o.backend;
-  so.rlnav_exe = o.rlnav_exe;
-  const int rc = run_sweep(spec, so);
+  run_comparison(study, o);
   const fs::path out = o.out;
-  if (o.backend == "slurm") {
-    if (!wait_for_slurm(o.out, 5.0, o.stop))
-      throw std::runtime_error("stopped waiting for the Slurm jobs (they go on); run the same command again to wait "
-                               "for them and write the report");
-  } else if (rc != 0) {
-    throw std::runtime_error("some runs did not finish (listed above); run the same command again to continue them");
-  }
+  const SweepSpec& spec = study.spec;
 
   // Every trial of the sweep, grouped by algorithm in the spec's order.
   std::vector<TrialRun> runs;

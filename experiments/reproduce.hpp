@@ -6,7 +6,11 @@
 #include <string>
 #include <vector>
 
+#include <map>
+
+#include "experiments/config.hpp"
 #include "experiments/metrics.hpp"
+#include "experiments/sweep.hpp"
 
 namespace rlnav::exp {
 
@@ -30,6 +34,17 @@ int reproduce_paper(const ReproduceOptions& o);
 // `rlnav reproduce physics`: the sweep experiments/sweeps/paper_physics.yaml, each final checkpoint
 // then evaluated on 100 episodes of the world's start and goal and 100 random pairs.
 int reproduce_physics(const ReproduceOptions& o);
+
+// A comparison sweep (experiments/sweeps/paper_*.yaml) with the command's --only (names checked),
+// --seeds and --episodes applied and its variants' configs loaded (errors name the spec and the
+// variant); run_comparison runs it on o's backend (Slurm: waits for the jobs) and throws when
+// trials did not finish.
+struct Comparison {
+  SweepSpec spec;
+  std::map<std::string, RunConfig> cfgs;  // by variant name
+};
+Comparison load_comparison(const std::string& spec_file, const ReproduceOptions& o);
+void run_comparison(const Comparison& c, const ReproduceOptions& o);
 
 // One algorithm of a comparison: a config plus --set overrides.
 struct Algorithm {

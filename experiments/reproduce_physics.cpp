@@ -76,54 +76,15 @@ int reproduce_physics(const ReproduceOptions& o) {
     throw InputError("ffmpeg not found (install Debian's ffmpeg, or point RLNAV_FFMPEG at one): the report's video needs it");
   const std::string spec_file =
       o.spec.empty() ? std::string(RLNAV_SOURCE_DIR) + "/experiments/sweeps/paper_physics.yaml" : o.spec;
-  SweepSpec spec = load_sweep_spec(spec_file);
-  if (spec.variants.empty() || !spec.configs.empty() || !spec.grid.empty() || spec.random_samples > 0)
-    throw InputError(spec_file + ": a comparison is a list of variants, each with its config (no configs, grid or random)");
+  const Comparison cmp = load_comparison(spec_file, o);
+  const SweepSpec& spec = cmp.spec;
+  const std::map<std::string, RunConfig>& cfgs = cmp.cfgs;
   std::vector<Algorithm> algos;
   for (const Variant& v : spec.variants) algos.push_back({v.name, v.config, v.overrides, v.what});
-  for (const auto& n : o.only) {
-    bool known = false;
-    for (const auto& a : algos) known |= a.name == n;
-    if (!known) throw InputError("--only " + n + ": unknown algorithm");
-  }
-  if (!o.only.empty()) {
-    std::vector<Variant> keep;
-    for (const Variant& v : spec.variants)
-      if (std::find(o.only.begin(), o.only.end(), v.name) != o.only.end()) keep.push_back(v);
-    spec.variants = keep;
-    algos.clear();
-    for (const Variant& v : spec.variants) algos.push_back({v.name, v.config, v.overrides, v.what});
-  }
-  if (o.seeds > 0) {
-    spec.seeds.clear();
-    for (int k = 0; k < o.seeds; ++k) spec.seeds.push_back(static_cast<std::uint64_t>(k));
-  }
-  if (o.episodes > 0)
-    for (Variant& v : spec.variants) v.overrides.push_back("train.episodes=" + std::to_string(o.episodes));
-  std::map<std::string, RunConfig> cfgs;
-  for (const Variant& v : spec.variants) {
-    try {
-      cfgs.emplace(v.name, load_run_config(v.config, v.overrides));
-    } catch (const InputError& e) {
-      throw InputError(spec_file + ": " + v.name + ": " + e.what());
-    }
-  }
   const fs::path out = o.out;
   const std::string& exe = o.rlnav_exe;
-  SweepOptions so;
-  so.out = o.out;
-  so.jobs = o.jobs;
-  so.backend = o.backend;
-  so.rlnav_exe = exe;
   const int par = o.jobs > 0 ? o.jobs : std::max(1, static_cast<int>(::sysconf(_SC_NPROCESSORS_ONLN)));
-  const int rc = run_sweep(spec, so);
-  if (o.backend == "slurm") {
-    if (!wait_for_slurm(o.out, 5.0, o.stop))
-      throw std::runtime_error("stopped waiting for the Slurm jobs (they go on); run the same command again to wait "
-                               "for them and write the report");
-  } else if (rc != 0) {
-    throw std::runtime_error("some runs did not finish (listed above); run the same command again to continue them");
-  }
+  run_comparison(cmp, o);
   std::vector<Job> runs;
   for (const Trial& t : read_sweep_trials(o.out)) {
     Job j;
