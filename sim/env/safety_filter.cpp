@@ -15,6 +15,7 @@ void SafetyFilter::set_points(std::vector<double> still, std::vector<double> mov
   RLNAV_CHECK(still.size() % 2 == 0 && moving.size() % 2 == 0);
   still_ = std::move(still);
   moving_ = std::move(moving);
+  base_.valid = false;
 }
 
 double SafetyFilter::wall_distance(double x, double y, double reach) const {
@@ -52,17 +53,40 @@ double SafetyFilter::point_distance(double x, double y, double yaw) const {
   return std::min(nearest(c_, still_, x, y, yaw), nearest(c_, moving_, x, y, yaw));
 }
 
-double SafetyFilter::score(const PlanarPose& pose, double v0, double w0, double v, double w, bool stop_early) const {
+const SafetyFilter::Base& SafetyFilter::base(const PlanarPose& pose) const {
+  Base& B = base_;
+  if (B.valid && B.x == pose.x && B.y == pose.y && B.yaw == pose.yaw) return B;
+  B.valid = true;
+  B.x = pose.x, B.y = pose.y, B.yaw = pose.yaw;
   // Already inside the margin (pushed there, or started there): an arc may not get closer than now.
   const double want = c_.radius_m + c_.margin_m;
-  const double rw = std::min(want, wall_distance(pose.x, pose.y, want) - 1e-3);
-  const double rp = std::max(0.0, std::min(c_.margin_m, point_distance(pose.x, pose.y, pose.yaw) - 1e-3));
+  B.rw = std::min(want, wall_distance(pose.x, pose.y, want) - 1e-3);
+  B.rp = std::max(0.0, std::min(c_.margin_m, point_distance(pose.x, pose.y, pose.yaw) - 1e-3));
   // With a lead, unmapped points start from margin + their growth over the lead, or from where they
   // are now if nearer: an arc must then move away at least as fast as they may come. (Lead 0 keeps
   // the rule the shipped results were measured with.)
-  const double rm0 = c_.lead_s > 0 ? std::max(0.0, std::min(c_.margin_m + c_.obstacle_speed * c_.lead_s,
-                                                            nearest(c_, moving_, pose.x, pose.y, pose.yaw) - 1e-3))
-                                   : rp;
+  B.rm0 = c_.lead_s > 0 ? std::max(0.0, std::min(c_.margin_m + c_.obstacle_speed * c_.lead_s,
+                                                 nearest(c_, moving_, pose.x, pose.y, pose.yaw) - 1e-3))
+                        : B.rp;
+  const double corner = std::max({std::hypot(c_.x_min, c_.y_min), std::hypot(c_.x_min, c_.y_max),
+                                  std::hypot(c_.x_max, c_.y_min), std::hypot(c_.x_max, c_.y_max)});
+  const double reach = lim_.v_max * c_.horizon_s + corner + 0.05;
+  const double r_still = reach + B.rp, r_moving = reach + B.rm0 + c_.obstacle_speed * c_.horizon_s;
+  auto keep = [&](const std::vector<double>& from, std::vector<double>& to, double r) {
+    to.clear();
+    for (std::size_t k = 0; k + 1 < from.size(); k += 2) {
+      const double dx = from[k] - pose.x, dy = from[k + 1] - pose.y;
+      if (dx * dx + dy * dy <= r * r) to.insert(to.end(), {from[k], from[k + 1]});
+    }
+  };
+  keep(still_, B.still, r_still);
+  keep(moving_, B.moving, r_moving);
+  return B;
+}
+
+double SafetyFilter::score(const PlanarPose& pose, double v0, double w0, double v, double w, bool stop_early) const {
+  const Base& B = base(pose);
+  const double rw = B.rw, rp = B.rp, rm0 = B.rm0;
   double x = pose.x, y = pose.y, th = pose.yaw, cv = v0, cw = w0;
   double worst = 1e9;
   const int n = static_cast<int>(std::ceil(c_.horizon_s / c_.dt - 1e-9));
@@ -75,17 +99,45 @@ double SafetyFilter::score(const PlanarPose& pose, double v0, double w0, double 
     th += cw * c_.dt;
     if (rw > 0) worst = std::min(worst, wall_distance(x, y, rw + 0.01) - rw);
     const double ct = std::cos(th), st = std::sin(th), rm = rm0 + c_.obstacle_speed * i * c_.dt;
-    for (std::size_t k = 0; k + 1 < still_.size(); k += 2)
-      worst = std::min(worst, to_rect(c_, still_[k] - x, still_[k + 1] - y, ct, st) - rp);
-    for (std::size_t k = 0; k + 1 < moving_.size(); k += 2)
-      worst = std::min(worst, to_rect(c_, moving_[k] - x, moving_[k + 1] - y, ct, st) - rm);
+    for (std::size_t k = 0; k + 1 < B.still.size(); k += 2)
+      worst = std::min(worst, to_rect(c_, B.still[k] - x, B.still[k + 1] - y, ct, st) - rp);
+    for (std::size_t k = 0; k + 1 < B.moving.size(); k += 2)
+      worst = std::min(worst, to_rect(c_, B.moving[k] - x, B.moving[k + 1] - y, ct, st) - rm);
     if (stop_early && worst < 0) return worst;
   }
   return worst;
 }
 
+// Whether a point (dx, dy from a pose with cos/sin ct, st) is nearer the footprint than r: the
+// same answer as to_rect(...) < r, without the square root for points plainly farther.
+static bool nearer(const SafetyConfig& c, double dx, double dy, double ct, double st, double r) {
+  const double lx = ct * dx + st * dy, ly = -st * dx + ct * dy;
+  const double ex = std::max({c.x_min - lx, 0.0, lx - c.x_max}), ey = std::max({c.y_min - ly, 0.0, ly - c.y_max});
+  const double q = ex * ex + ey * ey, bound = r * (1 + 1e-12) + 1e-300;
+  if (q >= bound * bound) return false;
+  return std::sqrt(q) < r;
+}
+
+// score(..., stop_early) >= 0, the decision alone (the filter asks it for up to 289 candidates a step).
 bool SafetyFilter::safe(const PlanarPose& pose, double v0, double w0, double v, double w) const {
-  return score(pose, v0, w0, v, w, true) >= 0;
+  const Base& B = base(pose);
+  double x = pose.x, y = pose.y, th = pose.yaw, cv = v0, cw = w0;
+  const int n = static_cast<int>(std::ceil(c_.horizon_s / c_.dt - 1e-9));
+  for (int i = 1; i <= n; ++i) {
+    cv = approach(cv, v, lim_.a_max * c_.dt);
+    cw = approach(cw, w, lim_.alpha_max * c_.dt);
+    const double mid = th + 0.5 * cw * c_.dt;
+    x += cv * c_.dt * std::cos(mid);
+    y += cv * c_.dt * std::sin(mid);
+    th += cw * c_.dt;
+    if (B.rw > 0 && wall_distance(x, y, B.rw + 0.01) - B.rw < 0) return false;
+    const double ct = std::cos(th), st = std::sin(th), rm = B.rm0 + c_.obstacle_speed * i * c_.dt;
+    for (std::size_t k = 0; k + 1 < B.still.size(); k += 2)
+      if (nearer(c_, B.still[k] - x, B.still[k + 1] - y, ct, st, B.rp)) return false;
+    for (std::size_t k = 0; k + 1 < B.moving.size(); k += 2)
+      if (nearer(c_, B.moving[k] - x, B.moving[k + 1] - y, ct, st, rm)) return false;
+  }
+  return true;
 }
 
 }  // namespace rlnav

@@ -49,10 +49,23 @@ class SafetyFilter {
   std::size_t num_points() const { return (still_.size() + moving_.size()) / 2; }
 
  private:
+  // What every arc from one pose shares, computed once for the up to 289 candidates of a step:
+  // the clearances already given up, and the points near enough to matter (the rest are more than
+  // 5 cm beyond any requirement from every point an arc can reach, so culling them changes no
+  // decision and no negative score).
+  struct Base {
+    bool valid = false;
+    double x = 0, y = 0, yaw = 0;
+    double rw = 0, rp = 0, rm0 = 0;
+    std::vector<double> still, moving;
+  };
+  const Base& base(const PlanarPose& pose) const;
+
   const GridMap& map_;
   SafetyConfig c_;
   DiffDriveLimits lim_;
   std::vector<double> still_, moving_;
+  mutable Base base_;
 };
 
 }  // namespace rlnav

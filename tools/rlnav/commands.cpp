@@ -389,8 +389,9 @@ int run(const RunArgs& a) {
   }
   const auto& m = r.metrics;
   std::printf("run folder: %s\n", r.dir.c_str());
-  std::printf("final_success %.3f  converged %s at episode %d  path_ratio %.4f  cpu %.3fs\n", m.final_success,
-              m.converged ? "yes" : "no", m.episodes_to_converge, m.path_ratio, r.rows.back().cpu_time_s);
+  std::printf("final_success %.3f  converged %s at episode %d  path_ratio %s  cpu %.3fs\n", m.final_success,
+              m.converged ? "yes" : "no", m.episodes_to_converge, md_number(m.path_ratio, "%.4f").c_str(),
+              r.rows.back().cpu_time_s);
   return 0;
 }
 
