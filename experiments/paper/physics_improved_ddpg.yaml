@@ -29,7 +29,7 @@ reward: {goal: 10, collision: -10, progress: 0.0, time: -0.1, shaping: true, sha
 # obstacle pinned waiting policies against the barrier's tip (README, "The physics comparison").
 prior: {filter_illegal: true, filter_lead_s: 1.0, filter_reverse: true, demonstrations: 20}
 # keep_best: the policy of one episode is often not that of the next (greedy success flips between
-# evaluations): the run ends with the policy of its best test (5 episodes every 20, seeds apart
+# evaluations): the run ends with the policy of its best test (20 episodes every 40, seeds apart
 # from rlnav eval's).
-train: {episodes: 400, eval_every: 10, test_every: 20, test_episodes: 5, keep_best: true}
+train: {episodes: 400, eval_every: 10, test_every: 40, test_episodes: 20, keep_best: true}
 record: {every: 0, last: true, eval: true, lidar: true}
