@@ -45,6 +45,8 @@ GridMap parse_ascii_map(const std::string& text, const std::string& source) {
   std::vector<std::pair<int, std::string>> raw;
   while (std::getline(in, line)) {
     ++lineno;
+    // A UTF-8 byte order mark (what some editors write first) is not part of the map.
+    if (lineno == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (!line.empty() && line[0] == ';') continue;
     raw.emplace_back(lineno, line);

@@ -45,6 +45,17 @@ TEST(AsciiMap, UnknownCharacterNamesLineAndColumn) {
   EXPECT_NE(e.find("column 2"), std::string::npos) << e;
 }
 
+// A UTF-8 byte order mark before the first row (Windows editors write one) is not three cells;
+// elsewhere a non-ASCII byte is named by its value, not printed raw.
+TEST(AsciiMap, AByteOrderMarkIsSkippedAndOtherBytesNamedByValue) {
+  const GridMap a = parse_ascii_map("\xEF\xBB\xBF#..G\nS..#\n", "b.txt"), b = parse_ascii_map("#..G\nS..#\n", "b.txt");
+  EXPECT_EQ(a.width, 4);
+  EXPECT_EQ(a.cells, b.cells);
+  const std::string e = error_of([] { parse_ascii_map("#..G\nS.\xEF#\n", "u.txt"); });
+  EXPECT_NE(e.find("u.txt:2: column 3"), std::string::npos) << e;
+  EXPECT_EQ(e.find('\xEF'), std::string::npos) << e;
+}
+
 TEST(AsciiMap, EmptyAndDuplicateStart) {
   EXPECT_THROW(parse_ascii_map("; only comments\n", "e.txt"), InputError);
   EXPECT_THROW(parse_ascii_map("S.S\n", "d.txt"), InputError);
