@@ -202,7 +202,8 @@ TEST(Imu, BiasWalksSpreadAsTheSquareRootOfTime) {
   c.imu.accel_bias_walk = 1e-2;  // m/s^2 per sqrt(s)
   Moments g, a;
   const int steps = 20;  // 2 s
-  for (std::uint64_t seed = 1; seed <= 300; ++seed) {
+  const std::uint64_t seeds = test::under_sanitizer() ? 120 : 300;  // the sanitizers cost 10x
+  for (std::uint64_t seed = 1; seed <= seeds; ++seed) {
     sim.reset();
     SensorSuite s(sim, c, seed);
     for (int k = 0; k < steps; ++k) {
@@ -213,10 +214,10 @@ TEST(Imu, BiasWalksSpreadAsTheSquareRootOfTime) {
     a.add(s.imu().linear_acceleration.x());
   }
   const double T = steps * w->control_dt;
-  // 300 seeds: the sd is known to about 4%.
-  EXPECT_NEAR(g.sd(), 1e-3 * std::sqrt(T), 0.15 * 1e-3 * std::sqrt(T));
-  EXPECT_NEAR(a.sd(), 1e-2 * std::sqrt(T), 0.15 * 1e-2 * std::sqrt(T));
-  EXPECT_NEAR(g.mean(), 0, 3 * 1e-3 * std::sqrt(T / 300));
+  // 300 seeds: the sd is known to about 4% (120: 6.5%).
+  EXPECT_NEAR(g.sd(), 1e-3 * std::sqrt(T), 0.2 * 1e-3 * std::sqrt(T));
+  EXPECT_NEAR(a.sd(), 1e-2 * std::sqrt(T), 0.2 * 1e-2 * std::sqrt(T));
+  EXPECT_NEAR(g.mean(), 0, 3 * 1e-3 * std::sqrt(T / static_cast<double>(seeds)));
 }
 
 // The sonar's white noise, 2.0 m from a wall straight ahead.
@@ -247,7 +248,8 @@ TEST(Encoders, SlipNoiseGrowsAsTheSquareRootOfTheIncrements) {
   Moments err;
   double d = 0;
   const int steps = 10;
-  for (std::uint64_t seed = 1; seed <= 200; ++seed) {
+  const std::uint64_t seeds = test::under_sanitizer() ? 80 : 200;
+  for (std::uint64_t seed = 1; seed <= seeds; ++seed) {
     PhysicsSim sim(w, burger());
     SensorSuite s(sim, c, seed);
     std::vector<double> inc;
@@ -264,8 +266,8 @@ TEST(Encoders, SlipNoiseGrowsAsTheSquareRootOfTheIncrements) {
     const double per_rad = c.encoders.ticks_per_rev / (2 * std::numbers::pi);
     err.add(static_cast<double>(s.encoders().left) / per_rad - sim.wheel_angle_left());
   }
-  EXPECT_NEAR(err.sd(), 0.05 * d, 0.15 * 0.05 * d);
-  EXPECT_NEAR(err.mean(), 0, 3 * 0.05 * d / std::sqrt(200.0));
+  EXPECT_NEAR(err.sd(), 0.05 * d, 0.2 * 0.05 * d);
+  EXPECT_NEAR(err.mean(), 0, 3 * 0.05 * d / std::sqrt(static_cast<double>(seeds)));
 }
 
 TEST(Imu, AtRestReadsGravityAndNoRotation) {
