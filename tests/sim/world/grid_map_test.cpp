@@ -140,7 +140,8 @@ TEST(AsciiMap, SizesAreCheckedBeforeAllocatingAndBytesArePrintable) {
             std::string::npos);
   EXPECT_NE(error_of([] { parse_ascii_map(std::string(20000, '.') + "\n", "m.txt"); }).find("exceeds the limit"),
             std::string::npos);
-  EXPECT_NE(error_of([] { parse_ascii_map("\xef\xbb\xbf..\n", "m.txt"); }).find("unknown character byte 0xEF"),
+  // A byte order mark is skipped at the start (AByteOrderMarkIsSkipped...), named by value elsewhere.
+  EXPECT_NE(error_of([] { parse_ascii_map("..\xef\xbb\xbf\n", "m.txt"); }).find("unknown character byte 0xEF"),
             std::string::npos);
 }
 
