@@ -89,19 +89,18 @@ std::vector<EpisodeRow> read_episodes(const std::string& file) {
   return rows;
 }
 
+static std::string fixed_format(int prec) {
+  char f[16];
+  std::snprintf(f, sizeof f, "%%.%df", prec);
+  return f;
+}
+std::string md_fixed(double v, int prec) { return md_number(v, fixed_format(prec).c_str()); }
+std::string csv_fixed(double v, int prec) { return csv_number(v, fixed_format(prec).c_str()); }
+
 namespace {
 
-// Markdown ("-" when missing) and CSV (empty when missing).
-std::string fmt(double v, int prec = 3) {
-  char f[16];
-  std::snprintf(f, sizeof f, "%%.%df", prec);
-  return md_number(v, f);
-}
-std::string csv_num(double v, int prec) {
-  char f[16];
-  std::snprintf(f, sizeof f, "%%.%df", prec);
-  return csv_number(v, f);
-}
+std::string fmt(double v, int prec = 3) { return md_fixed(v, prec); }
+std::string csv_num(double v, int prec) { return csv_fixed(v, prec); }
 
 }  // namespace
 

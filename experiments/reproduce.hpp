@@ -46,6 +46,10 @@ struct Comparison {
 Comparison load_comparison(const std::string& spec_file, const ReproduceOptions& o);
 void run_comparison(const Comparison& c, const ReproduceOptions& o);
 
+// v with `prec` decimals for the reports: "-" when missing in Markdown, empty in CSV.
+std::string md_fixed(double v, int prec);
+std::string csv_fixed(double v, int prec);
+
 // One algorithm of a comparison: a config plus --set overrides.
 struct Algorithm {
   std::string name;

@@ -27,17 +27,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Markdown ("-" when missing) and CSV (empty when missing).
-std::string fmt(double v, int prec = 2) {
-  char f[16];
-  std::snprintf(f, sizeof f, "%%.%df", prec);
-  return md_number(v, f);
-}
-std::string csv_num(double v, int prec) {
-  char f[16];
-  std::snprintf(f, sizeof f, "%%.%df", prec);
-  return csv_number(v, f);
-}
+std::string fmt(double v, int prec = 2) { return md_fixed(v, prec); }
+std::string csv_num(double v, int prec) { return csv_fixed(v, prec); }
 
 nlohmann::json last_json_line(const std::string& file) {
   std::ifstream in(file);
