@@ -224,8 +224,48 @@ std::string expand_xacro_leftovers(const std::string& xml, const std::string& fi
   return Xacro(file, std::move(props)).expand(xml);
 }
 
+namespace {
+
+struct JointLinks {
+  std::string name, parent, child;
+};
+
+// A joint whose child is its parent, or joints that lead back to a link, are refused before
+// urdfdom links them: its tree of shared pointers would hold itself and never be freed (found by
+// tests/fuzz/fuzz_urdf), and the kinematic tree a URDF describes has no loops.
+void check_no_loops(const std::vector<JointLinks>& joints, const std::string& file) {
+  std::map<std::string, std::vector<std::string>> children;
+  std::map<std::string, int> parents;
+  for (const auto& j : joints) {
+    if (j.parent.empty() || j.child.empty()) continue;  // urdfdom names the missing one
+    if (j.parent == j.child)
+      throw InputError(file + ": joint '" + j.name + "': its parent and child are the same link '" + j.child + "'");
+    children[j.parent].push_back(j.child);
+    parents.try_emplace(j.parent, 0);
+    ++parents[j.child];
+  }
+  // Kahn's order: the links left when no parentless link remains lie on or below a loop.
+  std::vector<std::string> ready;
+  for (const auto& [l, n] : parents)
+    if (n == 0) ready.push_back(l);
+  std::size_t done = 0;
+  while (!ready.empty()) {
+    const std::string l = ready.back();
+    ready.pop_back();
+    ++done;
+    for (const auto& c : children[l])
+      if (--parents[c] == 0) ready.push_back(c);
+  }
+  if (done == parents.size()) return;
+  for (const auto& [l, n] : parents)
+    if (n > 0) throw InputError(file + ": joints form a loop through link '" + l + "' (a URDF's links form a tree)");
+}
+
+}  // namespace
+
 std::map<std::string, int> urdf_link_elements(const std::string& xml, const std::string& file) {
   std::map<std::string, int> out;
+  std::vector<JointLinks> joints;
   std::vector<std::string> open;  // element names from the root down
   std::string link;               // the name of the <link> open at depth 2
   std::size_t p = 0;
@@ -266,11 +306,15 @@ std::map<std::string, int> urdf_link_elements(const std::string& xml, const std:
     const bool closed = tag.back() == '/';
     if (open.size() == 1 && name == "link") link = attribute(tag, "name").value_or("");
     if (open.size() == 2 && open[1] == "link" && (name == "collision" || name == "visual")) ++out[link + "/" + name];
+    if (open.size() == 1 && name == "joint") joints.push_back({attribute(tag, "name").value_or(""), "", ""});
+    if (open.size() == 2 && open[1] == "joint" && !joints.empty() && (name == "parent" || name == "child"))
+      (name == "parent" ? joints.back().parent : joints.back().child) = attribute(tag, "link").value_or("");
     if (closed) continue;
     open.push_back(name);
     if (static_cast<int>(open.size()) > kMaxUrdfDepth)
       throw InputError(file + ": elements nest deeper than " + std::to_string(kMaxUrdfDepth) + " levels (a URDF needs 4)");
   }
+  check_no_loops(joints, file);
   return out;
 }
 

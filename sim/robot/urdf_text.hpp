@@ -18,7 +18,9 @@ inline constexpr int kMaxUrdfDepth = 64;
 std::string expand_xacro_leftovers(const std::string& xml, const std::string& file);
 
 // The elements per link, counted in the text: "<link>/collision" and "<link>/visual" -> count.
-// InputError naming the file when tags nest deeper than kMaxUrdfDepth or do not close.
+// InputError naming the file when tags nest deeper than kMaxUrdfDepth or do not close, and when
+// joints form a loop (a link its own parent, or a cycle): urdfdom would build it into shared
+// pointers that hold each other and are never freed.
 std::map<std::string, int> urdf_link_elements(const std::string& xml, const std::string& file);
 
 }  // namespace rlnav

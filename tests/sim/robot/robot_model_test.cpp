@@ -129,6 +129,34 @@ TEST_F(BadUrdf, ErrorsNameTheProblem) {
   EXPECT_NE(error_of(link("a") + deep).find("nest deeper than 64"), std::string::npos);
 }
 
+// Joint loops are refused before urdfdom links them into shared pointers it never frees (a leak
+// fuzz_urdf found: tests/fuzz/regressions/urdf_joint_loop.urdf, which the sanitizer pass replays).
+TEST_F(BadUrdf, JointLoopsAreRefusedBeforeUrdfdom) {
+  auto joint = [](const std::string& n, const std::string& p, const std::string& c) {
+    return "<joint name=\"" + n + "\" type=\"fixed\"><parent link=\"" + p + "\"/><child link=\"" + c + "\"/></joint>\n";
+  };
+  EXPECT_NE(error_of(link("a") + joint("j", "a", "a")).find("joint 'j': its parent and child are the same link 'a'"),
+            std::string::npos);
+  const std::string two = error_of(link("r") + link("a") + link("b") + joint("j1", "r", "a") + joint("j2", "a", "b") +
+                                   joint("j3", "b", "a"));
+  EXPECT_NE(two.find("joints form a loop through link 'a'"), std::string::npos) << two;
+  EXPECT_NE(error_of(link("a") + link("b") + joint("j1", "a", "b") + joint("j2", "b", "a")).find("form a loop"),
+            std::string::npos);
+  // A tree with branches is no loop.
+  EXPECT_EQ(error_of(link("r") + link("a") + link("b") + link("c") + joint("j1", "r", "a") + joint("j2", "r", "b") +
+                     joint("j3", "b", "c")),
+            "");
+  const std::string found = test::source_dir() + "/tests/fuzz/regressions/urdf_joint_loop.urdf";
+  try {
+    load_robot(found);
+    ADD_FAILURE() << "the fuzzer's URDF loaded";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("joint 'scan_joint': its parent and child are the same link 'base_scan'"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST_F(BadUrdf, MissingVisualMeshIsAWarning) {
   const std::string f = test::write(d / "v.urdf", "<?xml version=\"1.0\"?><robot name=\"r\">" +
                                                        link("a", "1", "ixx=\"0.1\" ixy=\"0\" ixz=\"0\" iyy=\"0.1\" iyz=\"0\" izz=\"0.1\"",
