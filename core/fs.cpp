@@ -79,6 +79,46 @@ bool input_is_directory(const std::filesystem::path& path) {
   return d;
 }
 
+namespace {
+
+std::filesystem::path absolute_normal(const std::filesystem::path& p) {
+  std::error_code ec;
+  std::filesystem::path a = std::filesystem::absolute(p, ec);
+  if (ec) a = p;
+  return a.lexically_normal();
+}
+
+bool inside(const std::filesystem::path& p, const std::filesystem::path& folder) {
+  auto f = folder.begin(), q = p.begin();
+  for (; f != folder.end(); ++f, ++q) {
+    if (f->empty()) continue;  // the trailing "" of "dir/"
+    if (q == p.end() || *q != *f) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+std::string portable_path(const std::filesystem::path& target, const std::filesystem::path& base) {
+  const auto t = absolute_normal(target), b = absolute_normal(base);
+  std::error_code ec;
+  const auto project = absolute_normal(std::filesystem::current_path(ec));
+  if (!ec && (inside(t, b) || (inside(t, project) && inside(b, project)))) {
+    const auto rel = t.lexically_relative(b);
+    if (!rel.empty()) return rel.string();
+  }
+  return t.string();
+}
+
+std::string resolve_portable(const std::string& stored, const std::filesystem::path& base, const std::string& fallback) {
+  const std::filesystem::path p(stored);
+  if (p.is_absolute()) return p.lexically_normal().string();
+  const std::string here = absolute_normal(base / p).string();
+  std::error_code ec;
+  if (!std::filesystem::exists(here, ec) && !fallback.empty() && std::filesystem::exists(fallback, ec)) return fallback;
+  return here;
+}
+
 void require_regular_file(const std::filesystem::path& path, std::uint64_t max_bytes) {
   struct stat st {};
   ::close(open_regular(path, max_bytes, st));

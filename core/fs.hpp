@@ -23,6 +23,14 @@ bool input_exists(const std::filesystem::path& path);
 // The same for a folder.
 bool input_is_directory(const std::filesystem::path& path);
 
+// Paths stored in files rlnav writes (run configs, recordings) so a folder copied elsewhere with
+// the project still finds its inputs. portable_path: target (absolute) relative to folder `base`
+// when the target lies inside base, or when both lie inside the project (the working directory);
+// otherwise target unchanged. resolve_portable: a stored path read back, relative ones against
+// base; when that is not there and `fallback` (the absolute path stored beside it) is, fallback.
+std::string portable_path(const std::filesystem::path& target, const std::filesystem::path& base);
+std::string resolve_portable(const std::string& stored, const std::filesystem::path& base, const std::string& fallback);
+
 // Writes through a temp file in the same folder, fsync, rename: readers see the old or the new
 // content, never a torn file (checkpoints, summaries).
 void write_file_atomic(const std::filesystem::path& path, const std::string& content);

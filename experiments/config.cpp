@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <map>
+#include <utility>
 
 #include "core/error.hpp"
 #include "core/fs.hpp"
@@ -181,9 +182,29 @@ static RunConfig parse_config(YAML::Node node, const std::string& file, const Ya
   RunConfig c;
   c.file = file;
   YamlReader y(node, file, "", overrides);
-  std::string world = y.get_string("world");
-  if (fs::path(world).is_relative()) world = fs::absolute(fs::path(file).parent_path() / world).lexically_normal().string();
-  if (!exists_at(y.where("world"), world)) y.fail("world", "file not found: " + world);
+  // A run folder's config keeps the absolute paths it was written with beside the relative ones
+  // (provenance): used when the relative path is not there and the key was not overridden.
+  const YAML::Node found = std::as_const(node)["provenance"];
+  const YAML::Node prov = found && found.IsMap() ? found : YAML::Node();
+  auto overridden = [&](const std::string& key) {
+    if (overrides)
+      for (const auto& o : *overrides)
+        if (o.first == key || o.first.rfind(key + ".", 0) == 0) return true;
+    return false;
+  };
+  auto stored_absolute = [&](const char* key, std::size_t i, bool list) -> std::string {
+    if (!prov.IsMap() || overridden(list ? "env.worlds" : "world")) return "";
+    const YAML::Node f = prov[key];
+    if (!f) return "";
+    if (list) return f.IsSequence() && i < f.size() && f[i].IsScalar() ? f[i].Scalar() : "";
+    return f.IsScalar() ? f.Scalar() : "";
+  };
+  const fs::path base = fs::path(file).parent_path();
+  c.world_text = y.get_string("world");
+  const std::string world_fb = stored_absolute("world_absolute", 0, false);
+  const std::string world = resolve_portable(c.world_text, base, world_fb);
+  if (!exists_at(y.where("world"), world))
+    y.fail("world", "file not found: " + world + (world_fb.empty() || world_fb == world ? "" : " (nor at " + world_fb + ", where the run was started)"));
   c.world = world;
   const std::uint64_t seed = y.get_uint64("seed", 0);
   c.seed = static_cast<std::uint64_t>(seed);
@@ -208,9 +229,12 @@ static RunConfig parse_config(YAML::Node node, const std::string& file, const Ya
       if (!wl.IsSequence() || wl.size() == 0) e.fail("worlds", "expected a non-empty list of world files");
       for (std::size_t i = 0; i < wl.size(); ++i) {
         if (!wl[i].IsScalar()) throw InputError(e.where("worlds", i) + ": expected a world file");
-        std::string wf = wl[i].Scalar();
-        if (fs::path(wf).is_relative()) wf = fs::absolute(fs::path(file).parent_path() / wf).lexically_normal().string();
-        if (!exists_at(e.where("worlds", i), wf)) throw InputError(e.where("worlds", i) + ": file not found: " + wf);
+        c.worlds_text.push_back(wl[i].Scalar());
+        const std::string fb = stored_absolute("worlds_absolute", i, true);
+        const std::string wf = resolve_portable(wl[i].Scalar(), base, fb);
+        if (!exists_at(e.where("worlds", i), wf))
+          throw InputError(e.where("worlds", i) + ": file not found: " + wf +
+                           (fb.empty() || fb == wf ? "" : " (nor at " + fb + ", where the run was started)"));
         c.worlds.push_back(wf);
       }
     }
@@ -316,7 +340,10 @@ static RunConfig parse_config(YAML::Node node, const std::string& file, const Ya
   if (y.has("provenance")) y.raw("provenance");  // written by rlnav run into config.resolved.yaml; informational
   y.finish();
   c.robot.filter = c.prior.filter_illegal;
-  if (c.worlds.empty()) c.worlds = {c.world};
+  if (c.worlds.empty()) {
+    c.worlds = {c.world};
+    c.worlds_text = {c.world_text};
+  }
   c.node = YAML::Clone(node);
   c.node["world"] = c.world;
   return c;
@@ -366,9 +393,10 @@ YAML::Node epsilon_yaml(const agent::EpsilonConfig& e) {
 
 }  // namespace
 
-YAML::Node to_yaml(const RunConfig& c) {
+YAML::Node to_yaml(const RunConfig& c, bool as_written) {
+  RLNAV_CHECK(!as_written || (!c.world_text.empty() && c.worlds_text.size() == c.worlds.size()));
   YAML::Node y;
-  y["world"] = c.world;
+  y["world"] = as_written ? c.world_text : c.world;
   y["seed"] = c.seed;
   YAML::Node a;
   a["type"] = c.agent.type;
@@ -419,7 +447,7 @@ YAML::Node to_yaml(const RunConfig& c) {
   YAML::Node e;
   e["tier"] = c.tier;
   if (phys) {
-    for (const auto& w : c.worlds) e["worlds"].push_back(w);
+    for (const auto& w : as_written ? c.worlds_text : c.worlds) e["worlds"].push_back(w);
     const RobotEnvConfig& r = c.robot;
     e["starts"]["random"] = r.starts.random;
     e["starts"]["min_geodesic_m"] = real(r.starts.min_geodesic_m);
@@ -511,9 +539,9 @@ bool is_operational_key(const std::string& key) {
   return key == "train.checkpoint_every" || key == "train.checkpoint_interval_s" || key == "train.progress_every";
 }
 
-std::string canonical_yaml(const RunConfig& c) {
+std::string canonical_yaml(const RunConfig& c, bool as_written) {
   YAML::Emitter em;
-  em << to_yaml(c);
+  em << to_yaml(c, as_written);
   return std::string(em.c_str()) + "\n";
 }
 

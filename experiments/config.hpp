@@ -54,6 +54,11 @@ struct RunConfig {
   std::vector<std::string> overrides;  // the --set overrides applied to it, as given
   YAML::Node node;         // after overrides, with paths made absolute
   std::string world;       // resolved world file
+  // The world keys as the file wrote them (after overrides), before resolution: in a run
+  // folder's config, relative to the folder (portable_path), which is how the run's checkpoints
+  // name its worlds, so a folder moved with its project resumes without a config change.
+  std::string world_text;
+  std::vector<std::string> worlds_text;
   std::uint64_t seed = 0;
   AgentConfig agent;
   std::string tier = "grid";        // grid | physics
@@ -73,9 +78,11 @@ RunConfig load_run_config(const std::string& file, const std::vector<std::string
 // Every key the parser reads, defaults included, written from the structs (not from the user's
 // YAML), so a run re-run or resumed later uses the values it started with even when a default
 // changes. parse_run_config(to_yaml(c)) gives c back; doubles are written to round-trip exactly.
-YAML::Node to_yaml(const RunConfig& c);
+// as_written: the worlds as world_text and worlds_text name them (a run folder's config and
+// checkpoints), else their resolved absolute paths.
+YAML::Node to_yaml(const RunConfig& c, bool as_written = false);
 // to_yaml as text (the config part of config.resolved.yaml and of checkpoints).
-std::string canonical_yaml(const RunConfig& c);
+std::string canonical_yaml(const RunConfig& c, bool as_written = false);
 // "key: old -> new" for every key that differs between two canonical configs.
 std::vector<std::string> config_diff(const std::string& was, const std::string& now);
 // Keys that change how a run is run but not its results (checkpoint and progress frequency).

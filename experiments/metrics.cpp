@@ -14,7 +14,7 @@ const std::vector<std::string>& episode_columns() {
       "episode",          "steps",        "return",           "success",     "collision",
       "illegal_actions",  "filtered_actions", "path_length",  "epsilon",     "eval_success",
       "eval_path_length", "eval_return",  "eval_steps",  "eval_collision", "outcome", "path_m", "time_s", "spl",
-      "eval_outcome", "eval_path_m", "eval_time_s", "eval_spl", "eval_reference_m", "wall_time_s", "cpu_time_s"};
+      "eval_outcome", "eval_path_m", "eval_time_s", "eval_spl", "eval_reference_m", "wall_time_s", "cpu_time_s", "schema_version"};
   return c;
 }
 
@@ -56,6 +56,7 @@ std::string csv_row(const EpisodeRow& r) {
   add(r.evaluated ? num(r.eval_reference_m) : "");
   add(num(r.wall_time_s));
   add(num(r.cpu_time_s));
+  add(std::to_string(kResultsSchema));
   return s + "\n";
 }
 

@@ -35,6 +35,11 @@ struct EpisodeRow {
   double cpu_time_s = 0.0;
 };
 
+// The version of a run folder's result files (episodes.csv, train.csv and eval.csv, whose last
+// column holds it on every row, and summary.json's schema_version). 2: that column added;
+// config.resolved.yaml and recordings name worlds relative to their folder.
+inline constexpr int kResultsSchema = 2;
+
 // Column names, in file order, and which ones are timings.
 const std::vector<std::string>& episode_columns();
 bool is_timing_column(const std::string& name);

@@ -10,9 +10,11 @@
 
 namespace rlnav::exp {
 
+namespace fs = std::filesystem;
+
 namespace {
 
-constexpr int kFormatVersion = 1;
+constexpr int kFormatVersion = 2;  // 2: world and robot relative to the recording's folder
 
 double round_to(double v, double q) { return std::round(v / q) * q; }
 nlohmann::json pose_json(const PlanarPose& p) { return {round_to(p.x, 1e-4), round_to(p.y, 1e-4), round_to(p.yaw, 1e-4)}; }
@@ -33,8 +35,12 @@ void save_record(const std::string& file, const EpisodeRecord& r) {
   j["version"] = kFormatVersion;
   j["tier"] = r.tier;
   j["kind"] = r.kind;
-  j["world"] = r.world;
-  j["robot"] = r.robot;
+  // Relative where a copied run folder keeps finding them (portable_path); absolute beside them.
+  const fs::path dir = fs::absolute(fs::path(file)).parent_path();
+  j["world"] = portable_path(r.world, dir);
+  j["world_absolute"] = r.world;
+  j["robot"] = r.robot.empty() ? "" : portable_path(r.robot, dir);
+  j["robot_absolute"] = r.robot;
   j["episode"] = r.episode;
   j["fps"] = r.fps;
   j["steps"] = r.steps();
@@ -90,14 +96,22 @@ EpisodeRecord load_record(const std::string& file) {
   EpisodeRecord r;
   try {
     if (need("format") != "rlnav-episode") throw InputError(file + ": key 'format': not an rlnav episode recording");
-    if (need("version") != kFormatVersion)
-      throw InputError(file + ": key 'version': recording format " + need("version").dump() + ", this rlnav reads " +
+    const auto& version = need("version");
+    if (version != 1 && version != kFormatVersion)
+      throw InputError(file + ": key 'version': recording format " + version.dump() + ", this rlnav reads 1 to " +
                        std::to_string(kFormatVersion));
     r.tier = need("tier").get<std::string>();
     if (r.tier != "grid" && r.tier != "physics") throw InputError(file + ": key 'tier': expected grid or physics");
     r.kind = need("kind").get<std::string>();
-    r.world = need("world").get<std::string>();
-    r.robot = need("robot").get<std::string>();
+    const fs::path dir = fs::absolute(fs::path(file)).parent_path();
+    auto path = [&](const char* key, const char* abs_key) {
+      const std::string stored = need(key).get<std::string>();
+      if (stored.empty()) return stored;
+      const std::string fb = version == 1 ? "" : need(abs_key).get<std::string>();
+      return resolve_portable(stored, dir, fb);
+    };
+    r.world = path("world", "world_absolute");
+    r.robot = path("robot", "robot_absolute");
     r.episode = need("episode").get<int>();
     r.fps = need("fps").get<double>();
     if (!(r.fps > 0)) throw InputError(file + ": key 'fps': must be positive");

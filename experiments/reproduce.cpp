@@ -46,17 +46,32 @@ std::vector<EpisodeRow> read_episodes(const std::string& file) {
     std::string c;
     while (std::getline(ss, c, ',')) head.push_back(c);
   }
-  if (head != episode_columns()) throw std::runtime_error(file + ": unexpected columns");
+  // Schema 1 had no schema_version column; its other columns are the same.
+  std::vector<std::string> v1 = episode_columns();
+  v1.pop_back();
+  if (head != episode_columns() && head != v1)
+    throw InputError(file + ": line 1: not the columns of an rlnav episodes.csv (schema_version 1 or " +
+                     std::to_string(kResultsSchema) + ")");
   std::map<std::string, std::size_t> col;
   for (std::size_t i = 0; i < head.size(); ++i) col[head[i]] = i;
   std::vector<EpisodeRow> rows;
-  while (std::getline(in, line)) {
+  for (long long n = 2; std::getline(in, line); ++n) {
     std::vector<std::string> f;
     std::stringstream ss(line);
     std::string c;
     while (std::getline(ss, c, ',')) f.push_back(c);
     while (f.size() < head.size()) f.emplace_back();
-    auto num = [&](const char* k) { return f[col.at(k)].empty() ? 0.0 : std::stod(f[col.at(k)]); };
+    auto num = [&](const char* k) {
+      const std::string& v = f[col.at(k)];
+      double x = 0;
+      std::string why;
+      if (!v.empty() && !parse_double(v, x, why))
+        throw InputError(file + ": line " + std::to_string(n) + ": column " + k + ": '" + v + "' " + why);
+      return x;
+    };
+    if (head.size() == episode_columns().size() && num("schema_version") != kResultsSchema)
+      throw InputError(file + ": line " + std::to_string(n) + ": schema_version " + f[col.at("schema_version")] +
+                       ", this rlnav reads " + std::to_string(kResultsSchema));
     EpisodeRow r;
     r.episode = static_cast<int>(num("episode"));
     r.steps = static_cast<int>(num("steps"));

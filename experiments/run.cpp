@@ -418,6 +418,10 @@ class Trainer {
       if (fs::exists(fs::path(res_.dir) / f, ec))
         throw InputError(res_.dir + ": already holds run files (" + f + "); continue it with rlnav run --resume " + res_.dir +
                          ", or choose another --out");
+    // The folder's files name the worlds relative to it where that survives a move (portable_path).
+    cfg_.world_text = portable_path(cfg_.world, res_.dir);
+    cfg_.worlds_text.clear();
+    for (const auto& w : cfg_.worlds) cfg_.worlds_text.push_back(portable_path(w, res_.dir));
     build();
     write_resolved_config();
     open_files(true);
@@ -434,8 +438,9 @@ class Trainer {
       throw InputError(res_.dir + ": no checkpoint.bin to resume from (not a run folder, or the run was killed before "
                                   "its first checkpoint: start it again)");
     Checkpoint c = read_checkpoint(ck);
-    const std::string now = canonical_yaml(cfg_);
-    if (now != c.sections.config) {
+    // Checkpoints name the worlds as the folder's config does (older ones: absolute paths).
+    const std::string now = canonical_yaml(cfg_, true);
+    if (now != c.sections.config && canonical_yaml(cfg_) != c.sections.config) {
       const auto diff = config_diff(c.sections.config, now);
       std::string list;
       bool results_change = false;
@@ -484,6 +489,15 @@ class Trainer {
       const fs::path f = fs::path(res_.dir) / names[k];
       if (k == 2 && cfg_.train.test_every <= 0) continue;
       const auto size = fs::exists(f, ec) ? fs::file_size(f, ec) : 0;
+      if (k == 0 && size > 0) {
+        // Rows of another schema would be appended under this header: refused.
+        std::ifstream csv(f);
+        std::string head;
+        std::getline(csv, head);
+        if (head + "\n" != csv_header())
+          throw InputError(f.string() + ": its columns are not this rlnav's (schema_version " + std::to_string(kResultsSchema) +
+                           "): the run was started by another version; continue it with that one");
+      }
       if (!fs::exists(f) || size < T_.bytes[k])
         throw InputError(f.string() + ": shorter than at the checkpoint (" + std::to_string(size) + " < " +
                          std::to_string(T_.bytes[k]) + " bytes): the run folder was changed");
@@ -656,7 +670,7 @@ class Trainer {
         e << ep << "," << t.episodes << "," << num(t.success_rate) << "," << num(t.success_lo) << "," << num(t.success_hi)
           << "," << num(t.rate(t.wall)) << "," << num(t.rate(t.obstacle)) << "," << num(t.rate(t.time_limit)) << ","
           << num(t.rate(t.diverged)) << "," << num(t.spl) << "," << num(t.mean_path_m) << ","
-          << num(t.mean_time_to_goal_s) << "\n";
+          << num(t.mean_time_to_goal_s) << "," << kResultsSchema << "\n";
         eval_line = e.str();
       }
       stats.clear();
@@ -664,7 +678,7 @@ class Trainer {
       std::ostringstream tl;
       for (const auto& st : stats)
         tl << ep << "," << st.updates << "," << num(st.critic_loss) << "," << num(st.actor_loss) << "," << num(st.mean_q)
-           << "," << num(st.epsilon) << "," << num(st.noise_scale) << "\n";
+           << "," << num(st.epsilon) << "," << num(st.noise_scale) << "," << kResultsSchema << "\n";
       row.wall_time_s = wall_now();
       row.cpu_time_s = cpu_now();
       append(csv_, "episodes.csv", csv_row(row));
@@ -740,7 +754,10 @@ class Trainer {
   }
 
   void write_resolved_config() {
-    YAML::Node resolved = to_yaml(cfg_);
+    YAML::Node resolved = to_yaml(cfg_, true);
+    resolved["provenance"]["world_absolute"] = cfg_.world;  // fallbacks when the relative paths are not there
+    if (resolved["env"]["worlds"])
+      for (const auto& w : cfg_.worlds) resolved["provenance"]["worlds_absolute"].push_back(w);
     resolved["provenance"]["git_revision"] = git_revision();
     resolved["provenance"]["config_file"] = provenance_file();
     for (const auto& o : provenance_overrides()) resolved["provenance"]["overrides"].push_back(o);
@@ -757,11 +774,11 @@ class Trainer {
       if (fresh) append(f, name, header);
     };
     open(csv_, "episodes.csv", csv_header().c_str());
-    open(train_csv_, "train.csv", "episode,updates,critic_loss,actor_loss,mean_q,epsilon,noise_scale\n");
+    open(train_csv_, "train.csv", "episode,updates,critic_loss,actor_loss,mean_q,epsilon,noise_scale,schema_version\n");
     if (cfg_.train.test_every > 0)
       open(eval_csv_, "eval.csv",
            "episode,test_episodes,success_rate,success_ci_low,success_ci_high,wall_rate,obstacle_rate,"
-           "time_limit_rate,diverged_rate,spl,mean_path_m,mean_time_to_goal_s\n");
+           "time_limit_rate,diverged_rate,spl,mean_path_m,mean_time_to_goal_s,schema_version\n");
   }
 
   // Flushed at once: a run's progress is readable while it runs, and a full disk is noticed here.
@@ -793,7 +810,7 @@ class Trainer {
       t.row_wall.push_back(r.wall_time_s);
       t.row_cpu.push_back(r.cpu_time_s);
     }
-    CheckpointSections s{canonical_yaml(cfg_), encode_loop(L_), encode_times(t)};
+    CheckpointSections s{canonical_yaml(cfg_, true), encode_loop(L_), encode_times(t)};
     last_checkpoint_wall_ = t.wall_s;
     ++checkpoints_;
     res_.checkpoints_written = static_cast<int>(checkpoints_);
@@ -831,7 +848,7 @@ class Trainer {
     const double cell = env_->world().map.resolution;
     const EpisodeRow& lastrow = res_.rows.back();
     nlohmann::json j;
-    j["schema_version"] = 1;
+    j["schema_version"] = kResultsSchema;
     j["config_file"] = provenance_file();
     // The variant: which config with which overrides (agent alone says ddpg for every DDPG variant).
     j["config_name"] = fs::path(provenance_file()).stem().string();

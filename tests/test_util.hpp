@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <vector>
 
 namespace rlnav::test {
 
@@ -19,6 +20,15 @@ inline std::filesystem::path temp_dir() {
   std::filesystem::create_directories(d);
   return d;
 }
+
+// The working directory (the "project" of portable paths) at a folder while in scope.
+struct InFolder {
+  std::filesystem::path was = std::filesystem::current_path();
+  explicit InFolder(const std::filesystem::path& dir) { std::filesystem::current_path(dir); }
+  ~InFolder() { std::filesystem::current_path(was); }
+  InFolder(const InFolder&) = delete;
+  InFolder& operator=(const InFolder&) = delete;
+};
 
 inline std::string write(const std::filesystem::path& p, const std::string& text) {
   std::filesystem::create_directories(p.parent_path());
@@ -47,13 +57,25 @@ inline std::string probe_video(const std::string& file) {
                  "stream=codec_name,width,height,pix_fmt,nb_read_frames -of csv=p=0 '" + file + "'");
 }
 
-// A file's lines without their last two comma-separated fields (episodes.csv's timing columns).
+// A CSV file without its timing columns (wall_time_s, cpu_time_s, by the header's names).
 inline std::string untimed(const std::filesystem::path& file) {
   std::ifstream in(file);
   std::string line, out;
+  std::vector<bool> keep;
   while (std::getline(in, line)) {
-    for (int k = 0; k < 2; ++k) line = line.substr(0, line.rfind(','));
-    out += line + "\n";
+    std::vector<std::string> f;
+    for (std::size_t a = 0;;) {
+      const std::size_t b = line.find(',', a);
+      f.push_back(line.substr(a, b == std::string::npos ? std::string::npos : b - a));
+      if (b == std::string::npos) break;
+      a = b + 1;
+    }
+    if (keep.empty())
+      for (const auto& h : f) keep.push_back(h != "wall_time_s" && h != "cpu_time_s");
+    std::string l;
+    for (std::size_t i = 0; i < f.size(); ++i)
+      if (i >= keep.size() || keep[i]) l += (l.empty() ? "" : ",") + f[i];
+    out += l + "\n";
   }
   return out;
 }

@@ -78,4 +78,44 @@ TEST(Fs, QueriesOnUserPathsNameThePathTheSystemCannotLookUp) {
   EXPECT_THROW((void)input_is_directory(long_name), InputError);
 }
 
+TEST(Fs, PortablePathsAreRelativeInsideTheProjectAndAbsoluteOutside) {
+  namespace fs = std::filesystem;
+  const auto d = test::temp_dir();
+  fs::create_directories(d / "proj" / "worlds");
+  fs::create_directories(d / "proj" / "runs" / "r1" / "recordings");
+  fs::create_directories(d / "elsewhere");
+  test::write(d / "proj" / "worlds" / "w.yaml", "x");
+  {
+    const test::InFolder in_project(d / "proj");
+    EXPECT_EQ(portable_path(d / "proj" / "worlds" / "w.yaml", d / "proj" / "runs" / "r1"), "../../worlds/w.yaml");
+    EXPECT_EQ(portable_path("worlds/w.yaml", "runs/r1/recordings"), "../../../worlds/w.yaml");
+    // Inside the folder itself, wherever the project is.
+    EXPECT_EQ(portable_path(d / "elsewhere" / "m.yaml", d / "elsewhere"), "m.yaml");
+    // Outside the project: a relative path through it would break when either moves.
+    EXPECT_EQ(portable_path(d / "elsewhere" / "m.yaml", d / "proj" / "runs" / "r1"), (d / "elsewhere" / "m.yaml").string());
+    EXPECT_EQ(portable_path(d / "proj" / "worlds" / "w.yaml", d / "elsewhere"), (d / "proj" / "worlds" / "w.yaml").string());
+    // A sibling whose name starts like the folder's is not inside it.
+    EXPECT_EQ(portable_path(d / "proj2" / "w.yaml", d / "proj").substr(0, 1), "/");
+  }
+}
+
+TEST(Fs, PortablePathsResolveAgainstTheirFolderAndFallBackToTheAbsolutePath) {
+  namespace fs = std::filesystem;
+  const auto d = test::temp_dir();
+  fs::create_directories(d / "a" / "runs" / "r");
+  fs::create_directories(d / "b" / "runs" / "r");
+  test::write(d / "a" / "w.yaml", "x");
+  const std::string old_abs = (d / "a" / "w.yaml").string();
+  // Found beside the folder: the project moved with it.
+  test::write(d / "b" / "w.yaml", "y");
+  EXPECT_EQ(resolve_portable("../../w.yaml", d / "b" / "runs" / "r", old_abs), (d / "b" / "w.yaml").string());
+  // Not there: the absolute path it was written with.
+  fs::remove(d / "b" / "w.yaml");
+  EXPECT_EQ(resolve_portable("../../w.yaml", d / "b" / "runs" / "r", old_abs), old_abs);
+  // Neither: the relative one, for the caller's "not found".
+  fs::remove(d / "a" / "w.yaml");
+  EXPECT_EQ(resolve_portable("../../w.yaml", d / "b" / "runs" / "r", old_abs), (d / "b" / "w.yaml").string());
+  EXPECT_EQ(resolve_portable("/x/./y.yaml", d, ""), "/x/y.yaml");
+}
+
 }  // namespace rlnav

@@ -76,6 +76,46 @@ TEST_F(RecordingTest, SaveAndLoadRoundTrip) {
   EXPECT_EQ(read_text_file(f), read_text_file((d / "r2.json").string()));
 }
 
+// A recording names its world and robot relative to its folder (inside the project or the folder)
+// with the absolute paths beside them; version 1 files (absolute only) still load.
+TEST_F(RecordingTest, PathsAreRelativeToTheRecordingAndSurviveAMove) {
+  const test::InFolder in_project(d);
+  fs::create_directories(d / "run" / "recordings");
+  test::write(d / "run" / "w.yaml", read_text_file(world));
+  test::write(d / "run" / "robot.urdf", "<robot/>");
+  EpisodeRecord r;
+  r.tier = "physics";
+  r.kind = "drive";
+  r.world = (d / "run" / "w.yaml").string();
+  r.robot = (d / "run" / "robot.urdf").string();
+  r.fps = 10;
+  r.robot_poses = {{0, 0, 0}};
+  r.obstacles = {{}};
+  const std::string f = (d / "run" / "recordings" / "drive.json").string();
+  save_record(f, r);
+  const std::string text = read_text_file(f);
+  EXPECT_NE(text.find(R"("world":"../w.yaml")"), std::string::npos) << text;
+  EXPECT_NE(text.find(R"("robot":"../robot.urdf")"), std::string::npos) << text;
+  EXPECT_EQ(load_record(f).world, r.world);
+  // The folder moved: found beside the recording.
+  fs::rename(d / "run", d / "moved");
+  const EpisodeRecord m = load_record((d / "moved" / "recordings" / "drive.json").string());
+  EXPECT_EQ(m.world, (d / "moved" / "w.yaml").string());
+  EXPECT_EQ(m.robot, (d / "moved" / "robot.urdf").string());
+  // The recording alone moved: the absolute paths it was written with.
+  fs::create_directories(d / "run");
+  test::write(d / "run" / "w.yaml", read_text_file(world));
+  test::write(d / "alone" / "drive.json", read_text_file(d / "moved" / "recordings" / "drive.json"));
+  EXPECT_EQ(load_record((d / "alone" / "drive.json").string()).world, (d / "run" / "w.yaml").string());
+  // Version 1: absolute paths, no fallback keys.
+  std::string v1 = text;
+  const std::string rel = R"("world":"../w.yaml")", v2 = R"("version":2)";
+  v1.replace(v1.find(v2), v2.size(), R"("version":1)");
+  v1.replace(v1.find(rel), rel.size(), R"("world":")" + (d / "run" / "w.yaml").string() + "\"");
+  const std::string f1 = test::write(d / "v1.json", v1);
+  EXPECT_EQ(load_record(f1).world, (d / "run" / "w.yaml").string());
+}
+
 TEST_F(RecordingTest, MalformedFilesAreInputErrors) {
   for (const std::string text : {"{", "[]", R"({"format": "other"})",
                                  R"({"format": "rlnav-episode", "version": 99})",

@@ -121,7 +121,7 @@ TEST_F(RunTest, CheckpointIntervalThinsCheckpointsWithoutChangingResults) {
   // summary.json splits the env steps: training, demonstrations, tests; steps to converge.
   const auto j = nlohmann::json::parse(read_text_file(d / "every" / "summary.json"));
   // The variant is named: the config and its overrides, kept in config.resolved.yaml's provenance.
-  EXPECT_EQ(j["schema_version"], 1);
+  EXPECT_EQ(j["schema_version"], kResultsSchema);
   EXPECT_EQ(j["config_name"], "c");
   EXPECT_EQ(j["overrides"], (std::vector<std::string>{"train.checkpoint_every=5", "train.checkpoint_interval_s=0"}));
   EXPECT_NE(read_text_file(d / "every" / "config.resolved.yaml").find("train.checkpoint_every=5"), std::string::npos);
@@ -449,6 +449,59 @@ TEST_F(RunTest, WorldRescuesACheckpointWhoseWorldMoved) {
   EXPECT_EQ(r.cfg.world, (d / "moved" / "maze.yaml").lexically_normal().string());
   const EvalSummary s = evaluate(*r.env, *r.learner, 2, 0, r.cfg);
   EXPECT_EQ(s.episodes, 2);
+}
+
+// A run folder names its world relative to itself inside the project (the working directory), the
+// absolute path beside it: moved with the project, or alone, it resumes as if never moved.
+TEST_F(RunTest, ARunFolderMovedAloneOrWithItsProjectResumesUnchanged) {
+  const test::InFolder in_project(d);
+  const fs::path p = d / "proj";
+  fs::create_directories(p / "runs");
+  test::write(p / "maze.txt", read_text_file(d / "maze.txt"));
+  test::write(p / "maze.yaml", read_text_file(d / "maze.yaml"));
+  const std::string c = test::write(p / "c.yaml", "world: maze.yaml\nseed: 1\nagent:\n" + std::string(kDdpgGrid) +
+                                                      "train:\n  episodes: 12\n  checkpoint_every: 2\n  checkpoint_interval_s: 0\n"
+                                                      // Recordings hold the absolute path they were written at.
+                                                      "record: {last: false}\n");
+  const RunConfig cfg = load_run_config(c);
+  run_training(cfg, quiet_to(p / "runs" / "ref"));
+  const auto steps = nlohmann::json::parse(read_text_file(p / "runs" / "ref" / "summary.json"))["env_steps"].get<long long>();
+  ASSERT_TRUE(killed(in_child([&] { run_training(cfg, quiet_to(p / "runs" / "r")); }, kSteps, steps / 3)));
+  const std::string resolved = read_text_file(p / "runs" / "r" / "config.resolved.yaml");
+  EXPECT_NE(resolved.find("world: ../../maze.yaml"), std::string::npos) << resolved;
+  EXPECT_NE(resolved.find("world_absolute: " + (p / "maze.yaml").string()), std::string::npos) << resolved;
+  // Alone: the relative path finds nothing, the absolute one the world.
+  fs::rename(p / "runs" / "r", d / "r");
+  ASSERT_TRUE(killed(in_child([&] { resume_training((d / "r").string(), {}, quiet_to(d / "r")); }, kSteps, steps / 3)));
+  // With the project: the relative path.
+  fs::rename(d / "r", p / "runs" / "r");
+  fs::rename(p, d / "proj2");
+  const RunResult r = resume_training((d / "proj2" / "runs" / "r").string(), {}, quiet_to(d / "proj2" / "runs" / "r"));
+  EXPECT_EQ(r.rows.size(), 12u);
+  EXPECT_FALSE(fs::exists(d / "proj2" / "runs" / "r" / "resume_changes.log"));
+  expect_same_run(d / "proj2" / "runs" / "ref", d / "proj2" / "runs" / "r");
+  EXPECT_EQ(load_checkpoint((d / "proj2" / "runs" / "r" / "checkpoint.bin").string()).cfg.world, (d / "proj2" / "maze.yaml").string());
+  // Neither there: both paths named.
+  fs::rename(d / "proj2" / "maze.yaml", d / "proj2" / "gone.yaml");
+  try {
+    resume_training((d / "proj2" / "runs" / "r").string(), {}, quiet_to(d / "proj2" / "runs" / "r"));
+    ADD_FAILURE() << "a missing world was not noticed";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find((d / "proj2" / "maze.yaml").string()), std::string::npos) << m;
+    EXPECT_NE(m.find("nor at " + (p / "maze.yaml").string()), std::string::npos) << m;
+  }
+  // An override of the world is used as given, never replaced by the fallback (which is there).
+  test::write(p / "maze.txt", read_text_file(d / "maze.txt"));
+  test::write(p / "maze.yaml", read_text_file(d / "maze.yaml"));
+  ResumeOptions ro;
+  ro.overrides = {"world=../../nothing.yaml"};
+  try {
+    resume_training((d / "proj2" / "runs" / "r").string(), ro, quiet_to(d / "proj2" / "runs" / "r"));
+    ADD_FAILURE() << "the override was not used";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("file not found: " + (d / "proj2" / "nothing.yaml").string()), std::string::npos) << e.what();
+  }
 }
 
 TEST_F(RunTest, ResumeAfterKillsIsBitExactTabular) {
