@@ -84,27 +84,38 @@ const SafetyFilter::Base& SafetyFilter::base(const PlanarPose& pose) const {
   return B;
 }
 
+// Steps the arc a command drives from `pose` at velocity (v0, w0), within the drive's limits,
+// calling at(i, x, y, th) at each sample until it returns false (then false). score and safe
+// share it, so their decisions cannot drift apart.
+template <class At>
+static bool along_arc(const SafetyConfig& c, const DiffDriveLimits& lim, const PlanarPose& pose, double v0, double w0,
+                      double v, double w, At at) {
+  double x = pose.x, y = pose.y, th = pose.yaw, cv = v0, cw = w0;
+  const int n = static_cast<int>(std::ceil(c.horizon_s / c.dt - 1e-9));
+  for (int i = 1; i <= n; ++i) {
+    cv = approach(cv, v, lim.a_max * c.dt);
+    cw = approach(cw, w, lim.alpha_max * c.dt);
+    const double mid = th + 0.5 * cw * c.dt;
+    x += cv * c.dt * std::cos(mid);
+    y += cv * c.dt * std::sin(mid);
+    th += cw * c.dt;
+    if (!at(i, x, y, th)) return false;
+  }
+  return true;
+}
+
 double SafetyFilter::score(const PlanarPose& pose, double v0, double w0, double v, double w, bool stop_early) const {
   const Base& B = base(pose);
-  const double rw = B.rw, rp = B.rp, rm0 = B.rm0;
-  double x = pose.x, y = pose.y, th = pose.yaw, cv = v0, cw = w0;
   double worst = 1e9;
-  const int n = static_cast<int>(std::ceil(c_.horizon_s / c_.dt - 1e-9));
-  for (int i = 1; i <= n; ++i) {
-    cv = approach(cv, v, lim_.a_max * c_.dt);
-    cw = approach(cw, w, lim_.alpha_max * c_.dt);
-    const double mid = th + 0.5 * cw * c_.dt;
-    x += cv * c_.dt * std::cos(mid);
-    y += cv * c_.dt * std::sin(mid);
-    th += cw * c_.dt;
-    if (rw > 0) worst = std::min(worst, wall_distance(x, y, rw + 0.01) - rw);
-    const double ct = std::cos(th), st = std::sin(th), rm = rm0 + c_.obstacle_speed * i * c_.dt;
+  along_arc(c_, lim_, pose, v0, w0, v, w, [&](int i, double x, double y, double th) {
+    if (B.rw > 0) worst = std::min(worst, wall_distance(x, y, B.rw + 0.01) - B.rw);
+    const double ct = std::cos(th), st = std::sin(th), rm = B.rm0 + c_.obstacle_speed * i * c_.dt;
     for (std::size_t k = 0; k + 1 < B.still.size(); k += 2)
-      worst = std::min(worst, to_rect(c_, B.still[k] - x, B.still[k + 1] - y, ct, st) - rp);
+      worst = std::min(worst, to_rect(c_, B.still[k] - x, B.still[k + 1] - y, ct, st) - B.rp);
     for (std::size_t k = 0; k + 1 < B.moving.size(); k += 2)
       worst = std::min(worst, to_rect(c_, B.moving[k] - x, B.moving[k + 1] - y, ct, st) - rm);
-    if (stop_early && worst < 0) return worst;
-  }
+    return !(stop_early && worst < 0);
+  });
   return worst;
 }
 
@@ -121,23 +132,15 @@ static bool nearer(const SafetyConfig& c, double dx, double dy, double ct, doubl
 // score(..., stop_early) >= 0, the decision alone (the filter asks it for up to 289 candidates a step).
 bool SafetyFilter::safe(const PlanarPose& pose, double v0, double w0, double v, double w) const {
   const Base& B = base(pose);
-  double x = pose.x, y = pose.y, th = pose.yaw, cv = v0, cw = w0;
-  const int n = static_cast<int>(std::ceil(c_.horizon_s / c_.dt - 1e-9));
-  for (int i = 1; i <= n; ++i) {
-    cv = approach(cv, v, lim_.a_max * c_.dt);
-    cw = approach(cw, w, lim_.alpha_max * c_.dt);
-    const double mid = th + 0.5 * cw * c_.dt;
-    x += cv * c_.dt * std::cos(mid);
-    y += cv * c_.dt * std::sin(mid);
-    th += cw * c_.dt;
+  return along_arc(c_, lim_, pose, v0, w0, v, w, [&](int i, double x, double y, double th) {
     if (B.rw > 0 && wall_distance(x, y, B.rw + 0.01) - B.rw < 0) return false;
     const double ct = std::cos(th), st = std::sin(th), rm = B.rm0 + c_.obstacle_speed * i * c_.dt;
     for (std::size_t k = 0; k + 1 < B.still.size(); k += 2)
       if (nearer(c_, B.still[k] - x, B.still[k + 1] - y, ct, st, B.rp)) return false;
     for (std::size_t k = 0; k + 1 < B.moving.size(); k += 2)
       if (nearer(c_, B.moving[k] - x, B.moving[k + 1] - y, ct, st, rm)) return false;
-  }
-  return true;
+    return true;
+  });
 }
 
 }  // namespace rlnav
