@@ -19,4 +19,10 @@ std::string md_number(double v, const char* format = "%.3f");
 // "not a number" or "out of range (beyond +-1.8e308)".
 bool parse_double(const std::string& text, double& out, std::string& why);
 
+// The offset of the first byte that is not well-formed UTF-8 (RFC 3629: no overlong forms, no
+// surrogates, nothing above U+10FFFF, no cut sequence), or std::string::npos. XML parsers that
+// skip a multi-byte character by its lead byte read past the end of a cut one (TinyXML 2.6, under
+// urdfdom, did: fuzz_urdf), so text goes to them only once this holds.
+std::size_t invalid_utf8_at(const std::string& text);
+
 }  // namespace rlnav

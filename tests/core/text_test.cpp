@@ -39,4 +39,19 @@ TEST(Text, ParseDoubleAcceptsDecimalsAndNamesWhatElseItGot) {
   }
 }
 
+TEST(Text, InvalidUtf8IsFoundWhereItStarts) {
+  constexpr auto ok = std::string::npos;
+  EXPECT_EQ(invalid_utf8_at(""), ok);
+  EXPECT_EQ(invalid_utf8_at("plain <robot name=\"r\"/>"), ok);
+  EXPECT_EQ(invalid_utf8_at("\xC3\xA9 \xE2\x82\xAC \xF0\x9F\x98\x80 \xF4\x8F\xBF\xBF"), ok);  // é € 😀 U+10FFFF
+  EXPECT_EQ(invalid_utf8_at("ab\x80"), 2u);                 // a continuation byte alone
+  EXPECT_EQ(invalid_utf8_at("ab\xC3"), 2u);                 // cut at the end
+  EXPECT_EQ(invalid_utf8_at("\xF4\x93\x93"), 0u);          // above U+10FFFF and cut (fuzz_urdf's input)
+  EXPECT_EQ(invalid_utf8_at("x\xC0\xAF"), 1u);              // overlong '/'
+  EXPECT_EQ(invalid_utf8_at("x\xE0\x80\xAF"), 1u);         // overlong, three bytes
+  EXPECT_EQ(invalid_utf8_at("\xED\xA0\x80"), 0u);          // a surrogate
+  EXPECT_EQ(invalid_utf8_at("\xE2\x82x"), 0u);              // a bad continuation
+  EXPECT_EQ(invalid_utf8_at("\xFF"), 0u);
+}
+
 }  // namespace rlnav

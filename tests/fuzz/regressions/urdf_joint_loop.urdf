@@ -77,7 +77,7 @@
     </inertial>
   </link>
 
-  <!-- A ball caster touching the ground: its centre on’ßž›–ŠŒ above it. -->
+  <!-- A ball caster touching the ground: its centre on?ß????? above it. -->
   <joint name="caster_back_joint" type="fixed">
     <parent link="base_link"/>
     <child link="caster_back_link"/>
@@ -111,7 +111,7 @@
     <visual>
       <geometry><mesh filename="meshes/lds.obj"/></geometry>
       <material name="lidar"/>
-    </visual>ÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿ
+    </visual>????????????????????????
     <collision>
       <geometry><cylinder radius="0.035" length="0.0315"/></geometry>
     </collision>

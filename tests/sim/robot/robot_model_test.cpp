@@ -157,6 +157,22 @@ TEST_F(BadUrdf, JointLoopsAreRefusedBeforeUrdfdom) {
   }
 }
 
+// Text that is not UTF-8 is refused before urdfdom: TinyXML skips a multi-byte character by its
+// lead byte and read past the end of a cut one (ASan, fuzz_urdf: tests/fuzz/regressions/urdf_cut_utf8.urdf).
+TEST_F(BadUrdf, TextThatIsNotUtf8IsRefusedNamingLineAndColumn) {
+  EXPECT_NE(error_of(link("a") + "<!-- caf\xE9 -->\n").find("r.urdf:4: not UTF-8 text (byte 0xE9 at column 9)"),
+            std::string::npos)
+      << error_of(link("a") + "<!-- caf\xE9 -->\n");
+  EXPECT_EQ(error_of(link("a") + "<!-- caf\xC3\xA9 -->\n"), "");  // UTF-8 is fine
+  const std::string found = test::source_dir() + "/tests/fuzz/regressions/urdf_cut_utf8.urdf";
+  try {
+    load_robot(found);
+    ADD_FAILURE() << "the fuzzer's URDF loaded";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("not UTF-8 text (byte 0x93"), std::string::npos) << e.what();
+  }
+}
+
 TEST_F(BadUrdf, MissingVisualMeshIsAWarning) {
   const std::string f = test::write(d / "v.urdf", "<?xml version=\"1.0\"?><robot name=\"r\">" +
                                                        link("a", "1", "ixx=\"0.1\" ixy=\"0\" ixz=\"0\" iyy=\"0.1\" iyz=\"0\" izz=\"0.1\"",
