@@ -54,10 +54,11 @@ void append(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent,
   const aiMatrix4x4 t = parent * node->mTransformation;
   aiMatrix3x3 rot(t);
   for (unsigned m = 0; m < node->mNumMeshes; ++m) {
-    if (!node->mMeshes || node->mMeshes[m] >= scene->mNumMeshes || !scene->mMeshes[node->mMeshes[m]])
+    if (!node->mMeshes || !scene->mMeshes || node->mMeshes[m] >= scene->mNumMeshes || !scene->mMeshes[node->mMeshes[m]])
       throw InputError(file + ": mesh node refers to a mesh that does not exist");
     const aiMesh* mesh = scene->mMeshes[node->mMeshes[m]];
     if (mesh->mNumVertices > 0 && !mesh->mVertices) throw InputError(file + ": mesh without vertex data");
+    if (mesh->mNumFaces > 0 && !mesh->mFaces) throw InputError(file + ": mesh without face data");
     if (out.vertices.size() + mesh->mNumVertices > kMaxMeshVertices)
       throw InputError(file + ": mesh has more than " + std::to_string(kMaxMeshVertices) + " vertices (the limit)");
     const auto base = static_cast<std::uint32_t>(out.vertices.size());
@@ -93,12 +94,7 @@ TriMesh load_here(const std::string& file, const Eigen::Vector3f& scale) {
                                                 aiProcess_SortByPType);
   if (!scene || !scene->mRootNode || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE))
     throw InputError(file + ": cannot read mesh (" + imp.GetErrorString() + ")");
-  TriMesh m;
-  append(scene, scene->mRootNode, aiMatrix4x4(), scale, m, 0, file);
-  if (m.indices.empty()) throw InputError(file + ": mesh has no triangles");
-  for (const auto& v : m.vertices)
-    if (!v.allFinite()) throw InputError(file + ": mesh has non-finite vertices");
-  return m;
+  return triangles_of(*scene, scale, file);
 }
 
 bool write_all(int fd, const void* p, std::size_t n) {
@@ -138,6 +134,16 @@ bool write_all(int fd, const void* p, std::size_t n) {
 }
 
 }  // namespace
+
+TriMesh triangles_of(const aiScene& scene, const Eigen::Vector3f& scale, const std::string& file) {
+  if (!scene.mRootNode) throw InputError(file + ": mesh without a root node");
+  TriMesh m;
+  append(&scene, scene.mRootNode, aiMatrix4x4(), scale, m, 0, file);
+  if (m.indices.empty()) throw InputError(file + ": mesh has no triangles");
+  for (const auto& v : m.vertices)
+    if (!v.allFinite()) throw InputError(file + ": mesh has non-finite vertices");
+  return m;
+}
 
 TriMesh load_mesh(const std::string& file, const Eigen::Vector3f& scale) {
   if (!input_exists(file)) throw InputError(file + ": mesh file not found");
