@@ -24,11 +24,12 @@ wait_idle() {
   done
 }
 
-# Per-trial results without the two timing columns of episodes.csv.
+# Per-trial results without the timing columns of episodes.csv (found by name in its header).
 results() {
   for f in $(cd "$1" && find trials -name episodes.csv | sort); do
     echo "== $f"
-    sed 's/,[^,]*,[^,]*$//' "$1/$f"
+    awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) t[i] = ($i == "wall_time_s" || $i == "cpu_time_s") }
+             { s = ""; n = 0; for (i = 1; i <= NF; i++) if (!t[i]) s = s (n++ ? "," : "") $i; print s }' "$1/$f"
     cat "$1/$(dirname "$f")/train.csv"
   done
 }
