@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -57,9 +58,9 @@ inline std::string probe_video(const std::string& file) {
                  "stream=codec_name,width,height,pix_fmt,nb_read_frames -of csv=p=0 '" + file + "'");
 }
 
-// A CSV file without its timing columns (wall_time_s, cpu_time_s, by the header's names).
-inline std::string untimed(const std::filesystem::path& file) {
-  std::ifstream in(file);
+// CSV text without its timing columns (wall_time_s, cpu_time_s, found by the header's names).
+inline std::string untimed_text(const std::string& csv) {
+  std::istringstream in(csv);
   std::string line, out;
   std::vector<bool> keep;
   while (std::getline(in, line)) {
@@ -72,13 +73,19 @@ inline std::string untimed(const std::filesystem::path& file) {
     }
     if (keep.empty())
       for (const auto& h : f) keep.push_back(h != "wall_time_s" && h != "cpu_time_s");
-    std::string l;
+    bool first = true;
     for (std::size_t i = 0; i < f.size(); ++i)
-      if (i >= keep.size() || keep[i]) l += (l.empty() ? "" : ",") + f[i];
-    out += l + "\n";
+      if (i >= keep.size() || keep[i]) {
+        out += (first ? "" : ",") + f[i];
+        first = false;
+      }
+    out += "\n";
   }
   return out;
 }
+
+// The same for a CSV file.
+inline std::string untimed(const std::filesystem::path& file) { return untimed_text(read(file)); }
 
 inline std::string source_dir() { return RLNAV_SOURCE_DIR; }
 

@@ -24,28 +24,6 @@ namespace rlnav::exp {
 
 namespace fs = std::filesystem;
 
-// episodes.csv without its timing columns.
-static std::string without_timing(const std::string& csv) {
-  std::istringstream in(csv);
-  std::string line, out;
-  std::vector<bool> keep;
-  bool header = true;
-  while (std::getline(in, line)) {
-    std::vector<std::string> f;
-    std::stringstream ss(line);
-    std::string c;
-    while (std::getline(ss, c, ',')) f.push_back(c);
-    if (header) {
-      for (const auto& h : f) keep.push_back(!is_timing_column(h));
-      header = false;
-    }
-    for (std::size_t i = 0; i < f.size(); ++i)
-      if (i < keep.size() && keep[i]) out += f[i] + ",";
-    out += "\n";
-  }
-  return out;
-}
-
 class RunTest : public ::testing::Test {
  protected:
   fs::path d;
@@ -100,7 +78,7 @@ TEST_F(RunTest, SameConfigAndSeedGiveIdenticalEpisodes) {
     run_training(load_run_config(config(agent, 12, extra)), a);
     run_training(load_run_config(config(agent, 12, extra)), b);
     const std::string ca = read_text_file(d / "a" / "episodes.csv"), cb = read_text_file(d / "b" / "episodes.csv");
-    EXPECT_EQ(without_timing(ca), without_timing(cb)) << agent;
+    EXPECT_EQ(test::untimed_text(ca), test::untimed_text(cb)) << agent;
     EXPECT_NE(ca, "");
   }
 }
@@ -116,7 +94,7 @@ TEST_F(RunTest, CheckpointIntervalThinsCheckpointsWithoutChangingResults) {
   const auto rb = run_training(load_run_config(config(kQ, 30), {"train.checkpoint_every=5", "train.checkpoint_interval_s=1e6"}), b);
   EXPECT_EQ(ra.checkpoints_written, 7);  // the start, after 5, 10, ..., 30
   EXPECT_EQ(rb.checkpoints_written, 2);  // the start and the end
-  EXPECT_EQ(without_timing(read_text_file(d / "every" / "episodes.csv")), without_timing(read_text_file(d / "thin" / "episodes.csv")));
+  EXPECT_EQ(test::untimed(d / "every" / "episodes.csv"), test::untimed(d / "thin" / "episodes.csv"));
   EXPECT_THROW(load_run_config(config(kQ, 30), {"train.checkpoint_interval_s=-1"}), InputError);
   // summary.json splits the env steps: training, demonstrations, tests; steps to converge.
   const auto j = nlohmann::json::parse(read_text_file(d / "every" / "summary.json"));
@@ -230,7 +208,7 @@ TEST_F(PhysicsRunTest, SameSeedSameEpisodesTrainAndEvalFiles) {
     o.out_dir = (d / ("r" + std::to_string(i))).string();
     const auto r = run_training(load_run_config(config(4)), o);
     EXPECT_EQ(r.rows.size(), 4u);
-    csv[i] = without_timing(read_text_file(o.out_dir + "/episodes.csv"));
+    csv[i] = test::untimed(o.out_dir + "/episodes.csv");
     train[i] = read_text_file(o.out_dir + "/train.csv");
     eval[i] = read_text_file(o.out_dir + "/eval.csv");
     const auto j = nlohmann::json::parse(read_text_file(o.out_dir + "/summary.json"));
@@ -308,7 +286,7 @@ std::string file_or_empty(const fs::path& p) { return fs::exists(p) ? read_text_
 // Everything a resumed run must reproduce: the CSVs (timing columns aside), every recording and
 // the final checkpoint's config, loop and learner state.
 void expect_same_run(const fs::path& a, const fs::path& b) {
-  EXPECT_EQ(without_timing(read_text_file(a / "episodes.csv")), without_timing(read_text_file(b / "episodes.csv")));
+  EXPECT_EQ(test::untimed(a / "episodes.csv"), test::untimed(b / "episodes.csv"));
   EXPECT_EQ(read_text_file(a / "train.csv"), read_text_file(b / "train.csv"));
   EXPECT_EQ(file_or_empty(a / "eval.csv"), file_or_empty(b / "eval.csv"));
   int recordings = 0;
