@@ -4,9 +4,7 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include <Eigen/Eigenvalues>
-#include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
@@ -16,7 +14,6 @@
 
 #include "core/error.hpp"
 #include "core/fs.hpp"
-#include "core/text.hpp"
 #include "sim/robot/urdf_text.hpp"
 
 namespace rlnav {
@@ -99,15 +96,7 @@ std::vector<std::string> RobotModel::sensor_frames() const {
 
 RobotModel load_robot(const std::string& file, const RobotLoadOptions& opt) {
   const std::string text = read_text_file(file);
-  if (const std::size_t at = invalid_utf8_at(text); at != std::string::npos) {
-    const std::size_t nl = at == 0 ? std::string::npos : text.rfind('\n', at - 1);
-    const std::size_t column = at - (nl == std::string::npos ? 0 : nl + 1) + 1;
-    const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n');
-    char byte[8];
-    std::snprintf(byte, sizeof byte, "0x%02X", static_cast<unsigned char>(text[at]));
-    throw InputError(file + ":" + std::to_string(line) + ": not UTF-8 text (byte " + byte + " at column " +
-                     std::to_string(column) + "); a URDF is read as UTF-8");
-  }
+  require_utf8(text, file);
   const std::string xml = expand_xacro_leftovers(text, file);
   const std::map<std::string, int> declared = urdf_link_elements(xml, file);  // and the depth bounded
   urdf::ModelInterfaceSharedPtr m;

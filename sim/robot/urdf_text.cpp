@@ -1,8 +1,10 @@
 #include "sim/robot/urdf_text.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <numbers>
 #include <optional>
@@ -262,6 +264,18 @@ void check_no_loops(const std::vector<JointLinks>& joints, const std::string& fi
 }
 
 }  // namespace
+
+void require_utf8(const std::string& xml, const std::string& file) {
+  const std::size_t at = invalid_utf8_at(xml);
+  if (at == std::string::npos) return;
+  const std::size_t nl = at == 0 ? std::string::npos : xml.rfind('\n', at - 1);
+  const std::size_t column = at - (nl == std::string::npos ? 0 : nl + 1) + 1;
+  const auto line = 1 + std::count(xml.begin(), xml.begin() + static_cast<std::ptrdiff_t>(at), '\n');
+  char byte[8];
+  std::snprintf(byte, sizeof byte, "0x%02X", static_cast<unsigned char>(xml[at]));
+  throw InputError(file + ":" + std::to_string(line) + ": not UTF-8 text (byte " + byte + " at column " +
+                   std::to_string(column) + "); a URDF is read as UTF-8");
+}
 
 std::map<std::string, int> urdf_link_elements(const std::string& xml, const std::string& file) {
   std::map<std::string, int> out;

@@ -17,6 +17,10 @@ inline constexpr int kMaxUrdfDepth = 64;
 // file and the expression otherwise.
 std::string expand_xacro_leftovers(const std::string& xml, const std::string& file);
 
+// InputError naming the file, line, column and byte where the text is not well-formed UTF-8:
+// TinyXML, under urdfdom, skips a character by its lead byte and read past the end of a cut one.
+void require_utf8(const std::string& xml, const std::string& file);
+
 // The elements per link, counted in the text: "<link>/collision" and "<link>/visual" -> count.
 // InputError naming the file when tags nest deeper than kMaxUrdfDepth or do not close, and when
 // joints form a loop (a link its own parent, or a cycle): urdfdom would build it into shared
