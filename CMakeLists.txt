@@ -27,6 +27,9 @@ option(RLNAV_AVX2 "Build for x86-64-v3 (AVX2, FMA)" ${_rlnav_avx2})
 option(RLNAV_BUILD_TESTS "Build the unit tests" ON)
 option(RLNAV_BUILD_BENCH "Build rlnav_bench" ON)
 option(RLNAV_BUILD_PYTHON "Build the Python module rlnav (pybind11)" ON)
+# Off-screen rendering (OSMesa): videos, `rlnav render`, `rlnav reproduce` and the benchmarks of
+# frames. OFF builds `rlnav run`, `eval`, `sweep` (both backends) on a machine without libOSMesa.
+option(RLNAV_RENDER "Build rendering (OSMesa): films, rlnav render and reproduce" ON)
 # libFuzzer targets for every parser (tests/fuzz/): clang only, with ASan and UBSan.
 option(RLNAV_FUZZ "Build the libFuzzer targets (needs clang; implies RLNAV_SANITIZE)" OFF)
 if(RLNAV_BUILD_PYTHON)
@@ -72,6 +75,19 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
+
+# The build tree's share/rlnav points at the source tree's shipped files, where an installed
+# rlnav finds them beside itself (core/fs.hpp, data_file).
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/share/rlnav)
+foreach(_d experiments tools worlds robots)
+  if(NOT EXISTS ${CMAKE_BINARY_DIR}/share/rlnav/${_d})
+    file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${_d} ${CMAKE_BINARY_DIR}/share/rlnav/${_d} SYMBOLIC)
+  endif()
+endforeach()
+install(DIRECTORY experiments/ DESTINATION share/rlnav/experiments FILES_MATCHING PATTERN "*.yaml")
+install(DIRECTORY worlds/ DESTINATION share/rlnav/worlds)
+install(DIRECTORY robots/ DESTINATION share/rlnav/robots)
+install(FILES tools/plot_sweep.py tools/plot_physics.py DESTINATION share/rlnav/tools)
 
 add_subdirectory(core)
 add_subdirectory(agent)

@@ -146,6 +146,14 @@ std::string read_text_file(const std::filesystem::path& path, std::uint64_t max_
   return out;
 }
 
+std::string data_file(const std::string& rel) {
+  if (const char* d = std::getenv("RLNAV_DATA_DIR"); d && *d) return (std::filesystem::path(d) / rel).string();
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) return rel;
+  return (exe.parent_path().parent_path() / "share" / "rlnav" / rel).lexically_normal().string();
+}
+
 void write_file_atomic(const std::filesystem::path& path, const std::string& content) {
   const std::filesystem::path tmp = path.string() + ".tmp" + std::to_string(::getpid());
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);

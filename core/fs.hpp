@@ -31,6 +31,12 @@ bool input_is_directory(const std::filesystem::path& path);
 std::string portable_path(const std::filesystem::path& target, const std::filesystem::path& base);
 std::string resolve_portable(const std::string& stored, const std::filesystem::path& base, const std::string& fallback);
 
+// A file shipped with rlnav (plot scripts, sweeps, configs, worlds): $RLNAV_DATA_DIR/REL when
+// that variable is set, else <the running executable's folder>/../share/rlnav/REL, where
+// `cmake --install` puts them and the build tree links the source tree's (docs/cli.md#data).
+// The path returned may not exist; callers say what is missing.
+std::string data_file(const std::string& rel);
+
 // Writes through a temp file in the same folder, fsync, rename: readers see the old or the new
 // content, never a torn file (checkpoints, summaries).
 void write_file_atomic(const std::filesystem::path& path, const std::string& content);

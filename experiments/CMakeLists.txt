@@ -1,13 +1,34 @@
+# experiments/ in four libraries with a one-way order (docs/architecture.md):
+#   run    one run, one folder (no GL, no child processes)
+#   study  many runs: sweeps on a local process pool or Slurm            -> run
+#   media  films of recorded episodes (the only one that links rendering) -> run, render
+#   paper  the paper's comparison as a suite                             -> study, media
+# tests/tools/layering_test.cpp fails when an include points the other way.
 add_custom_target(rlnav_git_revision
   COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_BINARY_DIR}/generated/rlnav_git_revision.hpp
           -P ${PROJECT_SOURCE_DIR}/cmake/git_revision.cmake
   BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/rlnav_git_revision.hpp
   COMMENT "git revision")
 
-add_library(rlnav_experiments STATIC config.cpp metrics.cpp checkpoint.cpp run.cpp progress.cpp reproduce.cpp reproduce_physics.cpp stats.cpp
-  recording.cpp film.cpp sweep.cpp soak.cpp)
-add_library(rlnav::experiments ALIAS rlnav_experiments)
-add_dependencies(rlnav_experiments rlnav_git_revision)
-target_include_directories(rlnav_experiments PRIVATE ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(rlnav_experiments PUBLIC rlnav::sim rlnav::render rlnav::agent nlohmann_json::nlohmann_json)
-target_compile_definitions(rlnav_experiments PRIVATE RLNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_library(rlnav_run STATIC
+  run/config.cpp run/results.cpp run/metrics.cpp run/run_dir.cpp run/episode.cpp run/make.cpp run/loop_state.cpp
+  run/trainer.cpp run/checkpoint.cpp run/progress.cpp run/stats.cpp run/recording.cpp run/soak.cpp run/report_json.cpp)
+add_library(rlnav::run ALIAS rlnav_run)
+add_dependencies(rlnav_run rlnav_git_revision)
+target_include_directories(rlnav_run PRIVATE ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(rlnav_run PUBLIC rlnav::sim rlnav::agent nlohmann_json::nlohmann_json)
+
+add_library(rlnav_study STATIC
+  study/jobs.cpp study/spec.cpp study/manifest.cpp study/sweep.cpp study/slurm.cpp study/summary.cpp)
+add_library(rlnav::study ALIAS rlnav_study)
+target_link_libraries(rlnav_study PUBLIC rlnav::run)
+
+if(RLNAV_RENDER)
+  add_library(rlnav_media STATIC media/frames.cpp media/film.cpp)
+  add_library(rlnav::media ALIAS rlnav_media)
+  target_link_libraries(rlnav_media PUBLIC rlnav::run rlnav::render)
+
+  add_library(rlnav_paper STATIC paper/comparison.cpp paper/reproduce_grid.cpp paper/reproduce_physics.cpp)
+  add_library(rlnav::paper ALIAS rlnav_paper)
+  target_link_libraries(rlnav_paper PUBLIC rlnav::study rlnav::media)
+endif()

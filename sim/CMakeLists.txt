@@ -1,8 +1,8 @@
 add_library(rlnav_sim STATIC
   world/yaml_reader.cpp world/grid_map.cpp world/world.cpp
-  plan/astar.cpp
-  env/obstacle_track.cpp env/grid_env.cpp env/nav_task.cpp env/safety_filter.cpp env/robot_env.cpp
-  robot/mesh.cpp robot/robot_model.cpp robot/urdf_text.cpp
+  plan/astar.cpp plan/geodesic.cpp
+  env/obstacle_track.cpp env/checked_env.cpp env/grid_task.cpp env/grid_env.cpp env/nav_task.cpp env/safety_filter.cpp env/robot_env.cpp
+  robot/mesh.cpp robot/robot_model.cpp robot/footprint.cpp robot/urdf_text.cpp
   physics/wall_boxes.cpp physics/diff_drive.cpp physics/robot_bodies.cpp physics/obstacle_path.cpp
   physics/physics_sim.cpp
   sensors/raycast.cpp sensors/sensors.cpp
@@ -25,11 +25,13 @@ target_link_libraries(rlnav_sim PUBLIC rlnav::core yaml-cpp Eigen3::Eigen
   PRIVATE urdfdom::urdfdom_model assimp::assimp ${RLNAV_BULLET_LIBS})
 
 # Off-screen rendering: a separate library so the simulation itself never needs OpenGL.
-find_package(PNG REQUIRED)
-find_path(OSMESA_INCLUDE_DIR GL/osmesa.h REQUIRED)
-find_library(OSMESA_LIB OSMesa REQUIRED)
-add_library(rlnav_render STATIC
-  render/image.cpp render/text.cpp render/scene.cpp render/gl_context.cpp render/renderer.cpp render/video.cpp)
-add_library(rlnav::render ALIAS rlnav_render)
-target_include_directories(rlnav_render SYSTEM PRIVATE ${OSMESA_INCLUDE_DIR})
-target_link_libraries(rlnav_render PUBLIC rlnav::sim PRIVATE PNG::PNG ${OSMESA_LIB})
+if(RLNAV_RENDER)
+  find_package(PNG REQUIRED)
+  find_path(OSMESA_INCLUDE_DIR GL/osmesa.h REQUIRED)
+  find_library(OSMESA_LIB OSMesa REQUIRED)
+  add_library(rlnav_render STATIC
+    render/image.cpp render/text.cpp render/scene.cpp render/gl_context.cpp render/renderer.cpp render/video.cpp)
+  add_library(rlnav::render ALIAS rlnav_render)
+  target_include_directories(rlnav_render SYSTEM PRIVATE ${OSMESA_INCLUDE_DIR})
+  target_link_libraries(rlnav_render PUBLIC rlnav::sim PRIVATE PNG::PNG ${OSMESA_LIB})
+endif()

@@ -1,12 +1,14 @@
 #pragma once
-// The one environment interface of both tiers (README, "Environments"): Gymnasium semantics on
+// The one environment interface of both tiers (docs/environments.md): Gymnasium semantics on
 // plain data. sim/ never sees agent/ and agent/ never sees sim/; experiments/ joins them.
 //
 // Seeding: reset(episode_seed) re-seeds every stream of the episode (start pair, sensor noise)
 // from that one number, where Gymnasium seeds once and carries state between episodes. A run
 // derives episode seeds from (run seed, episode), so an episode can be replayed alone and a run
 // resumed between episodes without saving any env state.
+#include <Eigen/Geometry>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -15,6 +17,14 @@
 namespace rlnav {
 
 struct World;
+struct LidarConfig;
+struct RobotModel;
+
+// The two tiers: cells and moves, or the Bullet robot through its sensors.
+enum class Tier : std::uint8_t { Grid, Physics };
+const char* to_string(Tier t);  // "grid", "physics"
+// false when `s` names no tier.
+bool parse_tier(const std::string& s, Tier& out);
 
 // How an episode ended, one spelling everywhere (CSV, JSON, recordings, reports).
 enum class Outcome : std::uint8_t { None, Goal, Wall, Obstacle, TimeLimit, Diverged };
@@ -30,7 +40,7 @@ struct Box {
 };
 
 struct EnvSpec {
-  std::string tier;        // "grid" | "physics"
+  Tier tier = Tier::Grid;
   Box observation, action;
   long long num_states = 0;  // tabular state count; 0 when the env has none (cells x phases can be large)
   int num_actions = 0;     // discrete action count; 0 when the env has none
@@ -69,6 +79,15 @@ struct SceneState {
   std::vector<PlanarPose> obstacles;
 };
 
+// What a recording needs to know of the current episode's world (docs/environments.md#scene-info):
+// a multi-world env changes it at each reset.
+struct SceneInfo {
+  std::shared_ptr<const World> world;
+  std::shared_ptr<const RobotModel> robot;  // the physics robot; none on the grid
+  const LidarConfig* lidar = nullptr;  // the world's lidar on the physics tier; none on the grid
+  Eigen::Isometry3d lidar_mount = Eigen::Isometry3d::Identity();  // the lidar in the robot frame
+};
+
 class Env {
  public:
   virtual ~Env() = default;
@@ -76,15 +95,14 @@ class Env {
   virtual TimeStep reset(std::uint64_t episode_seed) = 0;
   // Stepping a finished episode (or before the first reset) is a logic error (RLNAV_CHECK).
   virtual TimeStep step(const EnvAction& a) = 0;
-  // The a priori illegal-action filter (grid: nearest legal move; physics: nearest safe command).
-  virtual void set_filter(bool on) = 0;
   // An expert's action for the current state (demonstrations); false when it has none.
   virtual bool expert_action(EnvAction& out) = 0;
   virtual void scene(SceneState& out) const = 0;
   // The static map's shortest route from this episode's start to its goal, metres.
   virtual double reference_length_m() const = 0;
   virtual bool done() const = 0;
-  virtual const World& world() const = 0;
+  // The current episode's world (before the first reset: the first world's).
+  virtual const SceneInfo& scene_info() const = 0;
 };
 
 }  // namespace rlnav

@@ -21,6 +21,15 @@ const char* to_string(Outcome o) {
   return "?";
 }
 
+const char* to_string(Tier t) { return t == Tier::Grid ? "grid" : "physics"; }
+
+bool parse_tier(const std::string& s, Tier& out) {
+  if (s == "grid") out = Tier::Grid;
+  else if (s == "physics") out = Tier::Physics;
+  else return false;
+  return true;
+}
+
 bool is_collision(Outcome o) { return o == Outcome::Wall || o == Outcome::Obstacle; }
 
 bool Box::contains(const std::vector<float>& v) const {
@@ -43,7 +52,8 @@ float rbf(float u, int k) {  // u in [0, 1]
 }
 
 GridEnv::GridEnv(std::shared_ptr<const World> world, GridRewardConfig reward, TabularState tabular)
-    : world_(std::move(world)), reward_(reward), tabular_(tabular), schedule_(world_->dynamic_obstacles) {
+    : world_(std::move(world)), task_(reward, *world_, dist_), tabular_(tabular), schedule_(world_->dynamic_obstacles) {
+  info_.world = world_;
   dist_ = distance_field(world_->map, world_->goal);
   if (!std::isfinite(dist_[world_->map.index(world_->start)]))
     throw NoAnswer(world_->file + ": the goal cannot be reached from the start on the static map");
@@ -52,7 +62,7 @@ GridEnv::GridEnv(std::shared_ptr<const World> world, GridRewardConfig reward, Ta
   auto path = astar(world_->map, world_->start, world_->goal);
   RLNAV_CHECK(path.has_value());  // the distance field says it is reachable
   opt_path_ = std::move(*path);
-  spec_.tier = "grid";
+  spec_.tier = Tier::Grid;
   spec_.observation.names = feature_names();
   spec_.observation.low.assign(feature_names().size(), -1.0f);
   spec_.observation.high.assign(feature_names().size(), 1.0f);
@@ -149,8 +159,6 @@ TimeStep GridEnv::step(const EnvAction& a) {
   return step(move_from_direction(a.value[0], a.value[1]));
 }
 
-double GridEnv::potential(CellXY c) const { return -reward_.shaping_scale * dist_[world_->map.index(c)]; }
-
 TimeStep GridEnv::step_continuous(float ax, float ay) { return step(move_from_direction(ax, ay)); }
 
 TimeStep GridEnv::step(int move) {
@@ -158,8 +166,6 @@ TimeStep GridEnv::step(int move) {
   RLNAV_CHECK(move >= 0 && move < kNumMoves);
   const GridMap& m = world_->map;
   StepInfo info;
-  double reward = 0;
-  bool terminated = false, truncated = false;
   const CellXY from = robot_;
   if (!move_legal(m, from, move)) {
     info.illegal = true;
@@ -174,36 +180,23 @@ TimeStep GridEnv::step(int move) {
   const int ph0 = schedule_.phase(t_);
   ++t_;
   const int ph1 = schedule_.phase(t_);
-  Outcome outcome = Outcome::None;
+  Outcome collision = Outcome::None;
   last_move_ = move;  // the robot faces where it went, or tried to go
-  if (!move_legal(m, from, move)) {
-    outcome = Outcome::Wall;  // the robot stays where it was
+  const bool legal = move_legal(m, from, move);
+  if (!legal) {
+    collision = Outcome::Wall;  // the robot stays where it was
   } else {
     robot_ = {from.x + kMoveDx[move], from.y + kMoveDy[move]};
     path_length_ += move_length(move);
-    reward += reward_.step * move_length(move);
     for (int i = 0; i < schedule_.num_obstacles(); ++i) {
       const CellXY o0 = schedule_.cell(i, ph0), o1 = schedule_.cell(i, ph1);
-      if (robot_ == o1 || (robot_ == o0 && o1 == from)) outcome = Outcome::Obstacle;
+      if (robot_ == o1 || (robot_ == o0 && o1 == from)) collision = Outcome::Obstacle;
     }
   }
-  if (outcome != Outcome::None) {
-    reward += reward_.collision;
-    terminated = true;
-  } else if (robot_ == world_->goal) {
-    reward += reward_.goal;
-    outcome = Outcome::Goal;
-    terminated = true;
-  } else if (t_ >= world_->max_steps) {
-    outcome = Outcome::TimeLimit;
-    truncated = true;
-  }
-  if (reward_.shaping) {
-    // Terminal states keep their cell's potential rather than 0: the goal's is 0 anyway, and
-    // since Phi <= 0 a crash far from the goal is not paid a bonus of -Phi(s). An optimal policy
-    // that reaches the goal stays optimal (README, "Reward shaping").
-    reward += reward_.shaping_gamma * potential(robot_) - potential(from);
-  }
+  const GridStepResult r = task_.step(from, robot_, legal, legal ? move_length(move) : 0.0, collision, t_);
+  const double reward = r.reward;
+  const bool terminated = r.terminated, truncated = r.truncated;
+  const Outcome outcome = r.outcome;
   done_ = terminated || truncated;
   TimeStep out = observe();
   out.reward = reward;

@@ -1,5 +1,5 @@
 #pragma once
-// The grid tier: a Gymnasium-style environment over a World (README, "The grid tier").
+// The grid tier: a Gymnasium-style environment over a World (docs/environments.md#the-grid-tier).
 // reset(seed) -> observation; step(action) -> observation, reward, terminated, truncated, typed info.
 #include <memory>
 #include <string>
@@ -7,21 +7,12 @@
 
 #include "core/rng.hpp"
 #include "sim/env/env.hpp"
+#include "sim/env/grid_task.hpp"
 #include "sim/env/obstacle_track.hpp"
 #include "sim/plan/astar.hpp"
 #include "sim/world/world.hpp"
 
 namespace rlnav {
-
-// The Task's reward (documented defaults; all overridable from a run config).
-struct GridRewardConfig {
-  double goal = 10.0;        // on reaching the goal
-  double collision = -10.0;  // wall, map edge, corner cut or dynamic obstacle
-  double step = -0.1;        // per cell moved (diagonals cost sqrt(2) times more): return tracks path length
-  bool shaping = false;      // potential-based shaping F = gamma * Phi(s') - Phi(s), Phi = -scale * geodesic distance (cells)
-  double shaping_scale = 0.1;
-  double shaping_gamma = 0.99;  // must equal the learner's discount for policy invariance (Ng et al. 1999)
-};
 
 // How the tabular state index is formed. cell_phase is Markov (the obstacle's motion phase is
 // part of the state); cell alone is what the paper's tabular baselines appear to use, and is
@@ -43,14 +34,15 @@ class GridEnv final : public Env {
   TimeStep step_continuous(float ax, float ay);
   // A priori knowledge: an illegal move is replaced by the legal move nearest in angle (ties
   // counter-clockwise); info.illegal and info.filtered say what happened.
-  void set_filter(bool on) override { filter_ = on; }
+  void set_filter(bool on) { filter_ = on; }
   // The static A* path from the start while the robot is on it, else down the distance field.
   bool expert_action(EnvAction& out) override;
   // Cell centres; the robot's yaw is the heading of its last move (the world's start yaw first).
   void scene(SceneState& out) const override;
   double reference_length_m() const override { return opt_path_.length * world_->map.resolution; }
   bool done() const override { return done_; }
-  const World& world() const override { return *world_; }
+  const World& world() const { return *world_; }
+  const SceneInfo& scene_info() const override { return info_; }
   // Moves the robot to a free cell without stepping time (tests, policy maps).
   TimeStep place(CellXY cell);
 
@@ -59,7 +51,7 @@ class GridEnv final : public Env {
   int feature_dim() const { return static_cast<int>(feature_names().size()); }
   static const std::vector<std::string>& feature_names();
 
-  const GridRewardConfig& reward_config() const { return reward_; }
+  const GridRewardConfig& reward_config() const { return task_.config(); }
   CellXY robot() const { return robot_; }
   CellXY obstacle(int i) const { return schedule_.cell(i, schedule_.phase(t_)); }
   const std::vector<double>& distance_to_goal() const { return dist_; }
@@ -73,10 +65,10 @@ class GridEnv final : public Env {
 
  private:
   TimeStep observe();
-  double potential(CellXY c) const;
 
   std::shared_ptr<const World> world_;
-  GridRewardConfig reward_;
+  SceneInfo info_;
+  GridTask task_;
   TabularState tabular_;
   ObstacleSchedule schedule_;
   std::vector<double> dist_;

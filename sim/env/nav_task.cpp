@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 #include "core/error.hpp"
 #include "sim/plan/astar.hpp"
@@ -10,114 +11,38 @@
 
 namespace rlnav {
 
-namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
-// Distance from (px, py) to the axis-aligned square of cell (cx, cy).
-double to_cell(const GridMap& m, double px, double py, int cx, int cy) {
-  double dx, dy;
-  m.offset_to_cell(px, py, cx, cy, dx, dy);
-  return std::hypot(dx, dy);
-}
-}  // namespace
-
-std::vector<double> clearance_field(const GridMap& m, double cap_m) {
-  RLNAV_CHECK(cap_m > 0);
-  const int k = static_cast<int>(std::ceil(cap_m / m.resolution)) + 1;
-  std::vector<double> out(m.cells.size(), 0.0);
-  for (int y = 0; y < m.height; ++y)
-    for (int x = 0; x < m.width; ++x) {
-      if (!m.free(x, y)) continue;
-      const double cx = m.center_x(x), cy = m.center_y(y);
-      double best = cap_m;
-      for (int dy = -k; dy <= k; ++dy)
-        for (int dx = -k; dx <= k; ++dx)
-          if (!m.free(x + dx, y + dy)) best = std::min(best, to_cell(m, cx, cy, x + dx, y + dy));
-      out[static_cast<std::size_t>(m.index({x, y}))] = best;
-    }
-  return out;
+StartSampler::StartSampler(const World& world, const GridMap& plan, const std::vector<double>& clearance, StartConfig c)
+    : world_(&world), plan_(&plan), c_(c) {
+  for (int i = 0; i < static_cast<int>(world.map.cells.size()); ++i)
+    if (plan.cells[static_cast<std::size_t>(i)] == Cell::Free && clearance[static_cast<std::size_t>(i)] >= c.clearance_m)
+      candidates_.push_back(i);
+  if (c.random && candidates_.size() < 2)
+    throw InputError(world.file + ": env.starts random: fewer than two free cells with " + std::to_string(c.clearance_m) +
+                     " m clearance");
 }
 
-GridMap inflate(const GridMap& map, double inflate_m) {
-  GridMap out = map;
-  if (inflate_m <= 0) return out;
-  const std::vector<double> c = clearance_field(map, inflate_m + map.resolution);
-  for (std::size_t i = 0; i < c.size(); ++i)
-    if (map.cells[i] == Cell::Free && c[i] < inflate_m) out.cells[i] = Cell::Occupied;
-  return out;
-}
-
-GeodesicField::GeodesicField(const GridMap& plan, CellXY goal) : map_(&plan), goal_(goal) {
-  RLNAV_CHECK(plan.free(goal));
-  dist_ = distance_field(plan, goal);
-}
-
-double GeodesicField::at(double x, double y) const {
-  const GridMap& m = *map_;
-  const CellXY c = m.cell_at(x, y);
-  double best = kInf;
-  for (int dy = -1; dy <= 1; ++dy)
-    for (int dx = -1; dx <= 1; ++dx) {
-      const CellXY n{c.x + dx, c.y + dy};
-      if (!m.in_bounds(n)) continue;
-      const double d = dist_[static_cast<std::size_t>(m.index(n))];
-      if (!std::isfinite(d)) continue;
-      best = std::min(best, d * m.resolution + std::hypot(x - m.center_x(n.x), y - m.center_y(n.y)));
-    }
-  return best;
-}
-
-static bool downhill(const GridMap& m, const std::vector<double>& dist, CellXY& c) {
-  double best = dist[static_cast<std::size_t>(m.index(c))];
-  int pick = -1;
-  for (int k = 0; k < kNumMoves; ++k)
-    if (move_legal(m, c, k)) {
-      const double d = dist[static_cast<std::size_t>(m.index({c.x + kMoveDx[k], c.y + kMoveDy[k]}))];
-      if (d < best) best = d, pick = k;
-    }
-  if (pick < 0) return false;
-  c = {c.x + kMoveDx[pick], c.y + kMoveDy[pick]};
-  return true;
-}
-
-void GeodesicField::lookahead(double x, double y, double ahead_m, double& px, double& py) const {
-  const GridMap& m = *map_;
-  CellXY c = m.cell_at(x, y);
-  // Off the planning map (inside the inflation): start from the best neighbour.
-  if (!m.in_bounds(c) || !std::isfinite(dist_[static_cast<std::size_t>(m.index(c))])) {
-    double best = kInf;
-    CellXY pick = c;
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx) {
-        const CellXY n{c.x + dx, c.y + dy};
-        if (!m.in_bounds(n)) continue;
-        const double d = dist_[static_cast<std::size_t>(m.index(n))];
-        if (d < best) best = d, pick = n;
-      }
-    if (!std::isfinite(best)) {
-      px = m.center_x(goal_.x), py = m.center_y(goal_.y);
-      return;
-    }
-    c = pick;
+void StartSampler::sample(Rng& rng, const std::vector<Disc>& obstacles, double keep_off, PlanarPose& start,
+                          CellXY& goal) const {
+  RLNAV_CHECK(world_ != nullptr && candidates_.size() >= 2);
+  const GridMap& m = world_->map;
+  for (int attempt = 0; attempt < 1000; ++attempt) {
+    const CellXY s = m.cell_of(candidates_[rng.below(candidates_.size())]);
+    const double sx = m.center_x(s.x), sy = m.center_y(s.y);
+    bool clear = true;
+    for (const Disc& o : obstacles) clear &= std::hypot(o.x - sx, o.y - sy) > o.radius + keep_off;
+    if (!clear) continue;
+    const std::vector<double> from = distance_field(*plan_, s);
+    std::vector<int> goals;
+    for (int c : candidates_)
+      if (std::isfinite(from[static_cast<std::size_t>(c)]) && from[static_cast<std::size_t>(c)] * m.resolution >= c_.min_geodesic_m)
+        goals.push_back(c);
+    if (goals.empty()) continue;
+    goal = m.cell_of(goals[rng.below(goals.size())]);
+    start = {sx, sy, rng.uniform(-std::numbers::pi, std::numbers::pi)};
+    return;
   }
-  const int steps = std::max(1, static_cast<int>(std::lround(ahead_m / m.resolution)));
-  for (int i = 0; i < steps && !(c == goal_); ++i)
-    if (!downhill(m, dist_, c)) break;
-  px = m.center_x(c.x);
-  py = m.center_y(c.y);
-}
-
-std::vector<CellXY> GeodesicField::route(CellXY start) const {
-  std::vector<CellXY> r;
-  const GridMap& m = *map_;
-  if (!m.in_bounds(start) || !std::isfinite(dist_[static_cast<std::size_t>(m.index(start))])) return r;
-  r.push_back(start);
-  CellXY c = start;
-  while (!(c == goal_)) {
-    if (!downhill(m, dist_, c)) break;
-    r.push_back(c);
-  }
-  return r;
+  throw InputError(world_->file + ": no random start/goal pair " + std::to_string(c_.min_geodesic_m) +
+                   " m apart in 1000 draws (lower env.starts.min_geodesic_m)");
 }
 
 RewardTerms NavTask::reward(const GeodesicField& f, const PlanarPose& from, const PlanarPose& to, Outcome outcome,

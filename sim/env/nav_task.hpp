@@ -1,40 +1,43 @@
 #pragma once
-// The physics tier's navigation task (README, "The physics environment"): reward and
+// The physics tier's navigation task (docs/environments.md#the-physics-tier): reward and
 // termination apart from the plumbing, as dm_control separates Task from Physics.
 #include <vector>
 
+#include "core/rng.hpp"
 #include "sim/env/env.hpp"
 #include "sim/physics/obstacle_path.hpp"
+#include "sim/plan/geodesic.hpp"
 #include "sim/world/grid_map.hpp"
+#include "sim/world/world.hpp"
 
 namespace rlnav {
 
-// The map as the planner sees it: cells whose centre lies within `inflate_m` of a blocked cell
-// are blocked too (a costmap's inflation by the robot's radius), so routes keep the robot off
-// the walls. Where inflation would close the start or goal, the raw map is used.
-GridMap inflate(const GridMap& map, double inflate_m);
-// Distance (m) from each cell centre to the nearest blocked or unknown cell's edge, capped at cap_m.
-std::vector<double> clearance_field(const GridMap& map, double cap_m);
+struct StartConfig {
+  bool random = false;          // false: the world's start and goal; true: random pairs in free space
+  double min_geodesic_m = 2.0;  // random pairs: at least this far apart along the route
+  double clearance_m = 0.3;     // random pairs: start and goal this far from any wall
+};
 
-// Geodesic distance to a goal cell in metres, continuous in the position: the least of
-// (cell distance + straight line to that cell's centre) over the 3x3 cells around a point.
-class GeodesicField {
+// Random start/goal pairs (env.starts: random): cells free on the planning map with
+// clearance_m to any wall, at least min_geodesic_m apart along the route, the start clear of the
+// moving obstacles where they begin.
+class StartSampler {
  public:
-  GeodesicField() = default;
-  GeodesicField(const GridMap& plan, CellXY goal);
-  double at(double x, double y) const;  // +inf where unreachable
-  // The point `ahead_m` further along the route from (x, y): down the field cell by cell.
-  void lookahead(double x, double y, double ahead_m, double& px, double& py) const;
-  // The route from `start` to the goal as cell centres (start first); empty when unreachable.
-  std::vector<CellXY> route(CellXY start) const;
-  double cells_at(CellXY c) const { return dist_[static_cast<std::size_t>(map_->index(c))]; }
-  const GridMap& map() const { return *map_; }
-  CellXY goal() const { return goal_; }
+  struct Disc {
+    double x = 0, y = 0, radius = 0;
+  };
+  StartSampler() = default;
+  // InputError naming the world when random pairs are asked for and fewer than two cells qualify.
+  StartSampler(const World& world, const GridMap& plan, const std::vector<double>& clearance, StartConfig c);
+  // A start (facing a random way) and a goal, drawn from rng; InputError after 1000 draws with none.
+  void sample(Rng& rng, const std::vector<Disc>& obstacles, double keep_off, PlanarPose& start, CellXY& goal) const;
+  std::size_t candidates() const { return candidates_.size(); }
 
  private:
-  const GridMap* map_ = nullptr;
-  CellXY goal_;
-  std::vector<double> dist_;  // cells
+  const World* world_ = nullptr;
+  const GridMap* plan_ = nullptr;
+  StartConfig c_;
+  std::vector<int> candidates_;
 };
 
 struct NavTaskConfig {

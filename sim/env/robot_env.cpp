@@ -7,6 +7,7 @@
 
 #include "core/error.hpp"
 #include "sim/plan/astar.hpp"
+#include "sim/robot/footprint.hpp"
 
 namespace rlnav {
 
@@ -17,13 +18,6 @@ constexpr double kPi = std::numbers::pi;
 constexpr double kPlanClearance = 0.05;
 
 double wrap(double a) { return std::remainder(a, 2 * kPi); }
-
-// The filter's lattice over the action box: 9 speeds x 17 turn rates, k = speed * 17 + turn.
-constexpr int kLattice = 9 * 17;
-constexpr int kLatticeReverse = 17 * 17;  // with filter_reverse: speeds -v_max .. v_max in v_max / 8
-std::vector<float> lattice_action(int k) {
-  return {-1.0f + 0.25f * static_cast<float>(k / 17), -1.0f + 0.125f * static_cast<float>(k % 17)};
-}
 
 // A point given in the robot frame, in the world frame of the robot's pose p.
 void robot_to_world(const PlanarPose& p, double rx, double ry, double& wx, double& wy) {
@@ -53,51 +47,11 @@ Scenario load_scenario(const std::string& world_file, const std::string& robot_o
   return s;
 }
 
-// Every collision shape's extreme points in the base frame: box corners, the corners of a
-// cylinder's or sphere's bounding box (conservative), mesh vertices.
-static std::vector<Eigen::Vector3d> collision_points(const RobotModel& robot) {
-  std::vector<Eigen::Vector3d> pts;
-  for (const RobotLink& l : robot.links) {
-    const auto it = robot.X_RL.find(l.name);
-    if (it == robot.X_RL.end()) continue;
-    for (const Shape& s : l.collision) {
-      const Eigen::Isometry3d X = it->second * s.X_LG;
-      const Geometry& g = s.geometry;
-      if (g.type == Geometry::Type::Mesh) {
-        if (g.mesh)
-          for (const Eigen::Vector3f& v : g.mesh->vertices) pts.push_back(X * v.cast<double>());
-        continue;
-      }
-      const Eigen::Vector3d h = g.type == Geometry::Type::Box        ? Eigen::Vector3d(g.size / 2)
-                                : g.type == Geometry::Type::Cylinder ? Eigen::Vector3d(g.radius, g.radius, g.length / 2)
-                                                                     : Eigen::Vector3d::Constant(g.radius);
-      for (int k = 0; k < 8; ++k) pts.push_back(X * Eigen::Vector3d(k & 1 ? h.x() : -h.x(), k & 2 ? h.y() : -h.y(), k & 4 ? h.z() : -h.z()));
-    }
-  }
-  RLNAV_CHECK(!pts.empty());
-  return pts;
-}
-
-void footprint_box(const RobotModel& robot, double& x_min, double& x_max, double& y_min, double& y_max) {
-  x_min = y_min = 1e9;
-  x_max = y_max = -1e9;
-  for (const Eigen::Vector3d& p : collision_points(robot)) {
-    x_min = std::min(x_min, p.x()), x_max = std::max(x_max, p.x());
-    y_min = std::min(y_min, p.y()), y_max = std::max(y_max, p.y());
-  }
-}
-
-double footprint_radius(const RobotModel& robot) {
-  double r = 0;
-  for (const Eigen::Vector3d& p : collision_points(robot)) r = std::max(r, std::hypot(p.x(), p.y()));
-  return r;
-}
-
 struct RobotEnv::Rig {
   Scenario sc;
   GridMap plan;                    // inflated by the footprint
   std::vector<double> clearance;   // per cell, of the raw map
-  std::vector<int> candidates;     // random-pair cells
+  StartSampler starts;             // random pairs
   std::unique_ptr<PhysicsSim> sim;
   std::unique_ptr<SensorSuite> sensors;
   std::unique_ptr<Perception> perception;
@@ -105,6 +59,7 @@ struct RobotEnv::Rig {
   GeodesicField field;             // to this episode's goal
   GeodesicField world_field;       // to the world's goal (kept: most episodes use it)
   Eigen::Isometry3d X_RS = Eigen::Isometry3d::Identity();  // lidar in the robot frame
+  SceneInfo info;
 };
 
 RobotEnv::RobotEnv(std::vector<Scenario> scenarios, RobotEnvConfig cfg) : cfg_(std::move(cfg)), task_(cfg_.task) {
@@ -120,10 +75,6 @@ RobotEnv::RobotEnv(std::vector<Scenario> scenarios, RobotEnvConfig cfg) : cfg_(s
         !std::isfinite(distance_field(rig->plan, w.goal)[static_cast<std::size_t>(w.map.index(w.start))]))
       rig->plan = w.map;
     rig->clearance = clearance_field(w.map, std::max(cfg_.starts.clearance_m, radius) + w.map.resolution);
-    for (int i = 0; i < static_cast<int>(w.map.cells.size()); ++i)
-      if (rig->plan.cells[static_cast<std::size_t>(i)] == Cell::Free &&
-          rig->clearance[static_cast<std::size_t>(i)] >= cfg_.starts.clearance_m)
-        rig->candidates.push_back(i);
     rig->sim = std::make_unique<PhysicsSim>(rig->sc.world, rig->sc.robot, cfg_.physics);
     rig->sensors = std::make_unique<SensorSuite>(*rig->sim, rig->sc.sensors, 0);
     rig->perception = std::make_unique<Perception>(*rig->sensors, *rig->sim, cfg_.state);
@@ -133,9 +84,11 @@ RobotEnv::RobotEnv(std::vector<Scenario> scenarios, RobotEnvConfig cfg) : cfg_(s
     rig->safety = std::make_unique<SafetyFilter>(w.map, sc, cfg_.physics.limits);
     rig->world_field = GeodesicField(rig->plan, w.goal);
     rig->X_RS = rig->sc.robot->X_RL.at(rig->sc.sensors.lidar.frame);
-    if (cfg_.starts.random && rig->candidates.size() < 2)
-      throw InputError(w.file + ": env.starts random: fewer than two free cells with " +
-                       std::to_string(cfg_.starts.clearance_m) + " m clearance");
+    rig->info.world = rig->sc.world;
+    rig->info.robot = rig->sc.robot;
+    rig->info.lidar = &rig->sc.sensors.lidar;
+    rig->info.lidar_mount = rig->X_RS;
+    rig->starts = StartSampler(w, rig->plan, rig->clearance, cfg_.starts);
     rigs_.push_back(std::move(rig));
   }
   const auto& names0 = rigs_.front()->perception->names();
@@ -150,7 +103,7 @@ RobotEnv::RobotEnv(std::vector<Scenario> scenarios, RobotEnvConfig cfg) : cfg_(s
     const World& w0 = *rigs_.front()->sc.world;
     reference_m_ = rigs_.front()->world_field.at(w0.map.center_x(w0.start.x), w0.map.center_y(w0.start.y));
   }
-  spec_.tier = "physics";
+  spec_.tier = Tier::Physics;
   spec_.observation.names = names0;
   if (cfg_.route_hint) spec_.observation.names.insert(spec_.observation.names.end(), {"route_dist", "route_sin", "route_cos"});
   if (cfg_.lidar_motion) {
@@ -174,6 +127,7 @@ RobotEnv::RobotEnv(std::vector<Scenario> scenarios, RobotEnvConfig cfg) : cfg_(s
 RobotEnv::~RobotEnv() = default;
 
 const World& RobotEnv::world() const { return *rigs_[static_cast<std::size_t>(k_)]->sc.world; }
+const SceneInfo& RobotEnv::scene_info() const { return rigs_[static_cast<std::size_t>(k_)]->info; }
 const Scenario& RobotEnv::scenario() const { return rigs_[static_cast<std::size_t>(k_)]->sc; }
 const PhysicsSim& RobotEnv::sim() const { return *rigs_[static_cast<std::size_t>(k_)]->sim; }
 const SensorSuite& RobotEnv::sensors() const { return *rigs_[static_cast<std::size_t>(k_)]->sensors; }
@@ -181,16 +135,11 @@ const Perception& RobotEnv::perception() const { return *rigs_[static_cast<std::
 const SafetyFilter& RobotEnv::safety() const { return *rigs_[static_cast<std::size_t>(k_)]->safety; }
 
 void RobotEnv::command_of(const std::vector<float>& a, double& v, double& omega) const {
-  const DiffDriveLimits& L = cfg_.physics.limits;
-  const double a0 = std::clamp(static_cast<double>(a[0]), -1.0, 1.0), a1 = std::clamp(static_cast<double>(a[1]), -1.0, 1.0);
-  v = cfg_.reverse ? L.v_max * a0 : L.v_max * (a0 + 1) / 2;
-  omega = L.omega_max * a1;
+  box_to_command(a, cfg_.reverse, cfg_.physics.limits, v, omega);
 }
 
 std::vector<float> RobotEnv::action_of(double v, double omega) const {
-  const DiffDriveLimits& L = cfg_.physics.limits;
-  const double a0 = cfg_.reverse ? v / L.v_max : 2 * v / L.v_max - 1;
-  return {static_cast<float>(std::clamp(a0, -1.0, 1.0)), static_cast<float>(std::clamp(omega / L.omega_max, -1.0, 1.0))};
+  return command_to_box(v, omega, cfg_.reverse, cfg_.physics.limits);
 }
 
 void RobotEnv::begin_episode(const PlanarPose& start, CellXY goal_cell, std::uint64_t sensor_seed) {
@@ -228,31 +177,12 @@ TimeStep RobotEnv::reset(std::uint64_t episode_seed) {
   PlanarPose start{m.center_x(w.start.x), m.center_y(w.start.y), w.start_yaw};
   CellXY goal = w.goal;
   if (cfg_.starts.random) {
-    const double keep_off = R.safety->config().radius_m + 0.2;
-    bool found = false;
-    for (int attempt = 0; attempt < 1000 && !found; ++attempt) {
-      const CellXY s = m.cell_of(R.candidates[rng.below(R.candidates.size())]);
-      const double sx = m.center_x(s.x), sy = m.center_y(s.y);
-      bool clear = true;
-      for (std::size_t o = 0; o < w.dynamic_obstacles.size(); ++o) {
-        const PlanarPose p = R.sim->obstacle_paths()[o].at(0.0);
-        clear &= std::hypot(p.x - sx, p.y - sy) > w.dynamic_obstacles[o].radius + keep_off;
-      }
-      if (!clear) continue;
-      const std::vector<double> from = distance_field(R.plan, s);
-      std::vector<int> goals;
-      for (int c : R.candidates)
-        if (std::isfinite(from[static_cast<std::size_t>(c)]) &&
-            from[static_cast<std::size_t>(c)] * m.resolution >= cfg_.starts.min_geodesic_m)
-          goals.push_back(c);
-      if (goals.empty()) continue;
-      goal = m.cell_of(goals[rng.below(goals.size())]);
-      start = {sx, sy, rng.uniform(-kPi, kPi)};
-      found = true;
+    std::vector<StartSampler::Disc> obstacles;
+    for (std::size_t o = 0; o < w.dynamic_obstacles.size(); ++o) {
+      const PlanarPose p = R.sim->obstacle_paths()[o].at(0.0);
+      obstacles.push_back({p.x, p.y, w.dynamic_obstacles[o].radius});
     }
-    if (!found)
-      throw InputError(w.file + ": no random start/goal pair " + std::to_string(cfg_.starts.min_geodesic_m) +
-                       " m apart in 1000 draws (lower env.starts.min_geodesic_m)");
+    R.starts.sample(rng, obstacles, R.safety->config().radius_m + 0.2, start, goal);
   }
   begin_episode(start, goal, derive_seed(episode_seed, "robot_env.sensors"));
   return observe();
@@ -323,64 +253,8 @@ TimeStep RobotEnv::step(const EnvAction& a) {
   if (!command_safe(v, omega)) {
     info.illegal = true;
     if (cfg_.filter) {
-      // The nearest safe command on a 9 x 17 lattice of the action box (ties: lattice order).
-      // A change of speed counts 4 times a change of turn: like the grid's nearest legal move, the
-      // robot is steered past a wall rather than stopped in front of it (where a policy that
-      // keeps pushing would stand for good). With filter_reverse the lattice also holds the 8
-      // reverse speeds the Burger can drive though the action box has none: a forward-only robot
-      // cannot back out of the moving obstacle's way in time (it must first turn round).
-      const DiffDriveLimits& L = cfg_.physics.limits;
-      const bool rev = cfg_.filter_reverse && !cfg_.reverse;
-      const int n = rev ? kLatticeReverse : kLattice;
-      const auto candidate = [&](int k, double& cv, double& cw) {
-        if (rev) {
-          cv = L.v_max * (-1.0 + 0.125 * (k / 17));
-          cw = L.omega_max * (-1.0 + 0.125 * (k % 17));
-        } else {
-          command_of(lattice_action(k), cv, cw);
-        }
-        R.sim->drive().limit(cv, cw);
-      };
-      const std::vector<float> p = action_of(v, omega);
-      std::array<std::pair<float, int>, kLatticeReverse> order;
-      for (int k = 0; k < n; ++k) {
-        float d;
-        if (rev) {
-          double cv, cw;
-          candidate(k, cv, cw);
-          const double dv = (cv - v) / L.v_max, dw = (cw - omega) / L.omega_max;
-          d = static_cast<float>(16 * dv * dv + dw * dw);  // 4 x (2 dv)^2: the action box's scale
-        } else {
-          const std::vector<float> c = lattice_action(k);
-          d = 4 * (c[0] - p[0]) * (c[0] - p[0]) + (c[1] - p[1]) * (c[1] - p[1]);
-        }
-        order[static_cast<std::size_t>(k)] = {d, k};
-      }
-      std::sort(order.begin(), order.begin() + n);
-      bool found = false;
-      double bv = 0, bw = 0;
-      for (int j = 0; j < n; ++j) {
-        double cv, cw;
-        candidate(order[static_cast<std::size_t>(j)].second, cv, cw);
-        if (command_safe(cv, cw)) {
-          bv = cv, bw = cw;
-          found = true;
-          break;
-        }
-      }
-      // Nothing safe (the moving obstacle closing in): the command that keeps the most room.
-      if (!found) {
-        double best = -1e18;
-        const PlanarPose est = R.perception->ekf().pose();
-        for (int k = 0; k < n; ++k) {
-          double cv, cw;
-          candidate(k, cv, cw);
-          const double sc = R.safety->score(est, R.sim->drive().v(), R.sim->drive().omega(), cv, cw);
-          if (sc > best) best = sc, bv = cv, bw = cw;
-        }
-      }
-      v = bv;
-      omega = bw;
+      R.safety->nearest_safe(R.perception->ekf().pose(), R.sim->drive(), {cfg_.reverse, cfg_.filter_reverse && !cfg_.reverse},
+                             v, omega);
       info.filtered = true;
     }
   }

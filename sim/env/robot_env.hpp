@@ -13,6 +13,7 @@
 #include "sim/env/safety_filter.hpp"
 #include "sim/fusion/pipeline.hpp"
 #include "sim/physics/physics_sim.hpp"
+#include "sim/robot/footprint.hpp"
 #include "sim/sensors/sensors.hpp"
 
 namespace rlnav {
@@ -26,12 +27,6 @@ struct Scenario {
 };
 Scenario load_scenario(const std::string& world_file, const std::string& robot_override = {},
                        const std::vector<std::string>& package_path = {});
-
-struct StartConfig {
-  bool random = false;          // false: the world's start and goal; true: random pairs in free space
-  double min_geodesic_m = 2.0;  // random pairs: at least this far apart along the route
-  double clearance_m = 0.3;     // random pairs: start and goal this far from any wall
-};
 
 struct RobotEnvConfig {
   NavTaskConfig task;
@@ -54,12 +49,6 @@ struct RobotEnvConfig {
   PhysicsOptions physics;
 };
 
-// The Burger's footprint: the radius of the circle about the base frame that holds every
-// collision shape's horizontal extent.
-double footprint_radius(const RobotModel& robot);
-// Its horizontal bounding rectangle in the base frame.
-void footprint_box(const RobotModel& robot, double& x_min, double& x_max, double& y_min, double& y_max);
-
 class RobotEnv final : public Env {
  public:
   // Several scenarios: each episode's seed picks one (training on a list of worlds). They must
@@ -70,13 +59,14 @@ class RobotEnv final : public Env {
   const EnvSpec& spec() const override { return spec_; }
   TimeStep reset(std::uint64_t episode_seed) override;
   TimeStep step(const EnvAction& a) override;
-  void set_filter(bool on) override { cfg_.filter = on; }
+  void set_filter(bool on) { cfg_.filter = on; }
   // Pure pursuit along the episode's A* route from the ground-truth pose (a privileged teacher).
   bool expert_action(EnvAction& out) override;
   void scene(SceneState& out) const override;
   double reference_length_m() const override { return reference_m_; }
   bool done() const override { return done_; }
-  const World& world() const override;
+  const World& world() const;
+  const SceneInfo& scene_info() const override;
 
   // Episode starts: the world's by default; place() puts the robot at a pose at rest (tests,
   // Python's sensor studies) without stepping time.

@@ -1,6 +1,7 @@
 #include "sim/env/safety_filter.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "core/error.hpp"
@@ -141,6 +142,80 @@ bool SafetyFilter::safe(const PlanarPose& pose, double v0, double w0, double v, 
       if (nearer(c_, B.moving[k] - x, B.moving[k + 1] - y, ct, st, rm)) return false;
     return true;
   });
+}
+
+void box_to_command(const std::vector<float>& a, bool reverse, const DiffDriveLimits& L, double& v, double& omega) {
+  const double a0 = std::clamp(static_cast<double>(a[0]), -1.0, 1.0), a1 = std::clamp(static_cast<double>(a[1]), -1.0, 1.0);
+  v = reverse ? L.v_max * a0 : L.v_max * (a0 + 1) / 2;
+  omega = L.omega_max * a1;
+}
+
+std::vector<float> command_to_box(double v, double omega, bool reverse, const DiffDriveLimits& L) {
+  const double a0 = reverse ? v / L.v_max : 2 * v / L.v_max - 1;
+  return {static_cast<float>(std::clamp(a0, -1.0, 1.0)), static_cast<float>(std::clamp(omega / L.omega_max, -1.0, 1.0))};
+}
+
+namespace {
+// The lattice over the action box: 9 speeds x 17 turn rates, k = speed * 17 + turn.
+constexpr int kLattice = 9 * 17;
+constexpr int kLatticeReverse = 17 * 17;  // with reverse: speeds -v_max .. v_max in v_max / 8
+std::vector<float> lattice_action(int k) {
+  return {-1.0f + 0.25f * static_cast<float>(k / 17), -1.0f + 0.125f * static_cast<float>(k % 17)};
+}
+}  // namespace
+
+void SafetyFilter::nearest_safe(const PlanarPose& pose, const DiffDrive& drive, const LatticeOptions& o, double& v,
+                                double& omega) const {
+  // Like the grid's nearest legal move, the robot is steered past a wall rather than stopped in
+  // front of it (where a policy that keeps pushing would stand for good). With reverse the lattice
+  // also holds the 8 reverse speeds the Burger can drive though the action box has none: a
+  // forward-only robot cannot back out of the moving obstacle's way in time (it must first turn).
+  const DiffDriveLimits& L = lim_;
+  const bool rev = o.reverse;
+  const int n = rev ? kLatticeReverse : kLattice;
+  const auto candidate = [&](int k, double& cv, double& cw) {
+    if (rev) {
+      cv = L.v_max * (-1.0 + 0.125 * (k / 17));
+      cw = L.omega_max * (-1.0 + 0.125 * (k % 17));
+    } else {
+      box_to_command(lattice_action(k), o.reverse_box, L, cv, cw);
+    }
+    drive.limit(cv, cw);
+  };
+  const std::vector<float> p = command_to_box(v, omega, o.reverse_box, L);
+  std::array<std::pair<float, int>, kLatticeReverse> order;
+  for (int k = 0; k < n; ++k) {
+    float d;
+    if (rev) {
+      double cv, cw;
+      candidate(k, cv, cw);
+      const double dv = (cv - v) / L.v_max, dw = (cw - omega) / L.omega_max;
+      d = static_cast<float>(16 * dv * dv + dw * dw);  // 4 x (2 dv)^2: the action box's scale
+    } else {
+      const std::vector<float> c = lattice_action(k);
+      d = 4 * (c[0] - p[0]) * (c[0] - p[0]) + (c[1] - p[1]) * (c[1] - p[1]);
+    }
+    order[static_cast<std::size_t>(k)] = {d, k};
+  }
+  std::sort(order.begin(), order.begin() + n);
+  for (int j = 0; j < n; ++j) {
+    double cv, cw;
+    candidate(order[static_cast<std::size_t>(j)].second, cv, cw);
+    if (safe(pose, drive.v(), drive.omega(), cv, cw)) {
+      v = cv, omega = cw;
+      return;
+    }
+  }
+  // Nothing safe (the moving obstacle closing in): the command that keeps the most room.
+  double best = -1e18, bv = 0, bw = 0;
+  for (int k = 0; k < n; ++k) {
+    double cv, cw;
+    candidate(k, cv, cw);
+    const double sc = score(pose, drive.v(), drive.omega(), cv, cw);
+    if (sc > best) best = sc, bv = cv, bw = cw;
+  }
+  v = bv;
+  omega = bw;
 }
 
 }  // namespace rlnav

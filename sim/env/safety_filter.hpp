@@ -30,6 +30,17 @@ struct SafetyConfig {
   double lead_s = 0.0;
 };
 
+// The action box [-1, 1]^2 and commands: v = v_max (a0 + 1) / 2 (forward only) or v_max a0 (with
+// reverse), omega = omega_max a1; command_to_box is the inverse, clipped to the box.
+void box_to_command(const std::vector<float>& a, bool reverse, const DiffDriveLimits& L, double& v, double& omega);
+std::vector<float> command_to_box(double v, double omega, bool reverse, const DiffDriveLimits& L);
+
+// Which lattice nearest_safe searches.
+struct LatticeOptions {
+  bool reverse_box = false;  // the action box drives backwards too (env.reverse)
+  bool reverse = false;      // replacements may reverse though the box does not (prior.filter_reverse)
+};
+
 class SafetyFilter {
  public:
   SafetyFilter(const GridMap& map, SafetyConfig c, DiffDriveLimits lim);
@@ -42,6 +53,10 @@ class SafetyFilter {
   // The arc's least clearance beyond the required one (m): >= 0 exactly when safe. With
   // stop_early, returns at the first violation (any negative value).
   double score(const PlanarPose& pose, double v0, double w0, double v, double w, bool stop_early = false) const;
+  // The nearest safe command to (v, omega) on a 9 x 17 lattice of the action box (ties: lattice
+  // order), a change of speed counting 4 times a change of turn; with o.reverse, 17 x 17 commands
+  // from -v_max to v_max. Nothing safe: the command that keeps the most room. Replaces v, omega.
+  void nearest_safe(const PlanarPose& pose, const DiffDrive& drive, const LatticeOptions& o, double& v, double& omega) const;
   // Distance to the nearest known wall within `reach` (reach when none), and to the nearest point.
   double wall_distance(double x, double y, double reach) const;
   // Distance from the footprint rectangle at (x, y, yaw) to the nearest point.

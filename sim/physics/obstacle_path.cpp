@@ -7,6 +7,13 @@
 
 namespace rlnav {
 
+Eigen::Isometry3d planar_to_3d(const PlanarPose& p) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(p.x, p.y, 0);
+  X.linear() = Eigen::AngleAxisd(p.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  return X;
+}
+
 ObstaclePath::ObstaclePath(const DynamicObstacleSpec& spec, const GridMap& map, double speed)
     : speed_(speed), loop_(spec.loop) {
   RLNAV_CHECK(!spec.waypoints.empty() && speed >= 0);

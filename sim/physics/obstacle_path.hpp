@@ -2,6 +2,7 @@
 // Physics-tier motion of a dynamic obstacle: along the polyline through its waypoints' cell
 // centres at a constant speed, closing the loop or stopping at the last waypoint. A pure
 // function of time, so a reset world replays it exactly.
+#include <Eigen/Geometry>
 #include <vector>
 
 #include "sim/world/world.hpp"
@@ -11,6 +12,8 @@ namespace rlnav {
 struct PlanarPose {
   double x = 0, y = 0, yaw = 0;
 };
+// The pose in 3D: on the ground plane, yawed about +z.
+Eigen::Isometry3d planar_to_3d(const PlanarPose& p);
 
 class ObstaclePath {
  public:

@@ -195,11 +195,4 @@ Eigen::Vector2d project(const Eigen::Matrix4f& vp, const Eigen::Vector3d& p, int
   return {(nx + 1) / 2 * width, (1 - ny) / 2 * height};
 }
 
-Eigen::Isometry3d planar_to_3d(const PlanarPose& p) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.translation() = Eigen::Vector3d(p.x, p.y, 0);
-  X.linear() = Eigen::AngleAxisd(p.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  return X;
-}
-
 }  // namespace rlnav

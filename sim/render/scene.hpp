@@ -89,6 +89,5 @@ Eigen::Matrix4f chase_camera(const PlanarPose& robot, int width, int height, dou
 // Pixel (column, row; row 0 at the top; pixel centres at +0.5) where a world point lands.
 Eigen::Vector2d project(const Eigen::Matrix4f& view_projection, const Eigen::Vector3d& p, int width, int height);
 
-Eigen::Isometry3d planar_to_3d(const PlanarPose& p);
 
 }  // namespace rlnav

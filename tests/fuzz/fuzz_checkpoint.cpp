@@ -5,9 +5,9 @@
 #include <memory>
 #include <sstream>
 
-#include "experiments/checkpoint.hpp"
-#include "experiments/config.hpp"
-#include "experiments/run.hpp"
+#include "experiments/run/checkpoint.hpp"
+#include "experiments/run/config.hpp"
+#include "experiments/run/run.hpp"
 #include "fuzz_util.hpp"
 
 namespace {

@@ -3,7 +3,7 @@
 #include <sstream>
 #include <vector>
 
-#include "experiments/config.hpp"
+#include "experiments/run/config.hpp"
 #include "fuzz_util.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -1,5 +1,5 @@
 // Episode recordings (experiments/recording.*): load, then turn into frames as `render` does.
-#include "experiments/recording.hpp"
+#include "experiments/run/recording.hpp"
 #include "fuzz_util.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -3,6 +3,8 @@ sensors, runs, bad input (tools/python/rlnav_core.cpp, tools/python/rlnav/__init
 import json
 import math
 import os
+import shutil
+import subprocess
 
 import numpy as np
 import pytest
@@ -12,6 +14,8 @@ import rlnav
 SRC = os.environ.get("RLNAV_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
 PAPER = os.path.join(SRC, "worlds", "paper30.yaml")
 BURGER = os.path.join(SRC, "robots", "turtlebot3_burger", "turtlebot3_burger.urdf")
+# The CLI beside this build (CTest sets RLNAV_BIN), for the tests that compare its output with Python's.
+RLNAV = os.environ.get("RLNAV_BIN") or shutil.which("rlnav")
 TIERS = ["grid", "physics"]
 
 
@@ -165,9 +169,31 @@ def test_sensors_at_a_placed_pose(tmp_path):
     assert s["imu"]["linear_acceleration"][2] == pytest.approx(9.81, abs=0.5)
     # The beam straight ahead sees the east wall: x = 13 * 0.25 = 3.25 m, minus the lidar's offset.
     ahead = ranges[int(round((0.0 - s["lidar"]["angle_min"]) / s["lidar"]["angle_increment"])) % len(ranges)]
-    assert ahead == pytest.approx(3.25 - s["lidar"]["origin"][0], abs=0.05)
-    assert len(s["state"]) == len(s["state_names"])
-    assert s["ultrasonic"]["ranges"].shape == (len(s["ultrasonic"]["frames"]),)
+    assert ahead == pytest.approx(3.25 - s["lidar"]["origin"]["x"], abs=0.05)
+    assert len(s["state"]["values"]) == len(s["state"]["names"])
+    assert all({"frame", "range", "too_close"} <= set(u) for u in s["ultrasonic"])
+
+
+@pytest.mark.skipif(RLNAV is None, reason="no rlnav executable (set RLNAV_BIN)")
+def test_sense_has_the_clis_keys(tmp_path):
+    # One schema: `rlnav sense --json` and Env.sense() give the same keys at every level.
+    world = room(tmp_path)
+    env = rlnav.make(world, tier="physics", overrides={"env.route_hint": False})
+    env.reset(seed=0)
+    env.place(1.0, 1.125, 0.0)
+    py = env.sense()
+    cli = json.loads(subprocess.run([RLNAV, "sense", "--world", world, "--pose", "1.0,1.125,0.0", "--json"], check=True,
+                                    capture_output=True, text=True).stdout)
+
+    def keys(x):
+        if isinstance(x, dict):
+            return {k: keys(v) for k, v in x.items()}
+        if isinstance(x, list) and x and isinstance(x[0], dict):
+            return [keys(v) for v in x]
+        return None
+    assert keys(py) == keys(cli)
+    assert py["pose"]["x"] == pytest.approx(cli["pose"]["x"])
+    assert list(py["state"]["names"]) == cli["state"]["names"]
 
 
 def test_render_returns_an_rgb_frame():
@@ -225,6 +251,18 @@ def test_run_load_run_and_eval(tmp_path):
     assert r["summary"]["final_success"] == s["final_success"]
     e = rlnav.eval(os.path.join(s["run_dir"], "checkpoint.bin"), episodes=3)
     assert e["episodes"] == 3 and 0 <= e["success_rate"] <= 1
+    # The CLI's eval JSON and Python's dict: the same keys, and the same values but the wall time.
+    if RLNAV is None:
+        pytest.skip("no rlnav executable (set RLNAV_BIN)")
+    ck = os.path.join(s["run_dir"], "checkpoint.bin")
+    cli = json.loads(subprocess.run([RLNAV, "eval", ck, "--episodes", "3", "--json"], check=True,
+                                    capture_output=True, text=True).stdout)
+    assert set(cli) == set(e)
+    for k in cli:
+        if k == "wall_time_s":
+            continue
+        v = e[k].tolist() if hasattr(e[k], "tolist") else e[k]
+        assert v == cli[k], k
     with pytest.raises(rlnav.InputError, match="already holds run files"):
         rlnav.run(cfg, overrides={"train.episodes": 5}, out=tmp_path / "run")
     with pytest.raises(rlnav.InputError):

@@ -2,7 +2,11 @@
 # rlnav._core. In the build tree it is importable with PYTHONPATH=<build>/python.
 # NO_EXTRAS: no LTO (minutes of link time for nothing measurable here).
 pybind11_add_module(_core NO_EXTRAS rlnav_core.cpp)
-target_link_libraries(_core PRIVATE rlnav::experiments)
+target_link_libraries(_core PRIVATE rlnav::run)
+if(RLNAV_RENDER)
+  target_link_libraries(_core PRIVATE rlnav::render)
+  target_compile_definitions(_core PRIVATE RLNAV_HAVE_RENDER=1)
+endif()
 set(RLNAV_PYTHON_DIR ${CMAKE_BINARY_DIR}/python/rlnav)
 set_target_properties(_core PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${RLNAV_PYTHON_DIR})
 file(GLOB RLNAV_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/rlnav/*.py)

@@ -5,6 +5,7 @@
 #include <pybind11/stl.h>
 
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <condition_variable>
 #include <exception>
@@ -13,18 +14,22 @@
 #include <optional>
 #include <cstring>
 #include <functional>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <thread>
 
 #include "core/error.hpp"
 #include "core/fs.hpp"
 #include "core/rng.hpp"
-#include "experiments/config.hpp"
-#include "experiments/run.hpp"
+#include "experiments/run/config.hpp"
+#include "experiments/run/report_json.hpp"
+#include "experiments/run/run.hpp"
 #include "sim/env/robot_env.hpp"
 #include "sim/fusion/pipeline.hpp"
 #include "sim/physics/physics_sim.hpp"
+#if RLNAV_HAVE_RENDER
 #include "sim/render/renderer.hpp"
+#endif
 #include "sim/sensors/sensors.hpp"
 #include "sim/world/world.hpp"
 
@@ -40,8 +45,8 @@ using F32 = py::array_t<float, py::array::c_style | py::array::forcecast>;
 // world; `world` and `tier` given beside a config replace its own.
 exp::RunConfig make_config(const std::string& world, const std::string& tier, const std::string& config,
                            std::vector<std::string> overrides) {
-  if (!tier.empty() && tier != "grid" && tier != "physics")
-    throw InputError("tier '" + tier + "': expected grid or physics");
+  Tier parsed;
+  if (!tier.empty() && !parse_tier(tier, parsed)) throw InputError("tier '" + tier + "': expected grid or physics");
   if (config.empty()) {
     if (world.empty()) throw InputError("make: give a world file or a config");
     YAML::Node n;
@@ -55,6 +60,37 @@ exp::RunConfig make_config(const std::string& world, const std::string& tier, co
   if (!world.empty()) overrides.insert(overrides.begin(), "world=" + fs::absolute(world).lexically_normal().string());
   if (!tier.empty()) overrides.insert(overrides.begin(), "env.tier=" + tier);
   return exp::load_run_config(config, overrides);
+}
+
+// JSON as Python: objects as dicts, arrays of numbers as float64 arrays (null, JSON's spelling of
+// a missing range, as +inf: no return), other arrays as lists.
+py::object to_py(const nlohmann::json& j) {
+  switch (j.type()) {
+    case nlohmann::json::value_t::object: {
+      py::dict d;
+      for (const auto& [k, v] : j.items()) d[py::str(k)] = to_py(v);
+      return d;
+    }
+    case nlohmann::json::value_t::array: {
+      bool numeric = !j.empty();
+      for (const auto& v : j) numeric &= v.is_number() || v.is_null();
+      if (numeric) {
+        py::array_t<double> a(static_cast<py::ssize_t>(j.size()));
+        double* p = a.mutable_data();
+        for (const auto& v : j) *p++ = v.is_null() ? std::numeric_limits<double>::infinity() : v.get<double>();
+        return a;
+      }
+      py::list l;
+      for (const auto& v : j) l.append(to_py(v));
+      return l;
+    }
+    case nlohmann::json::value_t::string: return py::str(j.get<std::string>());
+    case nlohmann::json::value_t::boolean: return py::bool_(j.get<bool>());
+    case nlohmann::json::value_t::number_integer: return py::int_(j.get<long long>());
+    case nlohmann::json::value_t::number_unsigned: return py::int_(j.get<unsigned long long>());
+    case nlohmann::json::value_t::number_float: return py::float_(j.get<double>());
+    default: return py::none();
+  }
 }
 
 py::dict info_dict(const TimeStep& ts) {
@@ -82,7 +118,7 @@ class CoreEnv {
 
   const EnvSpec& spec() const { return env_->spec(); }
   const exp::RunConfig& config() const { return cfg_; }
-  Env& env() { return *env_; }
+  CheckedEnv& env() { return *env_; }
   bool started() const { return started_; }
   bool done() const { return !started_ || env_->done(); }
   const TimeStep& last() const { return last_; }
@@ -101,23 +137,8 @@ class CoreEnv {
     return last_;
   }
 
-  // Validated here so bad input never reaches the env's internal checks.
-  void check_action(const EnvAction& a) const {
-    if (!started_) throw std::runtime_error("step before reset(): call reset() first");
-    if (env_->done()) throw std::runtime_error("step on a finished episode: call reset() first");
-    const EnvSpec& s = env_->spec();
-    if (a.index >= 0) {
-      if (s.num_actions <= 0) throw InputError("this " + s.tier + " env takes an action vector, not an index");
-      if (a.index >= s.num_actions)
-        throw InputError("action " + std::to_string(a.index) + " out of range 0.." + std::to_string(s.num_actions - 1));
-      return;
-    }
-    if (static_cast<int>(a.value.size()) != s.action.size())
-      throw InputError("action of size " + std::to_string(a.value.size()) + "; the env takes " +
-                       std::to_string(s.action.size()) + " (" + join(s.action.names) + ")");
-    for (std::size_t i = 0; i < a.value.size(); ++i)
-      if (!std::isfinite(a.value[i])) throw InputError("action '" + s.action.names[i] + "' is not finite");
-  }
+  // The CheckedEnv's checks, before stepping (a vector env checks every action first).
+  void check_action(const EnvAction& a) const { env_->check_action(a); }
 
   // Unchecked: callers checked the action first (and may hold no GIL).
   const TimeStep& step_unchecked(const EnvAction& a) {
@@ -126,6 +147,10 @@ class CoreEnv {
   }
 
   py::array_t<std::uint8_t> render(int width, int height, const std::string& camera) {
+#if !RLNAV_HAVE_RENDER
+    (void)width, (void)height, (void)camera;
+    throw InputError("render: this rlnav was built without rendering (-DRLNAV_RENDER=OFF)");
+#else
     check_frame_size(width, height);
     if (camera != "top" && camera != "chase") throw InputError("camera '" + camera + "': expected top or chase");
     if (!started_) throw std::runtime_error("render before reset(): call reset() first");
@@ -134,13 +159,8 @@ class CoreEnv {
     ro.height = height;
     ro.camera = camera == "top" ? CameraKind::Top : CameraKind::Chase;
     if (!renderer_ || renderer_->width() != width || renderer_->height() != height || renderer_->options().camera != ro.camera) {
-      std::shared_ptr<const RobotModel> robot;
-      std::shared_ptr<const World> world = load_world(cfg_.world);
-      if (const auto* r = dynamic_cast<const RobotEnv*>(env_.get())) {
-        robot = r->scenario().robot;
-        world = r->scenario().world;
-      }
-      renderer_ = std::make_unique<Renderer>(world, robot, ro);
+      const SceneInfo& info = env_->scene_info();
+      renderer_ = std::make_unique<Renderer>(info.world, info.robot, ro);
     }
     SceneState sc;
     env_->scene(sc);
@@ -153,10 +173,11 @@ class CoreEnv {
     py::array_t<std::uint8_t> out({static_cast<py::ssize_t>(img.height), static_cast<py::ssize_t>(img.width), py::ssize_t{3}});
     std::memcpy(out.mutable_data(), img.rgb.data(), img.rgb.size());
     return out;
+#endif
   }
 
   RobotEnv& robot_env() {
-    auto* r = dynamic_cast<RobotEnv*>(env_.get());
+    auto* r = dynamic_cast<RobotEnv*>(&env_->inner());
     if (!r) throw InputError("sensors are a physics-tier feature (make the env with tier='physics')");
     if (!started_) throw std::runtime_error("call reset() first");
     return *r;
@@ -180,54 +201,20 @@ class CoreEnv {
     return last_;
   }
 
-  py::dict sense() {
+  py::object sense() {
     RobotEnv& r = robot_env();
-    const SensorSuite& s = r.sensors();
-    py::dict d, lidar, imu, enc, sonar, pose;
-    const LaserScan& l = s.lidar();
-    lidar["ranges"] = py::array_t<double>(static_cast<py::ssize_t>(l.ranges.size()), l.ranges.data());
-    lidar["angle_min"] = l.angle_min;
-    lidar["angle_max"] = l.angle_max;
-    lidar["angle_increment"] = l.angle_increment;
-    lidar["range_min"] = l.range_min;
-    lidar["range_max"] = l.range_max;
-    lidar["origin"] = py::make_tuple(l.x, l.y, l.z, l.yaw);
-    const ImuReading& m = s.imu();
-    imu["angular_velocity"] = py::array_t<double>(3, m.angular_velocity.data());
-    imu["linear_acceleration"] = py::array_t<double>(3, m.linear_acceleration.data());
-    std::vector<double> ranges;
-    std::vector<std::string> frames;
-    for (const RangeReading& u : s.ultrasonic()) {
-      ranges.push_back(u.range);
-      frames.push_back(u.frame);
-    }
-    sonar["ranges"] = py::array_t<double>(static_cast<py::ssize_t>(ranges.size()), ranges.data());
-    sonar["frames"] = frames;
-    enc["left"] = s.encoders().left;
-    enc["right"] = s.encoders().right;
-    enc["ticks_per_rev"] = s.encoders().ticks_per_rev;
-    const PlanarPose p = r.sim().pose();
-    pose["x"] = p.x;
-    pose["y"] = p.y;
-    pose["yaw"] = p.yaw;
-    d["lidar"] = lidar;
-    d["imu"] = imu;
-    d["ultrasonic"] = sonar;
-    d["encoders"] = enc;
-    d["pose"] = pose;
-    const auto& st = r.perception().state();
-    d["state"] = py::array_t<double>(static_cast<py::ssize_t>(st.size()), st.data());
-    d["state_names"] = r.perception().names();
-    return d;
+    return to_py(exp::sensor_reading(r.sensors(), r.sim().pose(), r.perception()));
   }
 
  private:
   exp::RunConfig cfg_;
-  std::unique_ptr<Env> env_;
+  std::unique_ptr<CheckedEnv> env_;
   TimeStep last_;
   bool started_ = false;
   std::uint64_t stream_ = 0;
+#if RLNAV_HAVE_RENDER
   std::unique_ptr<Renderer> renderer_;
+#endif
   std::vector<Eigen::Vector2d> trail_;
 };
 
@@ -434,7 +421,7 @@ class CoreVectorEnv {
 
 py::dict spec_dict(const EnvSpec& s) {
   py::dict d;
-  d["tier"] = s.tier;
+  d["tier"] = to_string(s.tier);
   d["observation_names"] = s.observation.names;
   d["observation_low"] = to_array(s.observation.low);
   d["observation_high"] = to_array(s.observation.high);
@@ -550,29 +537,13 @@ PYBIND11_MODULE(_core, m) {
         if (episodes < 1 || episodes > 1000000) throw InputError("episodes " + std::to_string(episodes) + ": must be in 1..1000000");
         exp::LoadedRun r = exp::load_checkpoint(checkpoint, worlds, random_pairs);
         exp::EvalSummary s;
+        const auto t0 = std::chrono::steady_clock::now();
         {
           py::gil_scoped_release nogil;
           s = exp::evaluate(*r.env, *r.learner, episodes, seed, r.cfg);
         }
-        py::dict d;
-        d["checkpoint"] = checkpoint;
-        d["tier"] = r.cfg.tier;
-        d["worlds"] = r.cfg.worlds;
-        d["random_pairs"] = random_pairs;
-        d["seed"] = seed;
-        d["episodes"] = s.episodes;
-        d["successes"] = s.successes;
-        d["success_rate"] = s.success_rate;
-        d["success_ci95"] = py::make_tuple(s.success_lo, s.success_hi);
-        d["wall_rate"] = s.rate(s.wall);
-        d["obstacle_rate"] = s.rate(s.obstacle);
-        d["time_limit_rate"] = s.rate(s.time_limit);
-        d["diverged_rate"] = s.rate(s.diverged);
-        d["spl"] = s.spl;
-        d["mean_path_m"] = std::isfinite(s.mean_path_m) ? py::object(py::float_(s.mean_path_m)) : py::object(py::none());
-        d["mean_time_to_goal_s"] =
-            std::isfinite(s.mean_time_to_goal_s) ? py::object(py::float_(s.mean_time_to_goal_s)) : py::object(py::none());
-        d["steps"] = s.steps;
+        const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const py::object d = to_py(exp::eval_report(checkpoint, r.cfg, random_pairs, seed, s, secs));
         return d;
       },
       py::arg("checkpoint"), py::arg("worlds"), py::arg("episodes"), py::arg("seed"), py::arg("random_pairs"));

@@ -14,12 +14,17 @@
 #include "core/error.hpp"
 #include "core/fs.hpp"
 #include "core/text.hpp"
-#include "experiments/config.hpp"
-#include "experiments/film.hpp"
-#include "experiments/reproduce.hpp"
-#include "experiments/run.hpp"
-#include "experiments/soak.hpp"
-#include "experiments/sweep.hpp"
+#include "experiments/run/config.hpp"
+#include "experiments/run/report_json.hpp"
+#include "experiments/run/run.hpp"
+#include "experiments/run/soak.hpp"
+#include "experiments/study/slurm.hpp"
+#include "experiments/study/summary.hpp"
+#include "experiments/study/sweep.hpp"
+#if RLNAV_HAVE_RENDER
+#include "experiments/media/film.hpp"
+#include "experiments/paper/reproduce.hpp"
+#endif
 #include "sim/fusion/pipeline.hpp"
 #include "sim/physics/physics_sim.hpp"
 #include "sim/plan/astar.hpp"
@@ -241,10 +246,6 @@ int plan(const PlanArgs& a) {
   return 0;
 }
 
-static nlohmann::json finite_or_null(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-}
-
 int sense(const SenseArgs& a) {
   const auto world = load_world(a.world);
   auto robot = load_world_robot(*world, a.robot, a.package_path);
@@ -260,26 +261,7 @@ int sense(const SenseArgs& a) {
   }
   SensorSuite sensors(sim, sc, seed_arg(a.seed));
   Perception perception(sensors, sim);
-  nlohmann::json j;
-  const LaserScan& s = sensors.lidar();
-  j["lidar"] = {{"angle_min", s.angle_min}, {"angle_max", s.angle_max}, {"angle_increment", s.angle_increment},
-                {"range_min", s.range_min}, {"range_max", s.range_max},
-                {"origin", {{"x", s.x}, {"y", s.y}, {"z", s.z}, {"yaw", s.yaw}}}};
-  j["lidar"]["ranges"] = nlohmann::json::array();
-  for (double r : s.ranges) j["lidar"]["ranges"].push_back(finite_or_null(r));
-  j["ultrasonic"] = nlohmann::json::array();
-  for (const RangeReading& r : sensors.ultrasonic())
-    j["ultrasonic"].push_back({{"frame", r.frame}, {"field_of_view", r.field_of_view}, {"min_range", r.min_range},
-                               {"max_range", r.max_range}, {"range", finite_or_null(r.range)},
-                               {"too_close", std::isinf(r.range) && r.range < 0}});
-  const ImuReading& m = sensors.imu();
-  j["imu"] = {{"angular_velocity", {m.angular_velocity.x(), m.angular_velocity.y(), m.angular_velocity.z()}},
-              {"linear_acceleration", {m.linear_acceleration.x(), m.linear_acceleration.y(), m.linear_acceleration.z()}}};
-  j["encoders"] = {{"left", sensors.encoders().left}, {"right", sensors.encoders().right},
-                   {"ticks_per_rev", sensors.encoders().ticks_per_rev}};
-  const PlanarPose p = sim.pose();
-  j["pose"] = {{"x", p.x}, {"y", p.y}, {"yaw", p.yaw}};
-  j["state"] = {{"names", perception.names()}, {"values", perception.state()}};
+  const nlohmann::json j = exp::sensor_reading(sensors, sim.pose(), perception);
   if (a.json) {
     std::printf("%s\n", j.dump().c_str());
   } else {
@@ -410,7 +392,7 @@ int soak(const SoakArgs& a) {
   } else {
     std::printf("%lld steps, %lld episodes (%s tier) in %.1f s: resident memory %.1f MiB at start, %.1f after a tenth, "
                 "%.1f at the end\n",
-                r.steps, r.episodes, cfg.tier.c_str(), r.seconds, r.rss_start_mb, r.rss_warm_mb, r.rss_end_mb);
+                r.steps, r.episodes, to_string(cfg.tier), r.seconds, r.rss_start_mb, r.rss_warm_mb, r.rss_end_mb);
   }
   return 0;
 }
@@ -423,31 +405,13 @@ int eval(const EvalArgs& a) {
   const exp::EvalSummary s = exp::evaluate(*r.env, *r.learner, a.episodes, seed, r.cfg,
                                            rec_dir, a.record);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  nlohmann::json j;
-  j["checkpoint"] = a.checkpoint;
-  j["tier"] = r.cfg.tier;
-  j["worlds"] = r.cfg.worlds;
-  j["random_pairs"] = a.random_pairs;
-  j["seed"] = seed;
-  j["episodes"] = s.episodes;
-  j["successes"] = s.successes;
-  j["success_rate"] = s.success_rate;
-  j["success_ci95"] = {s.success_lo, s.success_hi};
-  j["wall_rate"] = s.rate(s.wall);
-  j["obstacle_rate"] = s.rate(s.obstacle);
-  j["time_limit_rate"] = s.rate(s.time_limit);
-  j["diverged_rate"] = s.rate(s.diverged);
-  j["spl"] = s.spl;
-  j["mean_path_m"] = finite_or_null(s.mean_path_m);
-  j["mean_time_to_goal_s"] = finite_or_null(s.mean_time_to_goal_s);
-  j["steps"] = s.steps;
-  j["wall_time_s"] = secs;
+  const nlohmann::json j = exp::eval_report(a.checkpoint, r.cfg, a.random_pairs, seed, s, secs);
   if (a.json) {
     std::printf("%s\n", j.dump().c_str());
   } else {
     std::printf("%d episodes (%s tier%s): success %.3f [95%% CI %.3f, %.3f], wall %.3f, obstacle %.3f, time limit %.3f, "
                 "diverged %.3f\nSPL %.3f, mean path %s m, mean time to goal %s s (%.1f s wall)\n",
-                s.episodes, r.cfg.tier.c_str(), a.random_pairs ? ", random pairs" : "", s.success_rate, s.success_lo,
+                s.episodes, to_string(r.cfg.tier), a.random_pairs ? ", random pairs" : "", s.success_rate, s.success_lo,
                 s.success_hi, s.rate(s.wall), s.rate(s.obstacle), s.rate(s.time_limit), s.rate(s.diverged), s.spl,
                 md_number(s.mean_path_m, "%.2f").c_str(), md_number(s.mean_time_to_goal_s, "%.1f").c_str(), secs);
   }
@@ -463,6 +427,7 @@ std::string executable_path(const std::string& argv0) {
 }
 }  // namespace
 
+#if RLNAV_HAVE_RENDER
 int reproduce(const ReproduceArgs& a, const std::string& self_exe) {
   exp::ReproduceOptions o;
   const bool phys = a.what == "physics";
@@ -505,27 +470,13 @@ int render(const RenderArgs& a) {
   if (from_run) {
     if (a.episode < 0) throw InputError("render " + a.run_dir + ": --episode N is required");
     if (a.seconds > 0) throw InputError("render " + a.run_dir + ": --seconds is for --cmd");
-    const fs::path dir = fs::path(a.run_dir) / "recordings";
+    const exp::RunDir run(a.run_dir);
     if (!fs::is_directory(a.run_dir)) throw InputError(a.run_dir + ": no such run folder");
-    char name[64];
-    std::snprintf(name, sizeof name, "%s_%06lld.json", a.eval ? "eval" : "train", a.episode);
-    const fs::path file = dir / name;
+    const std::string kind = a.eval ? "eval" : "train";
+    const fs::path file = run.recording(kind, a.episode);
     if (!fs::exists(file)) {
-      // Only names the recorder writes (train_NNNNNN.json); anything else there is not a recording.
-      std::vector<std::uint64_t> have;
-      std::error_code ec;
-      const std::string prefix = a.eval ? "eval_" : "train_";
-      if (fs::is_directory(dir))
-        for (const auto& e : fs::directory_iterator(dir, ec)) {
-          const std::string n = e.path().filename().string();
-          std::uint64_t k = 0;
-          if (n.size() > prefix.size() + 5 && n.rfind(prefix, 0) == 0 && n.substr(n.size() - 5) == ".json" &&
-              parse_uint64(n.substr(prefix.size(), n.size() - prefix.size() - 5), k))
-            have.push_back(k);
-        }
-      std::sort(have.begin(), have.end());
       std::string list;
-      for (const auto h : have) list += (list.empty() ? "" : ", ") + std::to_string(h);
+      for (const auto h : run.recorded(kind)) list += (list.empty() ? "" : ", ") + std::to_string(h);
       throw InputError(a.run_dir + ": episode " + std::to_string(a.episode) + (a.eval ? " (eval)" : "") +
                        " was not recorded; recorded: " + (list.empty() ? "none (see the run config's record: key)" : list));
     }
@@ -535,7 +486,7 @@ int render(const RenderArgs& a) {
       // either, the robot) from here.
       if (!input_exists(a.world)) throw InputError("--world " + a.world + ": file not found");
       rec.world = fs::absolute(a.world).lexically_normal().string();
-      if (rec.tier == "physics" && !input_exists(rec.robot)) {
+      if (rec.tier == Tier::Physics && !input_exists(rec.robot)) {
         const auto w = load_world(rec.world);
         if (w->robot.empty()) throw InputError("--world " + a.world + ": names no robot, and the recording's " + rec.robot + " is gone");
         rec.robot = w->robot;
@@ -564,10 +515,16 @@ int render(const RenderArgs& a) {
   const auto r = exp::film(rec, fo);
   std::printf("%s%s%s: %d frames %dx%d at %g fps (%s %s %d, %d steps, outcome %s) in %.2f s; %s\n", a.out.c_str(),
               !a.out.empty() && !a.frames.empty() ? " and " : "", a.frames.c_str(), r.frames, a.width, a.height,
-              a.fps > 0 ? a.fps : rec.fps, rec.tier.c_str(), rec.kind.c_str(), rec.episode, rec.steps(),
+              a.fps > 0 ? a.fps : rec.fps, to_string(rec.tier), rec.kind.c_str(), rec.episode, rec.steps(),
               rec.outcome.empty() ? "-" : rec.outcome.c_str(), r.seconds, r.gl.c_str());
   return 0;
 }
+#else
+int reproduce(const ReproduceArgs&, const std::string&) {
+  throw InputError("reproduce: this rlnav was built without rendering (-DRLNAV_RENDER=OFF); its reports film episodes");
+}
+int render(const RenderArgs&) { throw InputError("render: this rlnav was built without rendering (-DRLNAV_RENDER=OFF)"); }
+#endif
 
 int sweep(const SweepArgs& a, const std::string& self_exe) {
   if (a.spec.empty()) throw InputError("sweep: give a sweep spec (YAML), or the status / summarize subcommand");

@@ -2,7 +2,7 @@
 // The acceptance numbers come from `rlnav reproduce paper` over 10 seeds; these check one seed.
 #include <gtest/gtest.h>
 
-#include "experiments/run.hpp"
+#include "experiments/run/run.hpp"
 #include "test_util.hpp"
 
 namespace rlnav::exp {

@@ -83,7 +83,8 @@ class EnvConformance : public ::testing::TestWithParam<Case> {};
 TEST_P(EnvConformance, SpecIsConsistent) {
   auto env = GetParam().make();
   const EnvSpec& s = env->spec();
-  EXPECT_TRUE(s.tier == "grid" || s.tier == "physics");
+  EXPECT_TRUE(s.tier == Tier::Grid || s.tier == Tier::Physics);
+  EXPECT_STREQ(to_string(s.tier), s.tier == Tier::Grid ? "grid" : "physics");
   EXPECT_GT(s.observation.size(), 0);
   EXPECT_EQ(s.observation.low.size(), s.observation.names.size());
   EXPECT_EQ(s.observation.high.size(), s.observation.names.size());
@@ -165,7 +166,26 @@ TEST_P(EnvConformance, TheExpertActsInTheActionBox) {
   }
   SceneState s;
   env->scene(s);
-  EXPECT_EQ(s.obstacles.size(), env->world().dynamic_obstacles.size());
+  EXPECT_EQ(s.obstacles.size(), env->scene_info().world->dynamic_obstacles.size());
+}
+
+// What a recorder is told of the episode's world: the world itself, and on the physics tier the
+// robot and the lidar where it is mounted.
+TEST_P(EnvConformance, SceneInfoNamesTheEpisodesWorld) {
+  auto env = GetParam().make();
+  env->reset(1);
+  const SceneInfo& info = env->scene_info();
+  ASSERT_NE(info.world, nullptr);
+  EXPECT_FALSE(info.world->file.empty());
+  if (env->spec().tier == Tier::Physics) {
+    ASSERT_NE(info.robot, nullptr);
+    ASSERT_NE(info.lidar, nullptr);
+    EXPECT_GT(info.lidar->beams, 0);
+    EXPECT_GT(info.lidar_mount.translation().z(), 0.0);  // the Burger's lidar sits on top
+  } else {
+    EXPECT_EQ(info.robot, nullptr);
+    EXPECT_EQ(info.lidar, nullptr);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(BothTiers, EnvConformance,

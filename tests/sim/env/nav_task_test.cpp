@@ -4,6 +4,9 @@
 
 #include <cmath>
 
+#include "core/error.hpp"
+#include "core/rng.hpp"
+#include "sim/plan/geodesic.hpp"
 #include "sim/world/grid_map.hpp"
 
 namespace rlnav {
@@ -21,29 +24,6 @@ GridMap corridor() {
 }
 
 }  // namespace
-
-TEST(GeodesicField, IsTheRouteLengthInMetres) {
-  const GridMap m = corridor();
-  const GeodesicField f(m, {9, 0});
-  // At the goal cell centre: 0; one cell west of it: 0.5 m.
-  EXPECT_NEAR(f.at(m.center_x(9), m.center_y(0)), 0.0, 1e-12);
-  EXPECT_NEAR(f.at(m.center_x(8), m.center_y(0)), 0.5, 1e-12);
-  // West of the wall the route goes over its top (y = 4): longer than the straight line.
-  const double d = f.at(m.center_x(4), m.center_y(0));
-  EXPECT_GT(d, 0.5 * 5 + 1.0);
-  EXPECT_FALSE(f.route({4, 0}).empty());
-  EXPECT_EQ(f.route({4, 0}).back(), (CellXY{9, 0}));
-}
-
-TEST(GeodesicField, InflationBlocksCellsNearWalls) {
-  const GridMap m = corridor();
-  const GridMap in = inflate(m, 0.3);  // cell centres 0.25 m from the wall's faces are within 0.3 m
-  EXPECT_FALSE(in.free(4, 0));
-  EXPECT_FALSE(in.free(6, 2));
-  EXPECT_TRUE(in.free(2, 2));
-  const auto c = clearance_field(m, 2.0);
-  EXPECT_NEAR(c[static_cast<std::size_t>(m.index({4, 0}))], 0.25, 1e-12);
-}
 
 TEST(NavTask, RewardTermsAgainstHandComputedValues) {
   const GridMap m = corridor();
@@ -90,6 +70,49 @@ TEST(NavTask, StandingStillIsNeverPaidByTheShaping) {
   const PlanarPose a{m.center_x(1), m.center_y(1), 0};
   const double ref = f.at(a.x, a.y);
   EXPECT_LE(task.reward(f, a, a, Outcome::None, 0.1, 9, 0, ref).total(), 1e-12);
+}
+
+// Random pairs: both ends on candidate cells, the goal far enough along the route, the start off
+// the obstacles, every draw from the seed (the same seed, the same pair).
+TEST(StartSampler, PairsAreApartAlongTheRouteAndClearOfObstacles) {
+  World w;
+  w.file = "corridor";
+  w.map = corridor();
+  const std::vector<double> clear = clearance_field(w.map, 2.0);
+  StartConfig c;
+  c.random = true;
+  c.min_geodesic_m = 3.0;
+  c.clearance_m = 0.0;
+  const StartSampler s(w, w.map, clear, c);
+  EXPECT_EQ(s.candidates(), 46u);  // the free cells
+  const std::vector<StartSampler::Disc> obstacle = {{w.map.center_x(0), w.map.center_y(0), 0.3}};
+  for (std::uint64_t seed = 0; seed < 50; ++seed) {
+    Rng a(seed, "t"), b(seed, "t");
+    PlanarPose p, q;
+    CellXY g, h;
+    s.sample(a, obstacle, 0.2, p, g);
+    s.sample(b, obstacle, 0.2, q, h);
+    EXPECT_EQ(p.x, q.x);
+    EXPECT_EQ(g, h);
+    EXPECT_GT(std::hypot(p.x - obstacle[0].x, p.y - obstacle[0].y), 0.5);
+    const GeodesicField f(w.map, g);
+    EXPECT_GE(f.at(p.x, p.y), 3.0 - 0.5);  // cell distance >= 3 m; the field adds the centre offset
+    EXPECT_TRUE(w.map.free(g));
+  }
+  // Too far apart for this map: an error after the draws, naming the world.
+  c.min_geodesic_m = 100.0;
+  const StartSampler far(w, w.map, clear, c);
+  Rng r(1, "t");
+  PlanarPose p;
+  CellXY g;
+  try {
+    far.sample(r, {}, 0.2, p, g);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("corridor"), std::string::npos);
+  }
+  c.clearance_m = 10.0;
+  EXPECT_THROW(StartSampler(w, w.map, clear, c), InputError);
 }
 
 }  // namespace rlnav

@@ -1,0 +1,60 @@
+#pragma once
+// `rlnav reproduce paper|physics` (docs/results/): the paper's comparison as a shipped sweep
+// (experiments/sweeps/paper_*.yaml) run on either backend, then its report.
+#include <csignal>
+#include <string>
+#include <vector>
+
+#include <map>
+
+#include "experiments/run/config.hpp"
+#include "experiments/run/metrics.hpp"
+#include "experiments/study/spec.hpp"
+
+namespace rlnav::exp {
+
+struct ReproduceOptions {
+  std::string out = "reproduce/paper";
+  int seeds = 0;       // 0: the spec's seeds
+  int jobs = 0;        // 0: the core count
+  int episodes = 0;    // 0: each config's own budget
+  int eval_episodes = 100;  // physics: test episodes per run and start kind
+  std::vector<std::string> only;
+  std::string rlnav_exe;    // the rlnav binary Slurm's array tasks run (absolute path)
+  std::string spec;         // the sweep spec (default experiments/sweeps/paper_{grid,physics}.yaml)
+  std::string backend = "local";  // local | slurm (the sweep's backends)
+  const volatile std::sig_atomic_t* stop = nullptr;  // slurm: stops the wait for the jobs
+};
+
+// `rlnav reproduce paper`: the sweep experiments/sweeps/paper_grid.yaml (with --only, --seeds and
+// --episodes applied to it) on either backend into `out`, then report.md, comparison.csv, the
+// sweep's summaries and curves, and the video of the best improved-DDPG run.
+int reproduce_paper(const ReproduceOptions& o);
+// `rlnav reproduce physics`: the sweep experiments/sweeps/paper_physics.yaml, each final checkpoint
+// then evaluated on 100 episodes of the world's start and goal and 100 random pairs.
+int reproduce_physics(const ReproduceOptions& o);
+
+// A comparison sweep (experiments/sweeps/paper_*.yaml) with the command's --only (names checked),
+// --seeds and --episodes applied and its variants' configs loaded (errors name the spec and the
+// variant); run_comparison runs it on o's backend (Slurm: waits for the jobs) and throws when
+// trials did not finish.
+struct Comparison {
+  SweepSpec spec;
+  std::map<std::string, RunConfig> cfgs;  // by variant name
+};
+Comparison load_comparison(const std::string& spec_file, const ReproduceOptions& o);
+void run_comparison(const Comparison& c, const ReproduceOptions& o);
+
+// v with `prec` decimals for the reports: "-" when missing in Markdown, empty in CSV.
+std::string md_fixed(double v, int prec);
+std::string csv_fixed(double v, int prec);
+
+// One algorithm of a comparison: a config plus --set overrides.
+struct Algorithm {
+  std::string name;
+  std::string config;                  // absolute
+  std::vector<std::string> overrides;  // --set for ablations
+  std::string what;                    // one line for the report
+};
+
+}  // namespace rlnav::exp

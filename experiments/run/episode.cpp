@@ -1,0 +1,158 @@
+#include "experiments/run/episode.hpp"
+
+#include <signal.h>
+
+#include <cmath>
+#include <filesystem>
+#include <optional>
+#include <tuple>
+
+#include "core/error.hpp"
+#include "core/rng.hpp"
+#include "experiments/run/make.hpp"
+#include "experiments/run/run_dir.hpp"
+#include "experiments/run/stats.hpp"
+
+namespace rlnav::exp {
+
+namespace fs = std::filesystem;
+
+double spl(bool success, double reference_m, double path_m) {
+  return success ? reference_m / std::max(reference_m, path_m) : 0.0;
+}
+
+namespace {
+
+agent::Observation view(const std::vector<float>& features, int state) {
+  return {state, features.data(), static_cast<int>(features.size())};
+}
+
+void to_env(const agent::Action& a, EnvAction& out) {
+  out.index = a.index;
+  out.value.assign(a.value.data(), a.value.data() + a.value.size());
+}
+
+agent::Action to_agent(const EnvAction& a) {
+  agent::Action out;
+  if (!a.value.empty()) {
+    out.value = Eigen::Map<const Eigen::VectorXf>(a.value.data(), static_cast<Eigen::Index>(a.value.size()));
+  } else {
+    out.index = a.index;
+  }
+  return out;
+}
+
+}  // namespace
+
+EpisodeStats run_episode(Env& env, agent::Learner& learner, EpisodeMode mode, std::uint64_t seed, Recorder* recorder,
+                         int episode, const char* kind, EpisodeControl* ctl) {
+  EpisodeStats s;
+  TimeStep ts = env.reset(seed);
+  std::vector<float> obs = *ts.obs;
+  int state = ts.state;
+  if (recorder) recorder->begin(env, episode, kind);
+  const bool learn = mode != EpisodeMode::Eval;
+  const bool resumed = ctl && ctl->replay && !ctl->replay->empty();
+  if (learn && !resumed) learner.begin_episode();
+  auto account = [&](const EnvAction& a) {
+    s.illegal += ts.info.illegal;
+    s.filtered += ts.info.filtered;
+    s.ret += ts.reward;
+    if (recorder) recorder->step(env, ts);
+    if (ctl && ctl->log) ctl->log->push_back(a);
+    obs = *ts.obs;
+    state = ts.state;
+    if (ctl && ctl->step_counter && ++*ctl->step_counter == ctl->kill_after_steps) ::raise(SIGKILL);
+  };
+  bool done = false;
+  if (resumed)
+    for (const EnvAction& a : *ctl->replay) {
+      ts = env.step(a);
+      // The checkpoint was taken between steps, so no replayed step may end the episode.
+      if (ts.terminated || ts.truncated)
+        throw std::runtime_error("resume: the replayed episode ended at step " + std::to_string(ts.info.steps) +
+                                 " before the checkpoint's " + std::to_string(ctl->replay->size()) +
+                                 " steps (the env is not deterministic, or the world files changed)");
+      account(a);
+    }
+  EnvAction ea;
+  while (!done) {
+    if (ctl && ctl->stop && *ctl->stop) {
+      ctl->interrupted = true;
+      break;
+    }
+    const agent::Observation o = view(obs, state);
+    agent::Action a;
+    if (mode == EpisodeMode::Demo) {
+      if (!env.expert_action(ea)) break;
+      a = to_agent(ea);
+    } else {
+      // The learner is told the action it proposed: the filter is part of the dynamics it
+      // learns, so a critic is never asked to extrapolate to proposals it saw replaced.
+      a = learner.act(o, mode == EpisodeMode::Train);
+      to_env(a, ea);
+    }
+    ts = env.step(ea);
+    if (learn) learner.observe(o, a, ts.reward, view(*ts.obs, ts.state), ts.terminated, ts.truncated);
+    done = ts.terminated || ts.truncated;
+    if (done) s.outcome = ts.info.outcome;
+    account(ea);
+  }
+  s.steps = ts.info.steps;
+  s.path_m = ts.info.path_m;
+  s.time_s = ts.info.time_s;
+  if (mode == EpisodeMode::Train && !(ctl && ctl->interrupted)) learner.end_episode({s.success(), s.ret, s.steps});
+  return s;
+}
+
+EvalSummary evaluate(Env& env, agent::Learner& learner, int episodes, std::uint64_t seed, const RunConfig& cfg,
+                     const std::string& record_dir, int record, EpisodeControl* ctl) {
+  RLNAV_CHECK(episodes > 0);
+  EvalSummary s;
+  s.episodes = episodes;
+  const std::uint64_t base = derive_seed(seed, "test");
+  std::optional<Recorder> rec;
+  if (!record_dir.empty() && record > 0) {
+    rec.emplace(make_recorder(cfg));
+    fs::create_directories(record_dir);
+  }
+  double path = 0, time = 0, spl_sum = 0;
+  for (int i = 0; i < episodes; ++i) {
+    const bool keep = rec && i < record;
+    const EpisodeStats e = run_episode(env, learner, EpisodeMode::Eval, base + static_cast<std::uint64_t>(i),
+                                       keep ? &*rec : nullptr, i, "eval", ctl);
+    if (ctl && ctl->interrupted) {
+      s.interrupted = true;
+      return s;
+    }
+    if (keep) {
+      save_record((fs::path(record_dir) / RunDir::test_recording_name(i)).string(), rec->record());
+    }
+    s.steps += e.steps;
+    switch (e.outcome) {
+      case Outcome::Goal:
+        ++s.successes;
+        path += e.path_m;
+        time += e.time_s;
+        break;
+      case Outcome::Wall: ++s.wall; break;
+      case Outcome::Obstacle: ++s.obstacle; break;
+      case Outcome::TimeLimit: ++s.time_limit; break;
+      case Outcome::Diverged: ++s.diverged; break;
+      case Outcome::None: break;
+    }
+    spl_sum += spl(e.success(), env.reference_length_m(), e.path_m);
+  }
+  s.success_rate = s.rate(s.successes);
+  s.wall_rate = s.rate(s.wall);
+  s.obstacle_rate = s.rate(s.obstacle);
+  s.time_limit_rate = s.rate(s.time_limit);
+  s.diverged_rate = s.rate(s.diverged);
+  std::tie(s.success_lo, s.success_hi) = wilson_ci(s.successes, episodes);
+  s.spl = spl_sum / episodes;
+  s.mean_path_m = s.successes ? path / s.successes : std::nan("");
+  s.mean_time_to_goal_s = s.successes ? time / s.successes : std::nan("");
+  return s;
+}
+
+}  // namespace rlnav::exp

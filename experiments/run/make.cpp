@@ -1,0 +1,127 @@
+#include "experiments/run/make.hpp"
+
+#include <filesystem>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "core/fs.hpp"
+#include "core/rng.hpp"
+#include "experiments/run/checkpoint.hpp"
+#include "experiments/run/episode.hpp"
+#include "sim/env/checked_env.hpp"
+#include "sim/env/grid_env.hpp"
+#include "sim/env/robot_env.hpp"
+#include "sim/sensors/sensors.hpp"
+
+namespace rlnav::exp {
+
+namespace fs = std::filesystem;
+
+std::unique_ptr<CheckedEnv> make_env(const RunConfig& cfg) {
+  if (cfg.tier == Tier::Physics) {
+    std::vector<Scenario> sc;
+    for (const auto& w : cfg.worlds) sc.push_back(load_scenario(w));
+    return std::make_unique<CheckedEnv>(std::make_unique<RobotEnv>(std::move(sc), cfg.robot));
+  }
+  const auto world = load_world(cfg.world);
+  auto env = std::make_unique<GridEnv>(world, cfg.reward, cfg.tabular_state);
+  env->set_filter(cfg.prior.filter_illegal);
+  return std::make_unique<CheckedEnv>(std::move(env));
+}
+
+std::unique_ptr<agent::Learner> make_learner(const RunConfig& cfg, const EnvSpec& spec) {
+  const std::uint64_t seed = derive_seed(cfg.seed, "learner");
+  if (cfg.agent.is_tabular()) {
+    if (spec.num_states <= 0 || spec.num_actions <= 0)
+      throw InputError(cfg.file + ": key 'agent.type': " + cfg.agent.type + " needs a tabular env (the " + to_string(spec.tier) +
+                       " tier has none)");
+    // Sizes are checked before anything is allocated (README, "Limits").
+    if (spec.num_states * spec.num_actions > kMaxTabularEntries)
+      throw InputError(cfg.file + ": key 'env.tabular_state': " + std::to_string(spec.num_states) + " states x " +
+                       std::to_string(spec.num_actions) + " actions exceed the Q-table limit of " +
+                       std::to_string(kMaxTabularEntries) + " entries (the moving obstacles' motion repeats only " +
+                       "after many steps; tabular_state: cell, or simpler speed ratios)");
+    return std::make_unique<agent::TabularLearner>(static_cast<int>(spec.num_states), spec.num_actions, cfg.agent.tabular, seed);
+  }
+  // The replay buffer holds s, a, r, s2 and flags per transition as floats (plus PER's tree).
+  const double floats = 2.0 * static_cast<double>(spec.observation.size()) + static_cast<double>(spec.action.size()) + 3.0;
+  const double bytes = static_cast<double>(cfg.agent.ddpg.buffer) * (floats * 4.0 + 16.0);
+  if (bytes > kMaxReplayBytes)
+    throw InputError(cfg.file + ": key 'agent.buffer': " + std::to_string(cfg.agent.ddpg.buffer) + " transitions of " +
+                     std::to_string(spec.observation.size()) + "-float observations take " +
+                     std::to_string(static_cast<long long>(bytes / (1 << 20))) + " MiB; the limit is " +
+                     std::to_string(static_cast<long long>(kMaxReplayBytes / (1 << 20))) + " MiB");
+  return agent::make_ddpg(spec.observation.size(), spec.action.size(), cfg.agent.ddpg, seed);
+}
+
+Recorder make_recorder(const RunConfig& cfg) {
+  // The grid tier has no sensors of its own: its scans are cast with the world file's lidar.
+  LidarConfig lc;
+  if (cfg.record.lidar && cfg.tier == Tier::Grid) lc = load_sensor_config(cfg.world).lidar;
+  return Recorder(cfg.record.lidar, lc);
+}
+
+LoadedRun load_checkpoint(const std::string& checkpoint, const std::vector<std::string>& worlds, bool random_pairs) {
+  const fs::path dir = fs::path(checkpoint).parent_path();
+  const std::string cfg_file = (dir / "config.resolved.yaml").string();
+  if (!input_exists(checkpoint)) throw InputError(checkpoint + ": checkpoint not found");
+  if (!input_exists(cfg_file))
+    throw InputError(checkpoint + ": no config.resolved.yaml beside it (a checkpoint is read with its run folder's config)");
+  LoadedRun r;
+  // --world replaces the run's worlds before its config is read, so a run folder copied from
+  // elsewhere, whose worlds are not at their old paths, still loads.
+  std::vector<std::string> sets;
+  if (!worlds.empty()) {
+    std::vector<std::string> abs;
+    for (const auto& w : worlds) {
+      if (!input_exists(w)) throw InputError("--world " + w + ": file not found");
+      abs.push_back(fs::absolute(w).lexically_normal().string());
+    }
+    YAML::Emitter one, list;
+    one << abs.front();
+    list << YAML::Flow << abs;
+    sets.push_back(std::string("world=") + one.c_str());
+    const YAML::Node n = YAML::Load(read_text_file(cfg_file));
+    if (n["env"] && n["env"]["worlds"]) sets.push_back(std::string("env.worlds=") + list.c_str());
+  }
+  r.cfg = load_run_config(cfg_file, sets);
+  if (!worlds.empty()) {
+    r.cfg.world = fs::absolute(worlds.front()).lexically_normal().string();
+    r.cfg.worlds.clear();
+    for (const auto& w : worlds) r.cfg.worlds.push_back(fs::absolute(w).lexically_normal().string());
+  }
+  if (random_pairs && r.cfg.tier != Tier::Physics)
+    throw InputError("--random-pairs: only for physics-tier runs (the grid tier has one start)");
+  // The world's start and goal unless asked for pairs, whatever the run trained on.
+  r.cfg.robot.starts.random = random_pairs;
+  r.env = make_env(r.cfg);
+  r.learner = make_learner(r.cfg, r.env->spec());
+  try {
+    if (is_full_checkpoint(checkpoint)) {
+      const Checkpoint c = read_checkpoint(checkpoint, true);
+      MemBuf mb(c.data.data() + c.learner_offset, c.data.size() - c.learner_offset);
+      std::istream in(&mb);
+      r.learner->load(in);  // the policy: the prefix of the training state
+    } else {
+      std::istringstream in(read_text_file(checkpoint, kMaxCheckpointBytes));
+      r.learner->load(in);
+    }
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::runtime_error& e) {
+    throw InputError(checkpoint + ": " + e.what());
+  }
+  return r;
+}
+
+EpisodeRecord greedy_episode(const std::string& checkpoint, const std::string& world_file, bool lidar) {
+  LoadedRun r = load_checkpoint(checkpoint, world_file.empty() ? std::vector<std::string>{} : std::vector<std::string>{world_file});
+  RunConfig rc = r.cfg;
+  rc.record.lidar = lidar;
+  Recorder recorder = make_recorder(rc);
+  run_episode(*r.env, *r.learner, EpisodeMode::Eval, derive_seed(r.cfg.seed, "eval"), &recorder, r.cfg.train.episodes,
+              "greedy");
+  return recorder.record();
+}
+
+}  // namespace rlnav::exp

@@ -1,0 +1,42 @@
+#pragma once
+// What a run config makes: its env, its learner, its recorder, and a run's checkpoint loaded
+// back with its folder's config (docs/run-folders.md#checkpoints).
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "agent/learner.hpp"
+#include "experiments/run/config.hpp"
+#include "experiments/run/recording.hpp"
+#include "sim/env/checked_env.hpp"
+
+namespace rlnav::exp {
+
+// The env a run config describes (grid or physics tier), built once and reset per episode,
+// behind the interface checks.
+std::unique_ptr<CheckedEnv> make_env(const RunConfig& cfg);
+// Limits checked before a learner allocates (docs/formats.md#limits).
+inline constexpr long long kMaxTabularEntries = 200'000'000;  // states x actions: 1.6 GB of Q-values
+inline constexpr double kMaxReplayBytes = 8.0 * (1ull << 30);  // the replay buffer
+// The learner for an env: tabular from its state and action counts, DDPG/TD3 from its boxes.
+std::unique_ptr<agent::Learner> make_learner(const RunConfig& cfg, const EnvSpec& spec);
+// The recorder of a run's episodes.
+Recorder make_recorder(const RunConfig& cfg);
+
+// A run's checkpoint with its folder's config: the env (on `worlds` instead of the run's when
+// given; the worlds' start and goal, or random start pairs when asked, whatever the run trained
+// on) and the learner with the checkpoint's state. InputError when they do not fit (the sizes
+// named).
+struct LoadedRun {
+  RunConfig cfg;
+  std::unique_ptr<CheckedEnv> env;
+  std::unique_ptr<agent::Learner> learner;
+};
+LoadedRun load_checkpoint(const std::string& checkpoint, const std::vector<std::string>& worlds = {},
+                          bool random_pairs = false);
+
+// One greedy episode of a run's checkpoint (its folder's config.resolved.yaml rebuilds the
+// learner), recorded; on `world_file` instead of the run's world when not empty.
+EpisodeRecord greedy_episode(const std::string& checkpoint, const std::string& world_file = {}, bool lidar = false);
+
+}  // namespace rlnav::exp

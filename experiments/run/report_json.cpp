@@ -1,0 +1,50 @@
+#include "experiments/run/report_json.hpp"
+
+#include <cmath>
+
+#include "sim/fusion/pipeline.hpp"
+#include "sim/sensors/sensors.hpp"
+
+namespace rlnav::exp {
+
+namespace {
+nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+}  // namespace
+
+nlohmann::json eval_report(const std::string& checkpoint, const RunConfig& cfg, bool random_pairs, std::uint64_t seed,
+                           const EvalSummary& s, double wall_time_s) {
+  nlohmann::json j;
+  j["checkpoint"] = checkpoint;
+  j["tier"] = to_string(cfg.tier);
+  j["worlds"] = cfg.worlds;
+  j["random_pairs"] = random_pairs;
+  j["seed"] = seed;
+  j.update(to_json(s));
+  j["wall_time_s"] = wall_time_s;
+  return j;
+}
+
+nlohmann::json sensor_reading(const SensorSuite& sensors, const PlanarPose& p, const Perception& perception) {
+  nlohmann::json j;
+  const LaserScan& s = sensors.lidar();
+  j["lidar"] = {{"angle_min", s.angle_min}, {"angle_max", s.angle_max}, {"angle_increment", s.angle_increment},
+                {"range_min", s.range_min}, {"range_max", s.range_max},
+                {"origin", {{"x", s.x}, {"y", s.y}, {"z", s.z}, {"yaw", s.yaw}}}};
+  j["lidar"]["ranges"] = nlohmann::json::array();
+  for (double r : s.ranges) j["lidar"]["ranges"].push_back(finite_or_null(r));
+  j["ultrasonic"] = nlohmann::json::array();
+  for (const RangeReading& r : sensors.ultrasonic())
+    j["ultrasonic"].push_back({{"frame", r.frame}, {"field_of_view", r.field_of_view}, {"min_range", r.min_range},
+                               {"max_range", r.max_range}, {"range", finite_or_null(r.range)},
+                               {"too_close", std::isinf(r.range) && r.range < 0}});
+  const ImuReading& m = sensors.imu();
+  j["imu"] = {{"angular_velocity", {m.angular_velocity.x(), m.angular_velocity.y(), m.angular_velocity.z()}},
+              {"linear_acceleration", {m.linear_acceleration.x(), m.linear_acceleration.y(), m.linear_acceleration.z()}}};
+  j["encoders"] = {{"left", sensors.encoders().left}, {"right", sensors.encoders().right},
+                   {"ticks_per_rev", sensors.encoders().ticks_per_rev}};
+  j["pose"] = {{"x", p.x}, {"y", p.y}, {"yaw", p.yaw}};
+  j["state"] = {{"names", perception.names()}, {"values", perception.state()}};
+  return j;
+}
+
+}  // namespace rlnav::exp

@@ -1,0 +1,14 @@
+#pragma once
+// A sweep's summaries (docs/sweeps.md#summaries): per trial and per configuration, with IQM and
+// stratified-bootstrap intervals, probability of improvement, curves and profiles.
+#include <string>
+
+namespace rlnav::exp {
+
+// Rebuilds trials.csv, summary.csv, curves.csv, profiles.csv and summary.md (and curves.png,
+// with a python3 that has matplotlib) from the trial folders (partial sweeps too).
+void summarize_sweep(const std::string& dir);
+// Per-trial state from the manifest and the folders, as a table on stdout.
+int sweep_status(const std::string& dir);
+
+}  // namespace rlnav::exp

@@ -1,0 +1,160 @@
+#include "experiments/run/config.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "core/error.hpp"
+#include "core/fs.hpp"
+#include "test_util.hpp"
+
+namespace rlnav::exp {
+
+static std::string paper(const std::string& f) { return test::source_dir() + "/experiments/paper/" + f; }
+
+static std::string error_of(const std::string& file, const std::vector<std::string>& sets) {
+  try {
+    load_run_config(file, sets);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(RunConfig, PaperConfigsParseWithThePapersParameters) {
+  const auto q = load_run_config(paper("grid_q_learning.yaml"));
+  EXPECT_EQ(q.agent.type, "q_learning");
+  EXPECT_DOUBLE_EQ(q.agent.tabular.alpha, 0.85);
+  EXPECT_DOUBLE_EQ(q.agent.tabular.gamma, 0.8);
+  EXPECT_DOUBLE_EQ(q.agent.tabular.epsilon.start, 0.2);
+  const auto d = load_run_config(paper("grid_dyna_q.yaml"));
+  EXPECT_EQ(d.agent.tabular.planning_steps, 25);
+  for (const char* f : {"grid_sarsa.yaml", "grid_ddpg.yaml", "grid_td3.yaml", "grid_improved_ddpg.yaml"})
+    EXPECT_NO_THROW(load_run_config(paper(f))) << f;
+  const auto imp = load_run_config(paper("grid_improved_ddpg.yaml"));
+  EXPECT_TRUE(imp.agent.ddpg.prioritized);
+  EXPECT_TRUE(imp.agent.ddpg.ou_noise);
+  EXPECT_EQ(imp.agent.ddpg.epsilon.kind, agent::EpsilonConfig::Kind::Adaptive);
+  EXPECT_TRUE(imp.prior.filter_illegal);
+  EXPECT_TRUE(imp.reward.shaping);
+  EXPECT_DOUBLE_EQ(imp.reward.shaping_gamma, imp.agent.ddpg.gamma);
+}
+
+TEST(RunConfig, OverridesAreTypedAndValidated) {
+  const auto c = load_run_config(paper("grid_q_learning.yaml"),
+                                 {"agent.alpha=0.5", "train.episodes=7", "reward.shaping=true", "seed=3"});
+  EXPECT_DOUBLE_EQ(c.agent.tabular.alpha, 0.5);
+  EXPECT_EQ(c.train.episodes, 7);
+  EXPECT_TRUE(c.reward.shaping);
+  EXPECT_EQ(c.seed, 3u);
+  EXPECT_NE(error_of(paper("grid_q_learning.yaml"), {"agent.alpha=abc"}).find("agent.alpha"), std::string::npos);
+  EXPECT_NE(error_of(paper("grid_q_learning.yaml"), {"agent.alpha=1.5"}).find("[0, 1]"), std::string::npos);
+  EXPECT_NE(error_of(paper("grid_q_learning.yaml"), {"agent.colour=red"}).find("unknown key 'agent.colour'"),
+            std::string::npos);
+  EXPECT_NE(error_of(paper("grid_q_learning.yaml"), {"noequals"}).find("key=value"), std::string::npos);
+  EXPECT_NE(error_of(paper("grid_q_learning.yaml"), {"train.episodes=0"}).find("train.episodes"), std::string::npos);
+  EXPECT_NE(error_of(paper("grid_q_learning.yaml"), {"agent.type=dqn"}).find("unknown agent"), std::string::npos);
+  EXPECT_NE(error_of(paper("grid_q_learning.yaml"), {"agent=3"}).find("mapping"), std::string::npos);
+  EXPECT_NE(error_of(paper("grid_improved_ddpg.yaml"), {"agent.noise.kind=pink"}).find("gaussian or ou"),
+            std::string::npos);
+  // A bad value from --set is reported as that override, not as a line of the file it is not on;
+  // the file's own keys keep their lines.
+  const std::string e = error_of(paper("grid_q_learning.yaml"), {"agent.alpha=0.5", "agent.gamma=abc"});
+  EXPECT_NE(e.find("--set agent.gamma=abc: key 'agent.gamma'"), std::string::npos) << e;
+  EXPECT_EQ(e.find(".yaml:1"), std::string::npos) << e;
+  const std::string n = error_of(paper("grid_improved_ddpg.yaml"), {"agent.noise={kind: pink}"});
+  EXPECT_NE(n.find("--set agent.noise={kind: pink}: key 'agent.noise.kind'"), std::string::npos) << n;
+  EXPECT_NE(error_of(paper("grid_q_learning.yaml"), {"agent.colour=red"}).find("--set agent.colour=red"), std::string::npos);
+}
+
+// The physics filter's escape options: physics only, in range, and never a silent no-op.
+TEST(RunConfig, FilterLeadAndReverseArePhysicsOptions) {
+  const auto c = load_run_config(paper("physics_improved_ddpg.yaml"), {"prior.filter_lead_s=0.5", "prior.filter_reverse=true"});
+  EXPECT_DOUBLE_EQ(c.robot.safety.lead_s, 0.5);
+  EXPECT_TRUE(c.robot.filter_reverse);
+  EXPECT_NE(error_of(paper("grid_improved_ddpg.yaml"), {"prior.filter_reverse=true"}).find("only for the physics tier"),
+            std::string::npos);
+  EXPECT_NE(error_of(paper("physics_improved_ddpg.yaml"), {"prior.filter_lead_s=-1"}).find("prior.filter_lead_s"),
+            std::string::npos);
+  EXPECT_NE(error_of(paper("physics_improved_ddpg.yaml"), {"env.reverse=true", "prior.filter_reverse=true"})
+                .find("already reverses"),
+            std::string::npos);
+}
+
+// Seeds cover 0..2^64-1 exactly (a signed parse used to stop at 2^63-1 and fold every larger
+// seed into one); anything else is refused.
+TEST(RunConfig, SeedsUseTheWholeUint64Range) {
+  for (const char* s : {"9223372036854775807", "9223372036854775808", "9223372036854775809", "18446744073709551615"})
+    EXPECT_EQ(load_run_config(paper("grid_q_learning.yaml"), {std::string("seed=") + s}).seed, std::stoull(s)) << s;
+  for (const char* s : {"18446744073709551616", "-1", "1.5", "0x10", "[1]"})
+    EXPECT_NE(error_of(paper("grid_q_learning.yaml"), {std::string("seed=") + s}).find("0..18446744073709551615"),
+              std::string::npos)
+        << s;
+}
+
+TEST(RunConfig, MissingWorldAndBadFile) {
+  const auto d = test::temp_dir();
+  const std::string f = test::write(d / "c.yaml", "world: nowhere.yaml\nagent: {type: q_learning, epsilon: {value: 0.1}}\ntrain: {}\n");
+  EXPECT_NE(error_of(f, {}).find("nowhere.yaml"), std::string::npos);
+  const std::string g = test::write(d / "g.yaml", "world: [unclosed\n");
+  EXPECT_NE(error_of(g, {}).find("g.yaml"), std::string::npos);
+  EXPECT_NE(error_of((d / "absent.yaml").string(), {}).find("absent.yaml"), std::string::npos);
+}
+
+// fuzz_config's finding (tests/fuzz/regressions/config_long_world_path): a world path over the
+// file system's name limit was filesystem_error (exit 1); now the key and the reason are named.
+TEST(RunConfig, AWorldPathTheSystemCannotLookUpNamesTheKey) {
+  const auto d = test::temp_dir();
+  const std::string f = test::write(d / "c.yaml", "world: " + std::string(300, 'w') + ".yaml\nagent: {type: q_learning}\n");
+  const std::string e = error_of(f, {});
+  EXPECT_NE(e.find("world"), std::string::npos) << e;
+  EXPECT_NE(e.find("File name too long"), std::string::npos) << e;
+  const std::string found = read_text_file(test::source_dir() + "/tests/fuzz/regressions/config_long_world_path");
+  const auto k = found.find("\n%%\n");
+  ASSERT_NE(k, std::string::npos);
+  const std::string g = test::write(d / "found.yaml", found.substr(k + 4));
+  EXPECT_THROW(load_run_config(g, {found.substr(0, k)}), InputError);
+}
+
+// config.resolved.yaml is written from the structs: reading it back gives the same config, for
+// every shipped config and for values that need all 17 digits.
+TEST(RunConfig, ResolvedYamlRoundTripsEveryShippedConfig) {
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(test::source_dir() + "/experiments/paper")) {
+    if (e.path().extension() != ".yaml") continue;
+    for (const std::vector<std::string>& sets : {std::vector<std::string>{}, std::vector<std::string>{"seed=7"}}) {
+      const RunConfig c = load_run_config(e.path().string(), sets);
+      const std::string text = canonical_yaml(c);
+      const auto d = test::temp_dir();
+      const RunConfig back = load_run_config(test::write(d / "resolved.yaml", text));
+      EXPECT_EQ(canonical_yaml(back), text) << e.path();
+      EXPECT_EQ(back.seed, c.seed);
+      EXPECT_EQ(back.agent.ddpg.actor_lr, c.agent.ddpg.actor_lr);
+      EXPECT_EQ(back.robot.task.shaping_scale, c.robot.task.shaping_scale);
+      EXPECT_EQ(back.worlds, c.worlds);
+      ++n;
+    }
+  }
+  EXPECT_GE(n, 20);
+  const RunConfig c = load_run_config(paper("grid_improved_ddpg.yaml"), {"agent.actor_lr=0.1", "agent.tau=0.30000000000000004"});
+  const auto d = test::temp_dir();
+  const RunConfig back = load_run_config(test::write(d / "r.yaml", canonical_yaml(c)));
+  EXPECT_EQ(back.agent.ddpg.actor_lr, 0.1);
+  EXPECT_EQ(back.agent.ddpg.tau, 0.30000000000000004);
+  // Defaults the user never wrote are spelled out.
+  const std::string text = canonical_yaml(load_run_config(paper("grid_q_learning.yaml")));
+  for (const char* k : {"checkpoint_every:", "stats_every:", "tabular_state:", "shaping_scale:", "lidar:"})
+    EXPECT_NE(text.find(k), std::string::npos) << k;
+}
+
+TEST(RunConfig, DiffNamesChangedAddedAndRemovedKeys) {
+  const auto d = config_diff("a: 1\nb: {c: 2, d: 3}\n", "a: 1\nb: {c: 5}\ne: [1]\n");
+  ASSERT_EQ(d.size(), 3u);
+  EXPECT_EQ(d[0], "b.c: 2 -> 5");
+  EXPECT_EQ(d[1], "b.d: 3 -> (absent)");
+  EXPECT_EQ(d[2], "e[0]: (absent) -> 1");
+  EXPECT_TRUE(is_operational_key("train.checkpoint_every"));
+  EXPECT_FALSE(is_operational_key("train.episodes"));
+}
+
+}  // namespace rlnav::exp
