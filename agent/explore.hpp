@@ -13,7 +13,7 @@ struct EpsilonConfig {
   double start = 0.2;          // fixed value, or the linear schedule's first value
   double end = 0.02;           // linear: the value after decay_episodes
   int decay_episodes = 200;    // linear
-  // Adaptive (README, "Adaptive epsilon"): eps = max - (max - min) * S, where S is an exponential
+  // Adaptive (docs/learners.md#adaptive-epsilon): eps = max - (max - min) * S, where S is an exponential
   // moving average of training-episode success with rate adapt_rate. Exploration falls as the
   // agent learns and rises again when success drops.
   double min = 0.02;

@@ -1,5 +1,5 @@
 #pragma once
-// What every learner sees: plain observations and actions, never a sim type (README, "Layers").
+// What every learner sees: plain observations and actions, never a sim type (docs/architecture.md).
 #include <Eigen/Core>
 #include <iosfwd>
 #include <string>

@@ -1,5 +1,5 @@
 #pragma once
-// Error kinds that map to the CLI's exit status (README, "Exit status").
+// Error kinds that map to the CLI's exit status (docs/cli.md#exit-status).
 #include <stdexcept>
 #include <string>
 

@@ -5,8 +5,8 @@
 
 namespace rlnav {
 
-// The largest input file read whole (maps, worlds, configs, URDFs, recordings, meshes; README,
-// "Limits"). Checkpoints, which rlnav writes itself, may be larger (kMaxCheckpointBytes).
+// The largest input file read whole (maps, worlds, configs, URDFs, recordings, meshes;
+// docs/formats.md#limits). Checkpoints, which rlnav writes itself, may be larger (kMaxCheckpointBytes).
 inline constexpr std::uint64_t kMaxInputBytes = 256ull << 20;
 inline constexpr std::uint64_t kMaxCheckpointBytes = 64ull << 30;
 

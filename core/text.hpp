@@ -8,7 +8,7 @@ namespace rlnav {
 // The shortest of %.6g, %.10g, %.15g, %.16g, %.17g that reads back as v.
 std::string shortest_text(double v);
 
-// Missing values, one spelling per format (README, "Results files"): an empty CSV field, JSON null
+// Missing values, one spelling per format (docs/formats.md#run-results): an empty CSV field, JSON null
 // (at the caller), "-" in Markdown. These print a finite v with printf's `format`, else that.
 std::string csv_number(double v, const char* format = "%.9g");
 std::string md_number(double v, const char* format = "%.3f");

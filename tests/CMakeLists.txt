@@ -11,7 +11,7 @@ function(rlnav_test path)
   target_compile_definitions(${name} PRIVATE RLNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              RLNAV_BINARY_DIR="${CMAKE_BINARY_DIR}")
   # The label is the folder, dotted (sim.sensors, experiments.paper); ctest -L takes a regex, so
-  # `ctest -L '^sim'` runs every sim test (README, "Checks"). A LABEL argument is appended.
+  # `ctest -L '^sim'` runs every sim test (docs/testing.md#checks). A LABEL argument is appended.
   get_filename_component(dir ${path} DIRECTORY)
   string(REPLACE "/" "." label ${dir})
   if(T_LABEL)
@@ -57,6 +57,12 @@ rlnav_test(agent/nn_test rlnav::agent)
 rlnav_test(agent/replay_test rlnav::agent)
 rlnav_test(agent/ddpg_test rlnav::agent)
 rlnav_test(experiments/run/config_test rlnav::run)
+rlnav_test(experiments/run/results_test rlnav::run)
+rlnav_test(experiments/run/run_dir_test rlnav::run)
+rlnav_test(experiments/run/loop_state_test rlnav::run)
+rlnav_test(experiments/run/episode_test rlnav::run)
+rlnav_test(experiments/run/make_test rlnav::run)
+rlnav_test(experiments/run/report_json_test rlnav::run)
 rlnav_test(experiments/run/metrics_test rlnav::run)
 rlnav_test(experiments/run/checkpoint_test rlnav::run)
 rlnav_test(experiments/run/soak_test rlnav::run)
@@ -64,6 +70,11 @@ rlnav_test(experiments/run/trainer_test rlnav::run)
 rlnav_test(experiments/run/stats_test rlnav::run)
 rlnav_test(experiments/run/progress_test rlnav::run)
 rlnav_test(experiments/run/recording_test rlnav::run)
+rlnav_test(experiments/study/jobs_test rlnav::study)
+rlnav_test(experiments/study/spec_test rlnav::study)
+rlnav_test(experiments/study/manifest_test rlnav::study)
+rlnav_test(experiments/study/slurm_test rlnav::study)
+rlnav_test(experiments/study/summary_test rlnav::study)
 rlnav_test(experiments/study/sweep_test rlnav::study)
 add_dependencies(experiments_study_sweep_test rlnav)
 # The layering of the tree and the docs anchors the code names (no library: files only).
@@ -78,7 +89,9 @@ if(RLNAV_RENDER)
   rlnav_test(sim/render/video_test rlnav::render)
   rlnav_test(experiments/media/frames_test rlnav::media)
   rlnav_test(experiments/media/film_test rlnav::media)
+  rlnav_test(experiments/paper/comparison_test rlnav::paper)
   rlnav_test(experiments/paper/reproduce_grid_test rlnav::paper)
+  rlnav_test(experiments/paper/reproduce_physics_test rlnav::paper)
   # Learning on the paper's world with the shipped configs: seconds in Release, far longer under
   # the sanitizers, which skip the label "slow".
   rlnav_test(experiments/paper/paper_configs_test rlnav::paper LABEL slow)
@@ -86,7 +99,7 @@ if(RLNAV_RENDER)
   add_dependencies(tools_cli_test rlnav)
 endif()
 
-# The Python module (README, "Python"), with Debian's interpreter and pytest.
+# The Python module (docs/python.md), with Debian's interpreter and pytest.
 if(RLNAV_BUILD_PYTHON)
   add_test(NAME python_rlnav COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(python_rlnav PROPERTIES TIMEOUT 600 LABELS python

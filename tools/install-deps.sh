@@ -1,5 +1,5 @@
 #!/bin/sh
-# Installs the Debian 12 packages rlnav needs, if any are missing (README, "Quick start").
+# Installs the Debian 12 packages rlnav needs, if any are missing (README.md#quick-start).
 set -eu
 PKGS="cmake make g++ pkg-config git libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev \
 libgtest-dev libgmock-dev libbenchmark-dev libbullet-dev liburdfdom-dev libassimp-dev libosmesa6-dev \

@@ -16,7 +16,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 
 def num(text):
-    """A CSV field: empty means missing (README, "Results files")."""
+    """A CSV field: empty means missing (docs/formats.md#run-results)."""
     return float(text) if text else float("nan")
 
 

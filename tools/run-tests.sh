@@ -12,6 +12,11 @@ cmake --build build -j2
 ctest --test-dir build -j2 --output-on-failure
 # The sweep's Slurm backend on a real single-node cluster (installed and started by the script).
 sh tests/slurm/test_slurm.sh build
+# rlnav without rendering, as on a node without libOSMesa: run, eval, local and Slurm sweeps.
+cmake -S . -B build-norender -DCMAKE_BUILD_TYPE=Release -DRLNAV_WERROR=ON -DRLNAV_RENDER=OFF \
+  -DRLNAV_BUILD_TESTS=OFF -DRLNAV_BUILD_BENCH=OFF -DRLNAV_BUILD_PYTHON=OFF
+cmake --build build-norender -j2 --target rlnav
+sh tests/norender/test_norender.sh build-norender slurm
 sh tools/fuzz.sh configure
 cmake --build build-fuzz -j2
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \

@@ -1,6 +1,6 @@
 #!/bin/sh
 # A real single-node Slurm cluster on this machine, for the sweep's Slurm backend and its tests
-# (README, "Sweeps"): Debian's slurm-wlm and munge, slurmctld and slurmd on localhost, state
+# (docs/sweeps.md): Debian's slurm-wlm and munge, slurmctld and slurmd on localhost, state
 # under $RLNAV_SLURM_DIR (default /tmp/rlnav-slurm). Needs root (munge runs as its user).
 #   sh tools/slurm-local.sh start   installs what is missing, writes slurm.conf, starts the daemons, waits for the node
 #   sh tools/slurm-local.sh stop    stops them

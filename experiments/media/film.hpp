@@ -1,5 +1,5 @@
 #pragma once
-// Filming episodes (README, "Recordings and videos"): a recording through the renderer into an
+// Filming episodes (docs/formats.md#recordings): a recording through the renderer into an
 // H.264 MP4 and/or PNG frames.
 #include <string>
 

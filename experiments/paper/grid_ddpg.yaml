@@ -5,7 +5,7 @@ seed: 0
 agent:
   type: ddpg
   hidden: 64
-  actor_lr: 0.00003           # low rates: higher ones learn faster, then forget (seed sweep in README)
+  actor_lr: 0.00003           # low rates: higher ones learn faster, then forget (seed sweeps: docs/learners.md#hyperparameters)
   critic_lr: 0.0003
   gamma: 0.97
   tau: 0.01
@@ -13,7 +13,7 @@ agent:
   buffer: 100000
   warmup: 256
   updates_per_step: 1
-  action_l2: 0.1              # keeps the tanh actor out of saturation (README, "DDPG on the grid")
+  action_l2: 0.1              # keeps the tanh actor out of saturation (docs/learners.md#ddpg-on-the-grid)
   replay: {kind: uniform}
   noise: {kind: gaussian, sigma: 0.3}
   epsilon: {schedule: fixed, value: 0.0}

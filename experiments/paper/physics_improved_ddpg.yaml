@@ -1,5 +1,5 @@
 # The paper's improved DDPG on the physics tier: the Bullet Burger through its lidar, IMU,
-# ultrasonics, encoders and EKF (README, "The physics comparison"). DDPG + prioritized replay
+# ultrasonics, encoders and EKF (docs/results/physics.md). DDPG + prioritized replay
 # + OU noise + adaptive epsilon + a priori knowledge: the lidar-based illegal-action filter,
 # potential-based shaping from the geodesic distance, and pure-pursuit demonstrations along A*.
 world: ../../worlds/paper30.yaml
@@ -26,7 +26,7 @@ agent:
 reward: {goal: 10, collision: -10, progress: 0.0, time: -0.1, shaping: true, shaping_scale: 2.0}
 # The filter gives unmapped lidar points (the moving obstacle) 1 s of worst-case motion (0.11 m
 # at 0.11 m/s) and may back the robot out of their way; without (lead 0, forward only) the
-# obstacle pinned waiting policies against the barrier's tip (README, "The physics comparison").
+# obstacle pinned waiting policies against the barrier's tip (docs/results/physics.md).
 prior: {filter_illegal: true, filter_lead_s: 1.0, filter_reverse: true, demonstrations: 20}
 # keep_best: the policy of one episode is often not that of the next (greedy success flips between
 # evaluations): the run ends with the policy of its best test (20 episodes every 40, seeds apart

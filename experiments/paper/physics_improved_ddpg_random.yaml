@@ -1,5 +1,5 @@
-# The physics improved DDPG trained on random start/goal pairs of paper30 (README, "Held-out
-# worlds"): the same agent as physics_improved_ddpg.yaml, for generalisation to worlds no
+# The physics improved DDPG trained on random start/goal pairs of paper30
+# (docs/results/physics.md#held-out-worlds): the same agent as physics_improved_ddpg.yaml, for generalisation to worlds no
 # training run sees (worlds/heldout_*.yaml, evaluated with rlnav eval --world W --random-pairs).
 world: ../../worlds/paper30.yaml
 seed: 0
@@ -23,7 +23,7 @@ agent:
 reward: {goal: 10, collision: -10, progress: 0.0, time: -0.1, shaping: true, shaping_scale: 2.0}
 # The filter gives unmapped lidar points (the moving obstacle) 1 s of worst-case motion (0.11 m
 # at 0.11 m/s) and may back the robot out of their way; without (lead 0, forward only) the
-# obstacle pinned waiting policies against the barrier's tip (README, "The physics comparison").
+# obstacle pinned waiting policies against the barrier's tip (docs/results/physics.md).
 prior: {filter_illegal: true, filter_lead_s: 1.0, filter_reverse: true, demonstrations: 20}
 # keep_best: the policy of one episode is often not that of the next (greedy success flips between
 # evaluations): the run ends with the policy of its best test (20 episodes every 40, seeds apart

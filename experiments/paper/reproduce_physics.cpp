@@ -1,4 +1,4 @@
-// `rlnav reproduce physics` (README, "The physics comparison").
+// `rlnav reproduce physics` (docs/results/physics.md).
 #include <unistd.h>
 
 #include <chrono>

@@ -292,7 +292,7 @@ static RunConfig parse_config(YAML::Node node, const std::string& file, const Ya
   c.reward.shaping_gamma = c.agent.is_tabular() ? c.agent.tabular.gamma : c.agent.ddpg.gamma;
   // Physics: F = Phi(s') - Phi(s) (gamma_F = 1), exactly the geodesic progress term. With the
   // learner's gamma < 1 a 1500-step episode pays (1 - gamma) Phi(s) for every step spent anywhere
-  // but the start, which taught DDPG to stall (README, "The physics environment").
+  // but the start, which taught DDPG to stall (docs/environments.md#the-physics-tier).
   c.robot.task.shaping_gamma = 1.0;
   if (y.has("prior")) {
     const YamlReader p = y.child("prior");

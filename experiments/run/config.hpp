@@ -1,5 +1,5 @@
 #pragma once
-// Run configs (README, "Run configs"): one YAML file names the world, the agent, the reward and
+// Run configs (docs/formats.md#run-configs): one YAML file names the world, the agent, the reward and
 // the training budget. Parsed strictly; `--set key=value` overrides are applied before parsing.
 #include <yaml-cpp/yaml.h>
 
@@ -23,10 +23,10 @@ struct AgentConfig {
   bool is_tabular() const { return type == "q_learning" || type == "sarsa" || type == "dyna_q"; }
 };
 
-// The paper's a priori knowledge (README, "Improved DDPG"): each part a switch.
+// The paper's a priori knowledge (docs/learners.md#the-improved-ddpg): each part a switch.
 struct PriorConfig {
   bool filter_illegal = false;  // replace actions the static map says are illegal by the nearest legal one
-  double filter_horizon_s = 0.4;  // physics: the predicted arc's length (README, "The physics environment")
+  double filter_horizon_s = 0.4;  // physics: the predicted arc's length (docs/environments.md#the-physics-tier)
   double filter_lead_s = 0.0;     // physics: unmapped lidar points grow as if already moving this long
   bool filter_reverse = false;    // physics: replacements may reverse (forward-only action box)
   int demonstrations = 0;       // planner (A*) episodes fed to the learner before training

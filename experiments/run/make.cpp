@@ -35,7 +35,7 @@ std::unique_ptr<agent::Learner> make_learner(const RunConfig& cfg, const EnvSpec
     if (spec.num_states <= 0 || spec.num_actions <= 0)
       throw InputError(cfg.file + ": key 'agent.type': " + cfg.agent.type + " needs a tabular env (the " + to_string(spec.tier) +
                        " tier has none)");
-    // Sizes are checked before anything is allocated (README, "Limits").
+    // Sizes are checked before anything is allocated (docs/formats.md#limits).
     if (spec.num_states * spec.num_actions > kMaxTabularEntries)
       throw InputError(cfg.file + ": key 'env.tabular_state': " + std::to_string(spec.num_states) + " states x " +
                        std::to_string(spec.num_actions) + " actions exceed the Q-table limit of " +

@@ -1,5 +1,5 @@
 #pragma once
-// Soaks (README, "Soaks"): an environment driven by random actions through many episodes, with
+// Soaks (docs/testing.md#soaks): an environment driven by random actions through many episodes, with
 // resets, sensing and fusion, recordings off, and the process's resident memory read at the start,
 // after a warm-up and at the end, so a leak or an unbounded cache shows as growth.
 #include <cstdint>

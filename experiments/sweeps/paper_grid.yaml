@@ -1,6 +1,6 @@
 # The paper's grid comparison as a sweep: `rlnav reproduce paper` runs it (locally or with
 # --backend slurm) and writes the paper report; `rlnav sweep` runs it as any other sweep.
-# Each algorithm has the budget it needs (README, "The paper's comparison"): the tabular
+# Each algorithm has the budget it needs (docs/results/paper.md): the tabular
 # learners with the paper's parameters never converge, so theirs is 100x the paper's 200
 # episodes; the tuned baselines get about 3x the episodes they were measured to need; DDPG and
 # TD3, which never converge either, 5x.
@@ -37,7 +37,7 @@ variants:
     set: {train.episodes: 300}
     what: DDPG + prioritized replay + OU noise + adaptive epsilon + a priori knowledge
     panel: the paper's algorithms
-  # Tuned baselines: the same learners with settings chosen for this task (README: how).
+  # Tuned baselines: the same learners with settings chosen for this task (how: docs/results/paper.md#tuned-baselines).
   q_learning_tuned:
     config: ../paper/grid_q_learning.yaml
     set: {train.episodes: 10000, env.tabular_state: cell, agent.gamma: 0.99, agent.q_init: 1.0,

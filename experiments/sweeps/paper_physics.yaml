@@ -1,6 +1,6 @@
 # The physics-tier comparison as a sweep: `rlnav reproduce physics` runs it (locally or with
 # --backend slurm), then evaluates every final checkpoint on 100 episodes of the paper's start and
-# goal and on 100 random pairs and writes the report (README, "The physics comparison").
+# goal and on 100 random pairs and writes the report (docs/results/physics.md).
 seeds: {count: 5}
 variants:
   ddpg:

@@ -1,4 +1,4 @@
-# A physics-tier study (README, "Sweeps"): the improved DDPG's actor learning rate, 3 values x 3
+# A physics-tier study (docs/sweeps.md): the improved DDPG's actor learning rate, 3 values x 3
 # seeds, 40 episodes each; `rlnav sweep` runs it locally or with --backend slurm.
 configs: [../paper/physics_improved_ddpg.yaml]
 grid:

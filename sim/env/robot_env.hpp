@@ -1,5 +1,5 @@
 #pragma once
-// The physics tier's environment (README, "The physics environment"): the Bullet Burger driven
+// The physics tier's environment (docs/environments.md#the-physics-tier): the Bullet Burger driven
 // through its sensors and fusion, on the Env interface. It owns the order of everything at
 // reset (sim -> sensors -> perception -> task) and at each step (command -> physics substeps
 // with IMU sampling -> sensing -> fusion -> reward and termination).

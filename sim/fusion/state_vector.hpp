@@ -1,5 +1,5 @@
 #pragma once
-// The agent's state vector on the physics tier (README, "State vector"): named elements, each
+// The agent's state vector on the physics tier (docs/simulation.md#state-vector): named elements, each
 // normalised to about [-1, 1], built from the sensors and the pose estimate.
 #include <string>
 #include <vector>

@@ -1,5 +1,5 @@
 #pragma once
-// The physics tier's mutable state (README, "Physics tier"): a Bullet world built from an
+// The physics tier's mutable state (docs/simulation.md#physics): a Bullet world built from an
 // immutable World and RobotModel, rebuilt at every reset so that the same inputs give the same
 // trajectory bit for bit. Bullet stays behind this header (double-precision build).
 #include <Eigen/Geometry>
@@ -33,7 +33,7 @@ struct PhysicsOptions {
   // Chassis and ball caster: a ball caster rolls, so it drags little.
   double body_friction = 0.02;
   // At 50 Hz, 20 iterations keep the wheels' slip in turns as small as 6 did at 240 Hz (EKF test
-  // route: 0.07 m of drift in 10 m) for a third of the cost (README, "Physics tier").
+  // route: 0.07 m of drift in 10 m) for a third of the cost (docs/simulation.md#physics).
   int solver_iterations = 20;
   // The servo's velocity loop: an integral term on the wheel-speed error removes the steady lag
   // of Bullet's iterative motor constraint, as the XL430's velocity PI controller does.
@@ -47,7 +47,7 @@ struct PhysicsOptions {
 // The robot the physics tier drives in `world`: its `robot:` URDF, or `override_urdf` when given;
 // InputError when there is neither.
 // `--seconds` of a constant-command drive (rlnav drive, render --cmd) is bounded in work, not only
-// in simulated time: a fast physics rate makes each simulated second cost more (README, "Limits").
+// in simulated time: a fast physics rate makes each simulated second cost more (docs/formats.md#limits).
 inline constexpr long long kMaxDrivePhysicsSteps = 2'000'000;
 // InputError naming the option when `seconds` is not finite and positive or needs more physics steps.
 void check_drive_seconds(const World& world, double seconds, const std::string& option = "--seconds");

@@ -1,5 +1,5 @@
 #pragma once
-// Off-screen pictures of a world (README, "Rendering"): ground with a grid, walls extruded from
+// Off-screen pictures of a world (docs/simulation.md#rendering): ground with a grid, walls extruded from
 // the map's blocked cells (the physics tier's boxes), the robot from its URDF visuals (or a
 // token on the grid tier), moving obstacles, the goal, the trail and optionally the lidar.
 #include <memory>

@@ -37,7 +37,7 @@ Eigen::Vector3f TriMesh::max() const {
 
 namespace {
 
-// Limits (README, "Limits"): a robot part needs thousands of triangles, not millions.
+// Limits (docs/formats.md#limits): a robot part needs thousands of triangles, not millions.
 constexpr int kMaxNodeDepth = 64;                    // COLLADA nodes can instance themselves
 constexpr std::size_t kMaxMeshVertices = 4'000'000;  // after triangulation, all meshes of a file
 constexpr int kLoadTimeoutS = 10;  // assimp has importers that loop on bad input; RLNAV_MESH_TIMEOUT_S overrides

@@ -1,6 +1,6 @@
 #pragma once
 // Robot descriptions from URDF (urdfdom), validated beyond what urdfdom checks, with meshes
-// through assimp and package:// URIs resolved on a package path (README, "Robots").
+// through assimp and package:// URIs resolved on a package path (docs/simulation.md#robots).
 #include <Eigen/Geometry>
 #include <map>
 #include <memory>

@@ -1,5 +1,5 @@
 #pragma once
-// The robot's senses (README, "Sensors"): 2D lidar, IMU, ultrasonic rangers and wheel encoders,
+// The robot's senses (docs/simulation.md#sensors): 2D lidar, IMU, ultrasonic rangers and wheel encoders,
 // mounted at URDF frames, each with configurable noise drawn from its own seeded stream.
 #include <Eigen/Geometry>
 #include <array>

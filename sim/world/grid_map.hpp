@@ -1,5 +1,5 @@
 #pragma once
-// Occupancy grids from ASCII or ROS map_server files (README, "Map formats").
+// Occupancy grids from ASCII or ROS map_server files (docs/formats.md#maps).
 // Cell (x, y): x = column from the left, y = row from the bottom; the last text line / image row is y = 0.
 #include <algorithm>
 #include <cstdint>
@@ -51,7 +51,7 @@ struct GridMap {
   }
 };
 
-// Limits for every map (README, "Limits"): what a 2-D navigation study needs, and what keeps a
+// Limits for every map (docs/formats.md#limits): what a 2-D navigation study needs, and what keeps a
 // file from making the tool allocate without bound.
 inline constexpr long long kMaxMapSide = 16384;        // cells
 inline constexpr long long kMaxMapCells = 50'000'000;  // width x height

@@ -1,5 +1,5 @@
 #pragma once
-// The immutable description of a world (README, "World files"): loaded and validated once,
+// The immutable description of a world (docs/formats.md#world-files): loaded and validated once,
 // then shared read-only by every environment built on it.
 #include <memory>
 #include <string>
@@ -31,7 +31,7 @@ struct World {
   std::string robot;               // resolved URDF path, empty when none
   // Physics tier: fixed physics step and control step, the latter a whole number of the former.
   // 50 Hz with 20 solver iterations: the Burger drives as at 240 Hz with 6 (distances within
-  // 0.5%, the same slip in turns) at a third of the cost (README, "Physics tier").
+  // 0.5%, the same slip in turns) at a third of the cost (docs/simulation.md#physics).
   double physics_dt = 1.0 / 50.0;  // seconds
   double control_dt = 0.1;          // seconds
   int substeps = 5;                 // control_dt / physics_dt
@@ -41,7 +41,7 @@ struct World {
 };
 
 // An episode's length in control steps (grid max_steps; physics time_limit_s / control_dt): its
-// actions are kept for resume and its recording in memory (README, "Limits").
+// actions are kept for resume and its recording in memory (docs/formats.md#limits).
 inline constexpr long long kMaxEpisodeSteps = 1'000'000;
 
 std::shared_ptr<const World> load_world(const std::string& file);

@@ -1,6 +1,8 @@
 #include "core/fs.hpp"
 
 #include <gtest/gtest.h>
+
+#include <cstdlib>
 #include <sys/stat.h>
 
 #include "core/error.hpp"
@@ -116,6 +118,22 @@ TEST(Fs, PortablePathsResolveAgainstTheirFolderAndFallBackToTheAbsolutePath) {
   fs::remove(d / "a" / "w.yaml");
   EXPECT_EQ(resolve_portable("../../w.yaml", d / "b" / "runs" / "r", old_abs), (d / "b" / "w.yaml").string());
   EXPECT_EQ(resolve_portable("/x/./y.yaml", d, ""), "/x/y.yaml");
+}
+
+// Shipped files are found beside the running executable (an installed rlnav and the build tree
+// alike), or under $RLNAV_DATA_DIR when set.
+TEST(Fs, DataFilesAreFoundBesideTheExecutable) {
+  const char* was = std::getenv("RLNAV_DATA_DIR");
+  const std::string saved = was ? was : "";
+  ::unsetenv("RLNAV_DATA_DIR");
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe");
+  EXPECT_EQ(data_file("tools/plot_sweep.py"), (exe.parent_path().parent_path() / "share/rlnav/tools/plot_sweep.py").string());
+  // In the build tree share/rlnav links the source tree's files.
+  EXPECT_TRUE(std::filesystem::exists(data_file("experiments/sweeps/paper_grid.yaml")));
+  ::setenv("RLNAV_DATA_DIR", "/opt/x", 1);
+  EXPECT_EQ(data_file("tools/a.py"), "/opt/x/tools/a.py");
+  if (was) ::setenv("RLNAV_DATA_DIR", saved.c_str(), 1);
+  else ::unsetenv("RLNAV_DATA_DIR");
 }
 
 }  // namespace rlnav

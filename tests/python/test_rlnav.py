@@ -249,6 +249,7 @@ def test_run_load_run_and_eval(tmp_path):
     assert ep["episode"].dtype == np.int64 and list(ep["episode"]) == list(range(1, 16))
     assert ep["return"].dtype == np.float64
     assert r["summary"]["final_success"] == s["final_success"]
+    assert r["state"] == "finished"
     e = rlnav.eval(os.path.join(s["run_dir"], "checkpoint.bin"), episodes=3)
     assert e["episodes"] == 3 and 0 <= e["success_rate"] <= 1
     # The CLI's eval JSON and Python's dict: the same keys, and the same values but the wall time.

@@ -2,7 +2,7 @@
 # The sweep's Slurm backend on a real single-node cluster (tools/slurm-local.sh): a small sweep
 # through sbatch gives the same per-trial results as the local backend, and an array task
 # cancelled with scancel mid-run and resubmitted with --resume finishes with the same results.
-# Usage: sh tests/slurm/test_slurm.sh BUILD_DIR
+# Usage: sh tests/slurm/test_slurm.sh BUILD_DIR [quick]   (quick: the first comparison alone)
 set -eu
 cd "$(dirname "$0")/../.."
 SRC=$PWD
@@ -53,6 +53,11 @@ results "$W/slurm" > "$W/slurm.txt"
 cmp "$W/local.txt" "$W/slurm.txt" || fail "slurm and local results differ"
 cmp "$W/local/summary.csv" "$W/slurm/summary.csv" || fail "slurm and local summaries differ"
 echo "test_slurm: the Slurm sweep equals the local one"
+if [ "${2:-}" = quick ]; then
+  rm -rf "$W"
+  echo "test_slurm: passed (quick)"
+  exit 0
+fi
 
 # A task cancelled mid-run, then resubmitted with --resume.
 cat > "$W/long.yaml" <<SPEC

@@ -1,4 +1,4 @@
-// The rlnav binary end to end: exit codes and outputs (README, "Exit status").
+// The rlnav binary end to end: exit codes and outputs (docs/cli.md#exit-status).
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -1,4 +1,4 @@
-// rlnav_bench: speed of the hot paths (README, "Benchmarks"). Timings live here, never in tests.
+// rlnav_bench: speed of the hot paths (docs/results/benchmarks.md). Timings live here, never in tests.
 #include <benchmark/benchmark.h>
 
 #include <cmath>

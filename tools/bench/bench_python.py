@@ -1,4 +1,4 @@
-"""Python overhead and VectorEnv scaling (README, "Python"): grid steps from Python against the
+"""Python overhead and VectorEnv scaling (docs/python.md): grid steps from Python against the
 C++ BM_GridStep, and physics VectorEnv throughput with 1 and 2 threads.
 
     PYTHONPATH=build/python /usr/bin/python3 tools/bench/bench_python.py

@@ -1,4 +1,4 @@
-// rlnav._core: the C++ environments, sensors and runs for Python (README, "Python"). The
+// rlnav._core: the C++ environments, sensors and runs for Python (docs/python.md). The
 // Gymnasium-facing classes are in rlnav/__init__.py; this file keeps the GIL-free hot paths.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -514,6 +514,25 @@ PYBIND11_MODULE(_core, m) {
       .def("step", &CoreVectorEnv::step)
       .def("render", [](CoreVectorEnv& v, int i, int w, int h, const std::string& cam) { return v.env(i).render(w, h, cam); });
 
+  // The run folder's layout and state, from RunDir (the only code that knows it).
+  m.def(
+      "run_dir",
+      [](const std::string& dir) {
+        const exp::RunDir r(dir);
+        py::dict d;
+        const exp::RunDir::State st = r.state();
+        d["state"] = st == exp::RunDir::State::Finished ? "finished" : st == exp::RunDir::State::Started ? "started" : "empty";
+        d["config"] = r.config().string();
+        d["checkpoint"] = r.checkpoint().string();
+        d["summary"] = r.summary().string();
+        d["episodes"] = r.episodes().string();
+        d["train"] = r.train().string();
+        d["eval"] = r.evals().string();
+        d["recordings"] = r.recordings().string();
+        return d;
+      },
+      py::arg("dir"));
+
   m.def(
       "run",
       [](const std::string& config, const std::vector<std::string>& overrides, const std::string& out, bool quiet) {
@@ -526,7 +545,7 @@ PYBIND11_MODULE(_core, m) {
           py::gil_scoped_release nogil;
           r = exp::run_training(cfg, o);
         }
-        return r.dir;
+        return py::make_tuple(r.dir, exp::RunDir(r.dir).summary().string());
       },
       py::arg("config"), py::arg("overrides"), py::arg("out"), py::arg("quiet"));
 

@@ -1,4 +1,4 @@
-// rlnav: the command line (README, "CLI"). Exit status: 0 ok, 1 failure, 2 bad input, 3 no answer.
+// rlnav: the command line (docs/cli.md). Exit status: 0 ok, 1 failure, 2 bad input, 3 no answer.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
@@ -95,7 +95,7 @@ int main(int argc, char** argv) {
   evl->add_flag("--random-pairs", ea.random_pairs, "Random start/goal pairs (physics tier)");
   evl->add_option("--record", ea.record, "Record the first K episodes into RUN_DIR/eval_recordings/")
       ->check(CLI::Range(0, 1000000));
-  evl->add_flag("--json", ea.json, "Print JSON (keys in the README)");
+  evl->add_flag("--json", ea.json, "Print JSON (keys: docs/formats.md#eval-json)");
 
   cli::SoakArgs sk;
   auto* soak = app.add_subcommand("soak", "Random actions through many episodes; resident memory at start, after warm-up, at end");
@@ -125,7 +125,7 @@ int main(int argc, char** argv) {
 
   cli::SweepArgs sw;
   auto* swp = app.add_subcommand("sweep", "Run a parameter sweep (grid, variants, random search, seeds) of run configs");
-  swp->add_option("spec", sw.spec, "Sweep spec (YAML; README, \"Sweeps\")");
+  swp->add_option("spec", sw.spec, "Sweep spec (YAML; docs/sweeps.md)");
   swp->add_option("--backend", sw.backend, "local (a process pool) or slurm (one sbatch job array)")
       ->check(CLI::IsMember({"local", "slurm"}));
   swp->add_option("--time", sw.time, "slurm: --time of each array task (over the spec's slurm.time)");

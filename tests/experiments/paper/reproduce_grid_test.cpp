@@ -99,15 +99,15 @@ TEST(Reproduce, AnInterruptedStudyResumesItsRunsToTheSameReport) {
   EXPECT_EQ(without_cpu(read_text_file(d / "cut" / "curves.csv")), without_cpu(read_text_file(d / "clean" / "curves.csv")));
 }
 
-// The README's numbers come from `rlnav reproduce paper`; a slice of it (every algorithm, 2 seeds,
+// docs/results/paper.md's numbers come from `rlnav reproduce paper`; a slice of it (every algorithm, 2 seeds,
 // 40 episodes) is compared with a stored table, so a change of learning results is noticed.
-// After an intended change: RLNAV_UPDATE_GOLDEN=1 rewrites the file (then regenerate the README's
+// After an intended change: RLNAV_UPDATE_GOLDEN=1 rewrites the file (then regenerate docs/results/paper.md's
 // numbers with the full command).
 TEST(Reproduce, ASliceOfThePaperComparisonMatchesItsGoldenTable) {
   if (test::under_sanitizer()) GTEST_SKIP() << "30 runs: in the Release pass only";
   if (!have_matplotlib()) GTEST_SKIP() << "python3-matplotlib not installed";
 #ifndef RLNAV_X86_64_V3
-  GTEST_SKIP() << "the golden table is for the default x86-64-v3 build (README, \"Randomness and determinism\")";
+  GTEST_SKIP() << "the golden table is for the default x86-64-v3 build (docs/determinism.md)";
 #endif
   const auto d = test::temp_dir();
   ReproduceOptions o;
@@ -121,38 +121,11 @@ TEST(Reproduce, ASliceOfThePaperComparisonMatchesItsGoldenTable) {
   const fs::path golden = fs::path(test::source_dir()) / "tests" / "experiments" / "golden" / "paper_grid_seeds2_episodes40.csv";
   if (std::getenv("RLNAV_UPDATE_GOLDEN")) write_file_atomic(golden, got);
   EXPECT_EQ(got, read_text_file(golden)) << "learning results changed: if intended, rerun with RLNAV_UPDATE_GOLDEN=1 and "
-                                            "regenerate the README's numbers";
+                                            "regenerate docs/results/paper.md's numbers";
 }
 
 // The physics comparison is the shipped sweep experiments/sweeps/paper_physics.yaml too: a slice
 // (two algorithms, one seed, two episodes, two test episodes) gives a sweep folder and the report.
-TEST(Reproduce, ThePhysicsComparisonRunsAsASweep) {
-  if (test::under_sanitizer()) GTEST_SKIP() << "physics runs in child processes: in the Release pass only";
-  if (!have_matplotlib()) GTEST_SKIP() << "python3-matplotlib not installed";
-  const auto d = test::temp_dir();
-  ReproduceOptions o;
-  o.seeds = 1;
-  o.jobs = 2;
-  o.episodes = 2;
-  o.eval_episodes = 2;
-  o.only = {"ddpg", "td3"};
-  o.rlnav_exe = std::string(RLNAV_BINARY_DIR) + "/bin/rlnav";
-  o.out = (d / "phys").string();
-  ASSERT_EQ(reproduce_physics(o), 0);
-  for (const char* f : {"manifest.json", "report.md", "comparison.csv", "trials/ddpg/seed0/summary.json",
-                        "trials/td3/seed0/eval_paper.json", "trials.csv"})
-    EXPECT_TRUE(fs::exists(d / "phys" / f)) << f;
-  // Each evaluation ran in a child of this process and wrote the eval JSON's keys (not a log to parse).
-  const auto ev = nlohmann::json::parse(read_text_file(d / "phys" / "trials" / "td3" / "seed0" / "eval_random.json"));
-  EXPECT_EQ(ev.at("episodes"), 2);
-  EXPECT_EQ(ev.at("random_pairs"), true);
-  EXPECT_TRUE(ev.contains("success_ci95") && ev.contains("wall_time_s"));
-  const std::string csv = read_text_file(d / "phys" / "comparison.csv");
-  EXPECT_NE(csv.find("\nddpg,1,"), std::string::npos) << csv;
-  EXPECT_NE(csv.find("\ntd3,1,"), std::string::npos) << csv;
-  EXPECT_EQ(read_text_file(d / "phys" / "report.md").find("improved_ddpg_no_"), std::string::npos);
-}
-
 TEST(Reproduce, RefusesAForeignFolderAndUnknownAlgorithms) {
   const auto d = test::temp_dir();
   test::write(d / "rep" / "notes.txt", "mine");

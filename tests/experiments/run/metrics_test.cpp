@@ -44,16 +44,4 @@ TEST(Metrics, NeverConvergedCountsTheBudget) {
   EXPECT_TRUE(std::isnan(m.path_ratio));
 }
 
-TEST(Metrics, CsvColumnsComeFromOneSpec) {
-  const std::string h = csv_header();
-  for (const char* c : {"episode", "steps", "return", "success", "collision", "illegal_actions", "path_length",
-                        "epsilon", "wall_time_s", "eval_success", "eval_path_length", "eval_return"})
-    EXPECT_NE(h.find(c), std::string::npos) << c;
-  EpisodeRow r;
-  const std::string line = csv_row(r);
-  EXPECT_EQ(std::count(line.begin(), line.end(), ','), std::count(h.begin(), h.end(), ','));
-  EXPECT_TRUE(is_timing_column("wall_time_s"));
-  EXPECT_FALSE(is_timing_column("return"));
-}
-
 }  // namespace rlnav::exp

@@ -8,7 +8,7 @@ namespace rlnav::exp {
 
 static std::string paper(const std::string& f) { return test::source_dir() + "/experiments/paper/" + f; }
 
-// Short soaks of both tiers (the long ones are measured: README, "Soaks"): memory stays flat
+// Short soaks of both tiers (the long ones are measured: docs/testing.md#soaks): memory stays flat
 // after the warm-up; under the sanitizers, which keep freed memory quarantined, only that nothing
 // is reported.
 TEST(Soak, GridEpisodesKeepMemoryFlat) {

@@ -104,13 +104,13 @@ TEST(PoseEkf, NoiseOffReproducesGroundTruth) {
               r.odom_error, r.length);
   EXPECT_GT(r.length, 8.7);
   // Heading exact (the gyro); position within the physics tier's own wheel slip in turns, about
-  // 0.6% of the distance on this route (README, "Sensor fusion").
+  // 0.6% of the distance on this route (docs/simulation.md#fusion).
   EXPECT_LT(r.ekf_yaw_error, 1e-3);
   EXPECT_LT(r.ekf_error, 0.01 * r.length);
   EXPECT_LT(r.ekf_error, r.odom_error);
 }
 
-// README, "Sensor fusion": over the 9 m route with the default noise the EKF's final position
+// docs/simulation.md#fusion: over the 9 m route with the default noise the EKF's final position
 // error stays under 0.10 m (mean over seeds) and below raw odometry's.
 TEST(PoseEkf, NoiseOnBeatsRawOdometryOnTheKnownRoute) {
   double ekf = 0, odom = 0;

@@ -86,7 +86,7 @@ TEST(PhysicsSim, ArcsFollowTheUnicycleModel) {
 
 TEST(PhysicsSim, CommandsAboveTheLimitsAreClamped) {
   PhysicsSim sim(room(), burger());
-  // The servos' 61 rev/min bind first (README, "Drive"): 0.2108 m/s straight, 2.635 rad/s in place.
+  // The servos' 61 rev/min bind first (docs/simulation.md#drive): 0.2108 m/s straight, 2.635 rad/s in place.
   const double rim = 61.0 * 2 * std::numbers::pi / 60 * 0.033, spin = rim / 0.08;
   for (int i = 0; i < 10; ++i) sim.step(1.0, 0.0);
   EXPECT_NEAR(sim.drive().v(), rim, 1e-12);

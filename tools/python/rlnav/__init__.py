@@ -1,5 +1,5 @@
 """rlnav from Python: the grid and physics environments with the Gymnasium API, a vectorized
-env stepped in C++ threads, the sensors, and runs (README, "Python").
+env stepped in C++ threads, the sensors, and runs (docs/python.md).
 
     import rlnav
     env = rlnav.make("worlds/paper30.yaml", tier="physics")
@@ -180,9 +180,9 @@ class Env(_EnvBase):
         return self._core.render(width, height, camera)
 
     def sense(self):
-        """Every sensor's reading at the current state (physics tier): lidar (LaserScan fields,
-        ranges with +inf for no return), ultrasonic ranges, IMU, encoders, true pose and the
-        state vector with its names."""
+        """Every sensor's reading at the current state (physics tier), with the keys of
+        `rlnav sense --json` (docs/formats.md#sensor-json): lidar, ultrasonic, imu, encoders, the
+        true pose and the state vector; lists of numbers as float64 arrays, no return +inf."""
         return self._core.sense()
 
     def place(self, x, y, yaw=0.0):
@@ -256,8 +256,8 @@ def run(config, seed=None, overrides=None, out=None, quiet=True):
     sets = _overrides(overrides)
     if seed is not None:
         sets.append(f"seed={int(seed)}")
-    d = _core.run(_path(config), sets, _path(out), bool(quiet))
-    with open(os.path.join(d, "summary.json")) as f:
+    d, summary = _core.run(_path(config), sets, _path(out), bool(quiet))
+    with open(summary) as f:
         s = json.load(f)
     s["run_dir"] = d
     return s
@@ -279,11 +279,11 @@ def load_run(run_dir):
     """A run folder as {"episodes": {column: array}, "summary": dict, "config": text, and
     "train"/"eval" tables when present}; no pandas needed."""
     run_dir = os.fspath(run_dir)
-    if not os.path.isfile(os.path.join(run_dir, "episodes.csv")):
+    files = _core.run_dir(run_dir)  # the folder's layout, as the C++ RunDir knows it
+    if not os.path.isfile(files["episodes"]):
         raise InputError(f"{run_dir}: not a run folder (no episodes.csv)")
 
-    def table(name):
-        path = os.path.join(run_dir, name)
+    def table(path):
         if not os.path.isfile(path):
             return None
         with open(path, newline="") as f:
@@ -291,16 +291,16 @@ def load_run(run_dir):
         head, body = rows[0], rows[1:]
         return {h: _column([r[i] if i < len(r) else "" for r in body]) for i, h in enumerate(head)}
 
-    out = {"episodes": table("episodes.csv"), "train": table("train.csv"), "eval": table("eval.csv")}
-    summary = os.path.join(run_dir, "summary.json")
-    out["summary"] = json.load(open(summary)) if os.path.isfile(summary) else None
-    cfg = os.path.join(run_dir, "config.resolved.yaml")
-    out["config"] = open(cfg).read() if os.path.isfile(cfg) else None
+    out = {"episodes": table(files["episodes"]), "train": table(files["train"]), "eval": table(files["eval"])}
+    out["summary"] = json.load(open(files["summary"])) if os.path.isfile(files["summary"]) else None
+    out["config"] = open(files["config"]).read() if os.path.isfile(files["config"]) else None
+    out["state"] = files["state"]
     return out
 
 
 def eval(checkpoint, episodes=100, seed=0, worlds=None, random_pairs=False):  # noqa: A001 - as the CLI's
-    """Greedy episodes of a checkpoint on a fixed seeded test set, as `rlnav eval --json`."""
+    """Greedy episodes of a checkpoint on a fixed seeded test set: the keys and values of
+    `rlnav eval --json` (docs/formats.md#eval-json)."""
     ws = [] if worlds is None else [_path(w) for w in ([worlds] if isinstance(worlds, (str, os.PathLike)) else worlds)]
     return _core.eval(_path(checkpoint), ws, int(episodes), int(seed), bool(random_pairs))
 

@@ -19,7 +19,7 @@ agent:
   buffer: 100000
   warmup: 256
   updates_per_step: 1
-  action_l2: 0.1              # keeps the tanh actor out of saturation (README, "DDPG on the grid")
+  action_l2: 0.1              # keeps the tanh actor out of saturation (docs/learners.md#ddpg-on-the-grid)
   replay: {kind: prioritized, alpha: 0.6, beta0: 0.4, beta_steps: 20000, eps: 0.001}
   noise: {kind: ou, sigma: 0.3, theta: 0.15, mu: 0.0, dt: 1.0}
   epsilon: {schedule: adaptive, min: 0.0, max: 0.3, adapt_rate: 0.1}

@@ -17,7 +17,7 @@ agent:
   buffer: 100000
   warmup: 256
   updates_per_step: 1
-  action_l2: 0.1              # keeps the tanh actor out of saturation (README, "DDPG on the grid")
+  action_l2: 0.1              # keeps the tanh actor out of saturation (docs/learners.md#ddpg-on-the-grid)
   policy_noise: 0.2
   noise_clip: 0.5
   policy_delay: 2

@@ -4,7 +4,7 @@ train.episodes=3
 %%
 world: w.yaml
 # The paper's improved DDPG on the physics tier: the Bullet Burger through its lidar, IMU,
-# ultrasonics, encoders and EKF (README, "The physics comparison"). DDPG + prioritized replay
+# ultrasonics, encoders and EKF (docs/results/physics.md). DDPG + prioritized replay
 # + OU noise + adaptive epsilon + a priori knowledge: the lidar-based illegal-action filter,
 # potential-based shaping from the geodesic distance, and pure-pursuit demonstrations along A*.
 seed: 0

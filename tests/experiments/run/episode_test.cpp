@@ -1,0 +1,66 @@
+#include "experiments/run/episode.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "experiments/run/make.hpp"
+#include "test_util.hpp"
+
+namespace rlnav::exp {
+
+namespace {
+RunConfig maze_config(const std::string& agent) {
+  const auto d = test::temp_dir();
+  test::write(d / "maze.txt", "S.#....\n..#.##.\n..#..#.\n.....#G\n");
+  test::write(d / "maze.yaml", "map: maze.txt\ncell_size: 0.25\nmax_steps: 60\n");
+  return load_run_config(test::write(d / "c.yaml", "world: maze.yaml\nseed: 1\nagent:\n" + agent + "train: {episodes: 5}\n"));
+}
+}  // namespace
+
+TEST(Episode, SplIsSuccessWeightedByPathLength) {
+  EXPECT_DOUBLE_EQ(spl(true, 2.0, 4.0), 0.5);
+  EXPECT_DOUBLE_EQ(spl(true, 2.0, 1.5), 1.0);  // shorter than the reference still scores 1
+  EXPECT_DOUBLE_EQ(spl(false, 2.0, 2.0), 0.0);
+}
+
+TEST(Episode, StatsAddUpAndDemonstrationsFollowTheExpert) {
+  const RunConfig cfg = maze_config("  type: ddpg\n  hidden: 8\n  batch: 4\n  warmup: 4\n  buffer: 256\n");
+  auto env = make_env(cfg);
+  auto learner = make_learner(cfg, env->spec());
+  std::vector<EnvAction> log;
+  EpisodeControl ctl;
+  ctl.log = &log;
+  const EpisodeStats demo = run_episode(*env, *learner, EpisodeMode::Demo, 3, nullptr, 0, "demo", &ctl);
+  EXPECT_EQ(demo.outcome, Outcome::Goal);  // the A* expert reaches the goal
+  EXPECT_EQ(static_cast<int>(log.size()), demo.steps);
+  EXPECT_NEAR(demo.path_m, env->reference_length_m(), 1e-9);
+  // A replayed prefix reproduces the episode: the same seed and actions, the same end.
+  std::vector<EnvAction> prefix(log.begin(), log.begin() + 3);
+  EpisodeControl replay;
+  replay.replay = &prefix;
+  const EpisodeStats again = run_episode(*env, *learner, EpisodeMode::Demo, 3, nullptr, 0, "demo", &replay);
+  EXPECT_EQ(again.steps, demo.steps);
+  EXPECT_EQ(again.ret, demo.ret);
+}
+
+TEST(Episode, EvaluationCountsEveryOutcomeAndIsSeeded) {
+  const RunConfig cfg = maze_config("  type: q_learning\n  epsilon: {schedule: fixed, value: 0.1}\n");
+  auto env = make_env(cfg);
+  auto learner = make_learner(cfg, env->spec());
+  const EvalSummary a = evaluate(*env, *learner, 6, 9, cfg), b = evaluate(*env, *learner, 6, 9, cfg);
+  EXPECT_EQ(a.episodes, 6);
+  EXPECT_EQ(a.successes + a.wall + a.obstacle + a.time_limit + a.diverged, 6);
+  EXPECT_DOUBLE_EQ(a.success_rate + a.wall_rate + a.obstacle_rate + a.time_limit_rate + a.diverged_rate, 1.0);
+  EXPECT_LE(a.success_lo, a.success_rate);
+  EXPECT_GE(a.success_hi, a.success_rate);
+  EXPECT_EQ(a.steps, b.steps);
+  EXPECT_EQ(std::isnan(a.mean_path_m), a.successes == 0);
+  // Recorded test episodes are named for rlnav render.
+  const auto d = test::temp_dir();
+  evaluate(*env, *learner, 3, 9, cfg, (d / "rec").string(), 2);
+  EXPECT_TRUE(std::filesystem::exists(d / "rec" / "test_000001.json"));
+  EXPECT_FALSE(std::filesystem::exists(d / "rec" / "test_000002.json"));
+}
+
+}  // namespace rlnav::exp
