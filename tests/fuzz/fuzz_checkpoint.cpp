@@ -1,4 +1,4 @@
-// Checkpoints (experiments/checkpoint.*, the learners' load/load_state): the input is the payload,
+// Checkpoints (experiments/run/checkpoint.*, the learners' load/load_state): the input is the payload,
 // sealed with matching lengths and checksums so the fuzzer reaches the sections and the learner
 // state; read as `rlnav eval` does (the policy) and as a resume does (the whole training state)
 // for the learner the first byte picks.

@@ -1,4 +1,4 @@
-// Run configs with --set overrides (experiments/config.*): "key=value" lines, "%%", the config.
+// Run configs with --set overrides (experiments/run/config.*): "key=value" lines, "%%", the config.
 // Beside it: a small world `w.yaml` on an ASCII map.
 #include <sstream>
 #include <vector>

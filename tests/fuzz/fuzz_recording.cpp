@@ -1,4 +1,5 @@
-// Episode recordings (experiments/recording.*): load, then turn into frames as `render` does.
+// Episode recordings (experiments/run/recording.*, experiments/media/frames.*): load, then turn into frames as `render` does.
+#include "experiments/media/frames.hpp"
 #include "experiments/run/recording.hpp"
 #include "fuzz_util.hpp"
 

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "sim/robot/robot_model.hpp"
+#include "sim/world/grid_map.hpp"
 #include "test_util.hpp"
 
 namespace rlnav::test {
@@ -27,6 +28,17 @@ inline std::string room_text(int width, int height) {
     t += row + "\n";
   }
   return t;
+}
+
+// 10 x 5 cells of 0.5 m: a wall at x = 5 from y = 0 to 3 (a detour over its top).
+inline GridMap corridor() {
+  GridMap m;
+  m.width = 10;
+  m.height = 5;
+  m.resolution = 0.5;
+  m.cells.assign(50, Cell::Free);
+  for (int y = 0; y <= 3; ++y) m.cells[static_cast<std::size_t>(m.index({5, y}))] = Cell::Occupied;
+  return m;
 }
 
 // Distance from (x, y) along heading a to the boundary of the square [lo, hi]^2 seen from inside.

@@ -548,3 +548,29 @@ TEST(Cli, ResumeRefusesCorruptedCheckpointsAndBadArguments) {
 }
 
 }  // namespace
+
+// An installed rlnav finds what it ships beside itself (<prefix>/share/rlnav): `cmake --install`
+// into a temp prefix, then `reproduce paper` (a shipped sweep, its configs and worlds, the plot
+// script) run from / with no source tree named anywhere.
+TEST(Cli, AnInstalledRlnavWorksFromAnyFolder) {
+  if (std::system("/usr/bin/python3 -c 'import matplotlib' > /dev/null 2>&1") != 0 &&
+      std::system("python3 -c 'import matplotlib' > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "python3-matplotlib not installed";
+  const auto d = rlnav::test::temp_dir();
+  const std::string prefix = (d / "prefix").string();
+  const std::string install = "cmake --install " + std::string(RLNAV_BINARY_DIR) + " --prefix " + prefix + " > " +
+                              (d / "install.log").string() + " 2>&1";
+  ASSERT_EQ(std::system(install.c_str()), 0) << rlnav::test::read(d / "install.log");
+  for (const char* f : {"bin/rlnav", "share/rlnav/experiments/sweeps/paper_grid.yaml", "share/rlnav/experiments/paper/grid_q_learning.yaml",
+                        "share/rlnav/worlds/paper30.yaml", "share/rlnav/tools/plot_sweep.py",
+                        "share/rlnav/robots/turtlebot3_burger/turtlebot3_burger.urdf"})
+    EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(prefix) / f)) << f;
+  const std::string out = (d / "rep").string();
+  const std::string cmd = "cd / && env -u RLNAV_DATA_DIR " + prefix + "/bin/rlnav reproduce paper --only q_learning --seeds 1 "
+                          "--episodes 5 --jobs 1 --out " + out + " > " + (d / "rep.log").string() + " 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << rlnav::test::read(d / "rep.log");
+  EXPECT_TRUE(std::filesystem::exists(out + "/report.md"));
+  EXPECT_TRUE(std::filesystem::exists(out + "/curves.png"));  // the installed plot script ran
+  const std::string report = rlnav::test::read(out + "/report.md");
+  EXPECT_NE(report.find(prefix + "/share/rlnav/"), std::string::npos) << "the report names the installed spec";
+}

@@ -92,6 +92,23 @@ TEST(Layering, TheRunLibraryHasNoGlStudySuiteOrMedia) {
   EXPECT_GT(checked, 20);
 }
 
+// Shipped files are found beside the executable (core/fs.hpp, data_file), never through a path to
+// the source tree compiled into the libraries or the CLI (tests and benchmarks may name it).
+TEST(Layering, NoLibraryOrTheCliNamesTheSourceTree) {
+  int files = 0;
+  for (const char* top : {"core", "agent", "sim", "experiments", "tools/rlnav", "tools/python"})
+    for (const auto& e : fs::recursive_directory_iterator(kSrc / top)) {
+      const auto ext = e.path().extension();
+      if (ext != ".hpp" && ext != ".cpp" && ext != ".txt") continue;
+      ++files;
+      std::ifstream in(e.path());
+      std::string l;
+      for (int n = 1; std::getline(in, l); ++n)
+        EXPECT_EQ(l.find("RLNAV_SOURCE_DIR"), std::string::npos) << fs::relative(e.path(), kSrc).string() << ":" << n;
+    }
+  EXPECT_GT(files, 100);
+}
+
 TEST(Layering, TheCheckSeesAViolation) {
   // The rule itself, on made-up paths: a run file that includes the study is refused.
   EXPECT_FALSE(allowed().at("experiments/run").count(layer_of("experiments/study/sweep.hpp")));

@@ -4,21 +4,10 @@
 
 #include <cmath>
 
+#include "sim/sim_test_util.hpp"
+
 namespace rlnav {
-namespace {
-
-// 10 x 5 cells of 0.5 m: a wall at x = 5 from y = 0 to 3 (a detour over its top).
-GridMap corridor() {
-  GridMap m;
-  m.width = 10;
-  m.height = 5;
-  m.resolution = 0.5;
-  m.cells.assign(50, Cell::Free);
-  for (int y = 0; y <= 3; ++y) m.cells[static_cast<std::size_t>(m.index({5, y}))] = Cell::Occupied;
-  return m;
-}
-
-}  // namespace
+using test::corridor;
 
 TEST(GeodesicField, IsTheRouteLengthInMetres) {
   const GridMap m = corridor();
