@@ -192,8 +192,19 @@ void write_file_atomic(const std::filesystem::path& path, const std::string& con
 
 DirLock::DirLock(const std::string& dir, const std::string& name, const std::string& what) {
   const std::string file = dir + "/" + name;
-  fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  file_ = file;
+  // Never through a symlink (it would write the pid into its target, outside the folder), and
+  // only a regular file.
+  fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW | O_NONBLOCK, 0644);
+  if (fd_ < 0 && errno == ELOOP)
+    throw InputError(file + ": the " + what + "'s lock file is a symbolic link; remove it (rlnav writes its own)");
   if (fd_ < 0) throw InputError(dir + ": cannot create the " + what + "'s lock file (" + std::strerror(errno) + ")");
+  struct stat st {};
+  if (::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd_);
+    fd_ = -1;
+    throw InputError(file + ": the " + what + "'s lock file is not a regular file; remove it");
+  }
   if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
     char b[32] = {};
     const ssize_t n = ::pread(fd_, b, sizeof b - 1, 0);
@@ -211,6 +222,13 @@ DirLock::DirLock(const std::string& dir, const std::string& name, const std::str
 
 DirLock::~DirLock() {
   if (fd_ >= 0) ::close(fd_);
+}
+
+void DirLock::remove() {
+  if (fd_ < 0) return;
+  ::unlink(file_.c_str());
+  ::close(fd_);
+  fd_ = -1;
 }
 
 }  // namespace rlnav

@@ -50,9 +50,12 @@ class DirLock {
   ~DirLock();
   DirLock(const DirLock&) = delete;
   DirLock& operator=(const DirLock&) = delete;
+  // Deletes the lock file and releases the lock (a finished folder keeps no lock file).
+  void remove();
 
  private:
   int fd_ = -1;
+  std::string file_;
 };
 
 }  // namespace rlnav

@@ -22,7 +22,8 @@ FilmResult film(const EpisodeRecord& r, const FilmOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   if (o.mp4.empty() && o.frames_dir.empty() && o.last_png.empty())
     throw InputError("nothing to write: give an MP4 file, a frames folder or both");
-  if (!input_exists(r.world)) throw InputError("the recording's world " + r.world + " is not there any more");
+  if (r.world.empty()) throw InputError("the recording names no world (key 'world' is empty); give --world");
+  if (!input_exists(r.world)) throw InputError("the recording's world " + r.world + " is not there any more; give --world");
   const auto world = load_world(r.world);
   std::shared_ptr<const RobotModel> robot;
   if (r.tier == Tier::Physics) {

@@ -17,6 +17,35 @@ namespace rlnav::exp {
 
 namespace fs = std::filesystem;
 
+EvalSummary pool(const std::vector<EvalSummary>& parts) {
+  EvalSummary s;
+  double spl_sum = 0, path = 0, time = 0;
+  for (const EvalSummary& p : parts) {
+    s.episodes += p.episodes;
+    s.successes += p.successes;
+    s.wall += p.wall;
+    s.obstacle += p.obstacle;
+    s.time_limit += p.time_limit;
+    s.diverged += p.diverged;
+    s.steps += p.steps;
+    spl_sum += p.spl * p.episodes;
+    if (p.successes > 0) {
+      path += p.mean_path_m * p.successes;
+      time += p.mean_time_to_goal_s * p.successes;
+    }
+  }
+  s.success_rate = s.rate(s.successes);
+  s.wall_rate = s.rate(s.wall);
+  s.obstacle_rate = s.rate(s.obstacle);
+  s.time_limit_rate = s.rate(s.time_limit);
+  s.diverged_rate = s.rate(s.diverged);
+  if (s.episodes > 0) std::tie(s.success_lo, s.success_hi) = wilson_ci(s.successes, s.episodes);
+  s.spl = s.episodes ? spl_sum / s.episodes : 0.0;
+  s.mean_path_m = s.successes ? path / s.successes : std::nan("");
+  s.mean_time_to_goal_s = s.successes ? time / s.successes : std::nan("");
+  return s;
+}
+
 double spl(bool success, double reference_m, double path_m) {
   return success ? reference_m / std::max(reference_m, path_m) : 0.0;
 }

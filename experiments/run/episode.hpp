@@ -53,6 +53,10 @@ EpisodeStats run_episode(Env& env, agent::Learner& learner, EpisodeMode mode, st
 EvalSummary evaluate(Env& env, agent::Learner& learner, int episodes, std::uint64_t seed, const RunConfig& cfg,
                      const std::string& record_dir = {}, int record = 0, EpisodeControl* ctl = nullptr);
 
+// Several evaluations as one: counts and steps added, rates and the Wilson interval of the
+// pooled counts, SPL averaged over every episode, path and time over every success.
+EvalSummary pool(const std::vector<EvalSummary>& parts);
+
 // Success weighted by path length (Anderson et al. 2018, "On Evaluation of Embodied Navigation Agents").
 double spl(bool success, double reference_m, double path_m);
 

@@ -2,6 +2,7 @@
 
 #include <sstream>
 
+#include "core/error.hpp"
 #include "core/serial.hpp"
 
 namespace rlnav::exp {
@@ -57,7 +58,10 @@ LoopState decode_loop(const std::string& s, const RunConfig& cfg) {
   get(i, L.demo_steps);
   get(i, L.test_steps);
   const auto nr = get<std::uint64_t>(i);
-  if (nr > static_cast<std::uint64_t>(cfg.train.episodes)) throw std::runtime_error("loop state has more rows than episodes");
+  if (nr > static_cast<std::uint64_t>(cfg.train.episodes))
+    // The config's budget is below what the run has done: the config's fault, not the checkpoint's.
+    throw InputError(cfg.file + ": key 'train.episodes': " + std::to_string(cfg.train.episodes) + " is fewer than the " +
+                     std::to_string(nr) + " episodes this run has done (a run is continued, never shortened)");
   for (std::uint64_t k = 0; k < nr; ++k) L.rows.push_back(get_row(i));
   L.best_policy = get_string(i, 1ull << 32);
   get(i, L.best_episode);

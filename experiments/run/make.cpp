@@ -1,5 +1,7 @@
 #include "experiments/run/make.hpp"
 
+#include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <sstream>
 
@@ -105,13 +107,53 @@ LoadedRun load_checkpoint(const std::string& checkpoint, const std::vector<std::
     } else {
       std::istringstream in(read_text_file(checkpoint, kMaxCheckpointBytes));
       r.learner->load(in);
+      // A policy-only file is the policy and nothing else.
+      if (in.peek() != std::char_traits<char>::eof()) throw InputError(checkpoint + ": trailing bytes after the policy");
     }
   } catch (const InputError&) {
     throw;
   } catch (const std::runtime_error& e) {
     throw InputError(checkpoint + ": " + e.what());
   }
+  try {
+    r.learner->check_finite();  // a NaN policy is refused, never evaluated or filmed
+  } catch (const std::runtime_error& e) {
+    throw InputError(checkpoint + ": the policy holds non-finite values (" + e.what() + ")");
+  }
   return r;
+}
+
+CheckpointEval evaluate_checkpoint(const std::string& checkpoint, const std::vector<std::string>& worlds, int episodes,
+                                   std::uint64_t seed, bool random_pairs, const std::string& record_dir, int record) {
+  const auto t0 = std::chrono::steady_clock::now();
+  CheckpointEval out;
+  std::vector<std::string> ws;
+  for (const auto& w : worlds) {
+    if (!input_exists(w)) throw InputError("--world " + w + ": file not found");
+    ws.push_back(fs::absolute(w).lexically_normal().string());
+  }
+  std::sort(ws.begin(), ws.end());
+  ws.erase(std::unique(ws.begin(), ws.end()), ws.end());
+  if (ws.size() <= 1) {
+    LoadedRun r = load_checkpoint(checkpoint, ws, random_pairs);
+    out.pooled = evaluate(*r.env, *r.learner, episodes, seed, r.cfg, record_dir, record);
+    if (!ws.empty()) out.worlds.emplace_back(ws.front(), out.pooled);
+    out.cfg = std::move(r.cfg);
+  } else {
+    std::vector<EvalSummary> parts;
+    for (std::size_t k = 0; k < ws.size(); ++k) {
+      LoadedRun r = load_checkpoint(checkpoint, {ws[k]}, random_pairs);
+      const std::string rec =
+          record_dir.empty() ? "" : (fs::path(record_dir) / (std::to_string(k) + "_" + fs::path(ws[k]).stem().string())).string();
+      parts.push_back(evaluate(*r.env, *r.learner, episodes, seed, r.cfg, rec, record));
+      out.worlds.emplace_back(ws[k], parts.back());
+      if (k == 0) out.cfg = std::move(r.cfg);
+    }
+    out.cfg.worlds = ws;
+    out.pooled = pool(parts);
+  }
+  out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
 }
 
 EpisodeRecord greedy_episode(const std::string& checkpoint, const std::string& world_file, bool lidar) {

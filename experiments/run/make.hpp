@@ -3,11 +3,13 @@
 // back with its folder's config (docs/run-folders.md#checkpoints).
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "agent/learner.hpp"
 #include "experiments/run/config.hpp"
 #include "experiments/run/recording.hpp"
+#include "experiments/run/results.hpp"
 #include "sim/env/checked_env.hpp"
 
 namespace rlnav::exp {
@@ -34,6 +36,19 @@ struct LoadedRun {
 };
 LoadedRun load_checkpoint(const std::string& checkpoint, const std::vector<std::string>& worlds = {},
                           bool random_pairs = false);
+
+// `rlnav eval` and Python's rlnav.eval: a checkpoint on its run's world, or on each of `worlds`
+// alone (sorted, so the order they are given in changes nothing), each with the same fixed test
+// set, and their pool. With record_dir, the first `record` episodes of each world are saved there
+// (several worlds: in one subfolder per world).
+struct CheckpointEval {
+  RunConfig cfg;                                            // the run's config (first world's)
+  EvalSummary pooled;                                       // every episode of every world
+  std::vector<std::pair<std::string, EvalSummary>> worlds;  // per world (absolute path), when given
+  double wall_time_s = 0;
+};
+CheckpointEval evaluate_checkpoint(const std::string& checkpoint, const std::vector<std::string>& worlds, int episodes,
+                                   std::uint64_t seed, bool random_pairs, const std::string& record_dir = {}, int record = 0);
 
 // One greedy episode of a run's checkpoint (its folder's config.resolved.yaml rebuilds the
 // learner), recorded; on `world_file` instead of the run's world when not empty.

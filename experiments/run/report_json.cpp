@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "experiments/run/make.hpp"
 #include "sim/fusion/pipeline.hpp"
 #include "sim/sensors/sensors.hpp"
 
@@ -21,6 +22,19 @@ nlohmann::json eval_report(const std::string& checkpoint, const RunConfig& cfg, 
   j["seed"] = seed;
   j.update(to_json(s));
   j["wall_time_s"] = wall_time_s;
+  return j;
+}
+
+nlohmann::json eval_report(const std::string& checkpoint, bool random_pairs, std::uint64_t seed, const CheckpointEval& e) {
+  nlohmann::json j = eval_report(checkpoint, e.cfg, random_pairs, seed, e.pooled, e.wall_time_s);
+  if (!e.worlds.empty()) {
+    j["per_world"] = nlohmann::json::array();
+    for (const auto& [w, s] : e.worlds) {
+      nlohmann::json x = to_json(s);
+      x["world"] = w;
+      j["per_world"].push_back(std::move(x));
+    }
+  }
   return j;
 }
 

@@ -21,6 +21,11 @@ namespace rlnav::exp {
 nlohmann::json eval_report(const std::string& checkpoint, const RunConfig& cfg, bool random_pairs, std::uint64_t seed,
                            const EvalSummary& s, double wall_time_s);
 
+// The same for a CheckpointEval: the pool's fields at the top, and with worlds given a
+// `per_world` list of {world, the summary's fields}.
+struct CheckpointEval;
+nlohmann::json eval_report(const std::string& checkpoint, bool random_pairs, std::uint64_t seed, const CheckpointEval& e);
+
 // `rlnav sense --json` and Python's Env.sense(): every sensor's reading, the true pose and the
 // state vector. Non-finite ranges are null (no return; a sonar's too_close says which).
 nlohmann::json sensor_reading(const SensorSuite& sensors, const PlanarPose& pose, const Perception& perception);

@@ -8,6 +8,7 @@
 #include <type_traits>
 
 #include "core/error.hpp"
+#include "core/fs.hpp"
 #include "core/serial.hpp"
 #include "core/text.hpp"
 
@@ -175,6 +176,7 @@ std::string csv_row(const EvalRow& r) {
 }
 
 std::vector<EpisodeRow> read_episodes(const std::string& file) {
+  require_regular_file(file);  // a FIFO or device would block or never end
   std::ifstream in(file);
   if (!in) throw std::runtime_error(file + ": cannot open");
   std::string line;

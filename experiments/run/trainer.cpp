@@ -114,6 +114,8 @@ class Trainer {
     try {
       L_ = decode_loop(c.sections.loop, cfg_);
       T_ = decode_times(c.sections.times);
+    } catch (const InputError&) {
+      throw;  // the config's (a lowered budget), named
     } catch (const std::runtime_error& e) {
       throw InputError(ck + ": " + e.what());
     }
@@ -151,6 +153,9 @@ class Trainer {
         std::ifstream csv(f);
         std::string head;
         std::getline(csv, head);
+        if (csv.eof() && csv_header().rfind(head, 0) == 0)
+          throw InputError(f.string() + ": cut short inside its header (" + std::to_string(size) +
+                           " bytes): the run folder was changed");
         if (head + "\n" != csv_header())
           throw InputError(f.string() + ": its columns are not this rlnav's (schema_version " + std::to_string(kResultsSchema) +
                            "): the run was started by another version; continue it with that one");
@@ -530,6 +535,7 @@ class Trainer {
     j["checkpoint_bytes"] = res_.checkpoint_bytes;
     j["checkpoint_write_s"] = res_.checkpoint_seconds;
     rd_.write_summary(j);
+    if (lock_) lock_->remove();  // a finished folder keeps no lock file
   }
 
   RunConfig cfg_;

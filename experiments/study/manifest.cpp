@@ -1,5 +1,6 @@
 #include "experiments/study/manifest.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <yaml-cpp/yaml.h>
 
@@ -60,22 +61,36 @@ Manifest read_manifest(const std::string& dir) {
   }
   if (j.value("format", "") != "rlnav-sweep-manifest") throw InputError(file + ": not a sweep manifest");
   Manifest m;
-  m.spec = j.value("spec", "");
-  m.spec_hash = std::stoull(j.value("spec_hash", "0"), nullptr, 16);
-  for (const auto& t : j["trials"]) {
-    Entry e;
-    e.t.id = t.at("id").get<int>();
-    e.t.group = t.at("group").get<std::string>();
-    e.t.config = t.at("config").get<std::string>();
-    e.t.overrides = t.at("overrides").get<std::vector<std::string>>();
-    e.t.seed = t.at("seed").get<std::uint64_t>();
-    e.t.dir = t.at("dir").get<std::string>();
-    e.t.panel = t.value("panel", "");
-    e.t.what = t.value("what", "");
-    if (!parse_trial_status(t.value("status", "pending"), e.status)) throw InputError(file + ": trial " + std::to_string(e.t.id) + ": unknown status");
-    e.attempts = t.value("attempts", 0);
-    e.exit_status = t.value("exit_status", -1);
-    m.entries.push_back(std::move(e));
+  try {
+    m.spec = j.value("spec", "");
+    m.spec_hash = std::stoull(j.value("spec_hash", "0"), nullptr, 16);
+    for (const auto& t : j["trials"]) {
+      Entry e;
+      const auto& id = t.at("id");
+      if (!id.is_number_integer() || id.get<long long>() != static_cast<long long>(m.entries.size()))
+        throw InputError(file + ": trial " + std::to_string(m.entries.size()) + ": key 'id': " + id.dump() +
+                         ", expected " + std::to_string(m.entries.size()));
+      e.t.id = id.get<int>();
+      e.t.group = t.at("group").get<std::string>();
+      e.t.config = t.at("config").get<std::string>();
+      e.t.overrides = t.at("overrides").get<std::vector<std::string>>();
+      e.t.seed = t.at("seed").get<std::uint64_t>();
+      e.t.dir = t.at("dir").get<std::string>();
+      // A trial's folder lies under the sweep's trials/ (status and summaries read what is named here).
+      const fs::path td = fs::path(e.t.dir).lexically_normal();
+      if (td.is_absolute() || td.begin() == td.end() || *td.begin() != "trials" || td.string().find("..") != std::string::npos)
+        throw InputError(file + ": trial " + std::to_string(e.t.id) + ": key 'dir': '" + e.t.dir + "' is not under trials/");
+      e.t.panel = t.value("panel", "");
+      e.t.what = t.value("what", "");
+      if (!parse_trial_status(t.value("status", "pending"), e.status)) throw InputError(file + ": trial " + std::to_string(e.t.id) + ": unknown status");
+      e.attempts = t.value("attempts", 0);
+      e.exit_status = t.value("exit_status", -1);
+      m.entries.push_back(std::move(e));
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(file + ": not a sweep manifest (" + e.what() + ")");
+  } catch (const std::logic_error& e) {  // stoull on a spec_hash that is not hex
+    throw InputError(file + ": key 'spec_hash': not a hash (" + e.what() + ")");
   }
   return m;
 }
@@ -146,6 +161,26 @@ TrialStatus trial_status(const std::string& dir, const Entry& e) {
   }
   if (st == RunDir::State::Started || e.status == TrialStatus::Interrupted) return TrialStatus::Interrupted;
   return TrialStatus::Pending;
+}
+
+Manifest refresh_manifest(const std::string& dir) {
+  Manifest m = read_manifest(dir);
+  bool changed = false;
+  for (Entry& e : m.entries) {
+    const nlohmann::json st = read_status(dir, e.t.id);
+    Entry was = e;
+    if (st.contains("attempts") && st["attempts"].is_number_integer()) e.attempts = std::max(e.attempts, st["attempts"].get<int>());
+    if (st.contains("exit_status") && st["exit_status"].is_number_integer()) e.exit_status = st["exit_status"].get<int>();
+    TrialStatus s = TrialStatus::Pending;
+    if (st.contains("status") && st["status"].is_string() && parse_trial_status(st["status"].get<std::string>(), s) &&
+        s == TrialStatus::Failed)
+      e.status = TrialStatus::Failed;
+    e.status = trial_status(dir, e);
+    if (e.status == TrialStatus::Done && e.exit_status < 0) e.exit_status = 0;
+    changed |= e.status != was.status || e.attempts != was.attempts || e.exit_status != was.exit_status;
+  }
+  if (changed) write_manifest(dir, m);
+  return m;
 }
 
 std::vector<Trial> read_sweep_trials(const std::string& dir) {

@@ -44,6 +44,11 @@ nlohmann::json read_status(const std::string& dir, int id);
 // status file's word.
 TrialStatus trial_status(const std::string& dir, const Entry& e);
 
+// The manifest brought up to date with what the Slurm tasks recorded (status/ID.json: attempts,
+// status, exit status) and the folders' states, written back: after a Slurm sweep it said every
+// trial was pending with 0 attempts.
+Manifest refresh_manifest(const std::string& dir);
+
 // The trials of a sweep folder, from its manifest.
 std::vector<Trial> read_sweep_trials(const std::string& dir);
 

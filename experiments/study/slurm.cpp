@@ -110,8 +110,20 @@ std::string capture(const std::vector<std::string>& argv) {
   return out;
 }
 
+void check_script_values(const std::string& out, const SlurmConfig& c) {
+  // Whatever reaches the batch script is quoted; a control character would still split its lines.
+  const std::pair<const char*, const std::string*> values[] = {{"--out", &out},           {"--time", &c.time},
+                                                              {"--mem", &c.mem},         {"--partition", &c.partition},
+                                                              {"--account", &c.account}, {"--qos", &c.qos}};
+  for (const auto& [what, v] : values)
+    if (has_control_character(*v)) throw InputError(std::string(what) + ": a control character (a newline, say) in '" + *v + "'");
+  for (const auto& l : c.extra)
+    if (has_control_character(l)) throw InputError("slurm extra: a control character in '" + l + "'");
+}
+
 int submit_slurm(const std::string& out, const SweepSpec& spec, Manifest& m, const SweepOptions& o) {
   const SlurmConfig& c = o.slurm_set ? o.slurm : spec.slurm;
+  check_script_values(out, c);
   const std::string dir = fs::absolute(out).lexically_normal().string();
   std::vector<int> todo;
   for (Entry& e : m.entries) {

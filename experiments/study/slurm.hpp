@@ -14,6 +14,8 @@ namespace rlnav::exp {
 // The array job's batch script for `n_tasks` lines of the tasks file.
 std::string sbatch_script(const std::string& dir, const SlurmConfig& c, const SweepOptions& o, const std::string& tasks,
                           std::size_t n_tasks, const std::string& exe);
+// InputError naming the option when a value that reaches the batch script holds a control character.
+void check_script_values(const std::string& out, const SlurmConfig& c);
 // Submits the trials not done (failed ones with --retry-failed) as an array job and the
 // summary job after it; returns at once.
 int submit_slurm(const std::string& out, const SweepSpec& spec, Manifest& m, const SweepOptions& o);

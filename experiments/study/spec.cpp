@@ -7,6 +7,7 @@
 #include <map>
 
 #include "core/error.hpp"
+#include "core/fs.hpp"
 #include "core/rng.hpp"
 #include "core/serial.hpp"
 #include "core/text.hpp"
@@ -30,12 +31,25 @@ std::string last_component(const std::string& key) {
   return d == std::string::npos ? key : key.substr(d + 1);
 }
 
+// A count as whole digits (1e8 as 100000000).
+std::string fixed_count(double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.0f", v);
+  return b;
+}
+
 }  // namespace
 
 std::string sanitize_name(const std::string& s) {
   std::string o;
   for (char c : s) o += (std::isalnum(static_cast<unsigned char>(c)) || std::string("._-+=").find(c) != std::string::npos) ? c : '_';
   return o;
+}
+
+bool has_control_character(const std::string& s) {
+  for (unsigned char c : s)
+    if (c < 0x20 || c == 0x7f) return true;
+  return false;
 }
 
 std::string hex8(std::uint64_t h) {
@@ -55,7 +69,12 @@ SweepSpec load_sweep_spec(const std::string& file) {
     fs::path p = name;
     if (p.is_relative()) p = base / p;
     p = fs::absolute(p).lexically_normal();
-    if (!fs::is_regular_file(p)) throw InputError(where + ": file not found: " + p.string());
+    if (!input_exists(p)) throw InputError(where + ": file not found: " + p.string());
+    try {
+      require_regular_file(p);  // a device or FIFO is named for what it is
+    } catch (const InputError& e) {
+      throw InputError(where + ": " + e.what());
+    }
     return p.string();
   };
   if (y.has("configs")) {
@@ -74,10 +93,21 @@ SweepSpec load_sweep_spec(const std::string& file) {
       const YAML::Node vals = g.raw(key);
       if (!vals.IsSequence() || vals.size() == 0) g.fail(key, "expected a non-empty list of values");
       std::vector<std::string> v;
-      for (const auto& x : vals) v.push_back(yaml_text(x));
+      for (std::size_t i = 0; i < vals.size(); ++i) {
+        v.push_back(yaml_text(vals[i]));
+        // Two equal values would be two trials in one folder.
+        for (std::size_t k = 0; k + 1 < v.size(); ++k)
+          if (v[k] == v.back()) throw InputError(g.where(key, i) + ": '" + v.back() + "' is listed twice");
+      }
       s.grid.emplace_back(key, v);
     }
     g.finish();
+    // The product is counted before anything is expanded (8 keys of 10 values: 10^8 trials).
+    double product = 1;
+    for (const auto& kv : s.grid) product *= static_cast<double>(kv.second.size());
+    if (product > static_cast<double>(kMaxGridPoints))
+      y.fail("grid", "its cartesian product has " + fixed_count(product) + " points; the limit is " +
+                         std::to_string(kMaxGridPoints) + " (split the study, or use random: samples)");
   }
   if (y.has("variants")) {
     if (!y.raw("variants").IsMap()) y.fail("variants", "expected a mapping of names to {key: value} overrides");
@@ -192,12 +222,15 @@ SweepSpec load_sweep_spec(const std::string& file) {
       if (!ex.IsSequence()) sl.fail("extra", "expected a list of sbatch option lines");
       for (const auto& l : ex) {
         const std::string line = l.Scalar();
-        if (line.find('\n') != std::string::npos) sl.fail("extra", "one option per line");
         c.extra.push_back(line);
       }
     }
-    for (const std::string* v : {&c.time, &c.mem, &c.partition, &c.account, &c.qos})
-      if (v->find_first_of("\n\r") != std::string::npos) sl.fail("slurm", "values must be single lines");
+    const std::pair<const char*, const std::string*> keys[] = {
+        {"time", &c.time}, {"mem", &c.mem}, {"partition", &c.partition}, {"account", &c.account}, {"qos", &c.qos}};
+    for (const auto& [key, v] : keys)
+      if (has_control_character(*v)) sl.fail(key, "a control character (a newline, say) would split the batch script's line");
+    for (std::size_t i = 0; i < c.extra.size(); ++i)
+      if (has_control_character(c.extra[i])) throw InputError(sl.where("extra", i) + ": a control character in an sbatch line");
     sl.finish();
   }
   const long long a = y.get_int("max_attempts", s.max_attempts);

@@ -52,6 +52,8 @@ struct SweepSpec {
   SlurmConfig slurm;
 };
 
+// The most points a grid may expand to (docs/formats.md#limits).
+inline constexpr long long kMaxGridPoints = 100'000;
 // InputError naming the spec file and key for anything malformed.
 SweepSpec load_sweep_spec(const std::string& file);
 
@@ -73,6 +75,8 @@ std::vector<Trial> expand(const SweepSpec& s);
 
 // Folder-name friendly: letters, digits and ._-+= kept, anything else '_'.
 std::string sanitize_name(const std::string& s);
+// Whether s holds a byte below 0x20 or 0x7f (what may not reach a script's line).
+bool has_control_character(const std::string& s);
 // The low 32 bits of h as 8 hex digits.
 std::string hex8(std::uint64_t h);
 

@@ -22,7 +22,7 @@ namespace rlnav::exp {
 namespace fs = std::filesystem;
 
 void summarize_sweep(const std::string& dir) {
-  const Manifest m = read_manifest(dir);
+  const Manifest m = refresh_manifest(dir);
   struct Run {
     const Entry* e = nullptr;
     RunMetrics metrics;
@@ -237,7 +237,9 @@ int sweep_status(const std::string& dir) {
     const std::string st = s != TrialStatus::Done && e.status == TrialStatus::Running ? "running?" : to_string(s);
     ++count[st];
     long lines = 0;
-    std::ifstream in(fs::path(dir) / e.t.dir / "episodes.csv");
+    const fs::path episodes = RunDir(fs::path(dir) / e.t.dir).episodes();
+    if (fs::exists(episodes, ec)) require_regular_file(episodes);  // a FIFO would block the table
+    std::ifstream in(episodes);
     for (std::string l; std::getline(in, l);) ++lines;
     std::printf("%4d  %-11s %-8ld %s\n", e.t.id, st.c_str(), std::max(0L, lines - 1), e.t.dir.c_str());
   }

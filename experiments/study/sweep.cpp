@@ -70,6 +70,7 @@ int run_sweep(const SweepSpec& spec, const SweepOptions& o) {
     }
   }
   const std::string out = o.out.empty() ? "sweeps/" + fs::path(spec_file).stem().string() : o.out;
+  if (o.backend == "slurm") check_script_values(fs::absolute(out).lexically_normal().string(), o.slurm_set ? o.slurm : spec.slurm);
   const std::uint64_t h = trials_hash(trials);
   std::error_code ec;
   Manifest m;
@@ -79,6 +80,17 @@ int run_sweep(const SweepSpec& spec, const SweepOptions& o) {
     if (m.spec_hash != h)
       throw InputError(out + ": holds another sweep (its manifest's trials differ from " + spec_file +
                        "'s); choose another --out (results are never deleted)");
+    // Every trial as the spec expands it, folder included: an edited manifest never sends a trial
+    // outside the sweep folder.
+    if (m.entries.size() != trials.size()) throw InputError(out + "/manifest.json: holds another number of trials than " + spec_file);
+    for (std::size_t k = 0; k < trials.size(); ++k) {
+      const Trial& a = m.entries[k].t;
+      const Trial& b = trials[k];
+      if (a.id != b.id || a.group != b.group || a.config != b.config || a.overrides != b.overrides || a.seed != b.seed ||
+          a.dir != b.dir)
+        throw InputError(out + "/manifest.json: trial " + std::to_string(k) + " (" + a.dir + ") is not the spec's (" + b.dir +
+                         "); the manifest was edited");
+    }
   } else {
     if (fs::exists(out, ec) && !fs::is_empty(out, ec))
       throw InputError(out + ": exists and is not a sweep folder (no manifest.json); choose another --out");

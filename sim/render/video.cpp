@@ -1,6 +1,7 @@
 #include "sim/render/video.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -96,6 +97,11 @@ std::string make_temp(const fs::path& dir, const std::string& stem, const std::s
   std::string t = (dir / (stem + "XXXXXX" + suffix)).string();
   const int fd = ::mkstemps(t.data(), static_cast<int>(suffix.size()));
   if (fd < 0) throw InputError(t + ": cannot create (" + std::string(std::strerror(errno)) + ")");
+  // mkstemps makes it 0600; the video gets the mode any new file gets here (0644 under umask 022).
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  if (::fchmod(fd, 0666 & ~mask) != 0) {
+  }
   ::close(fd);
   return t;
 }

@@ -68,6 +68,7 @@ std::string trim(const std::string& s) {
 class Xacro {
  public:
   Xacro(const std::string& file, std::map<std::string, std::string> props) : file_(file), props_(std::move(props)) {}
+  static constexpr std::size_t kMaxExpandedBytes = 16u << 20;  // well above any real URDF
 
   // The text of ${expr}.
   std::string expression(const std::string& expr, int depth = 0) {
@@ -76,7 +77,7 @@ class Xacro {
     if (!e.empty() && name_start(e[0])) {
       std::size_t k = 1;
       while (k < e.size() && name_char(e[k])) ++k;
-      if (k == e.size() && props_.count(e)) return expand(props_.at(e), depth + 1);  // a property's text
+      if (k == e.size() && props_.count(e)) return property_text(e, e, depth);  // a property's text
     }
     Parser p{this, e, 0, depth};
     const double v = p.sum();
@@ -106,12 +107,26 @@ class Xacro {
       pos = e + 1;
     }
     out += xml.substr(pos);
+    if (out.size() > kMaxExpandedBytes)
+      throw InputError(file_ + ": xacro properties expand to more than " + std::to_string(kMaxExpandedBytes >> 20) +
+                       " MiB (each doubling the one before?)");
     return out;
   }
 
  private:
+  // The expansion of a property, once: properties that each use the one before twice were
+  // expanded again at every use (24 levels took 34 s; 40 never finished).
+  const std::string& property_text(const std::string& name, const std::string& expr, int depth) {
+    const auto it = done_.find(name);
+    if (it != done_.end()) return it->second;
+    if (depth > 32) fail(expr, "properties refer to each other in a cycle");
+    std::string t = expand(props_.at(name), depth + 1);
+    return done_.emplace(name, std::move(t)).first->second;
+  }
   [[noreturn]] void fail(const std::string& expr, const std::string& what) const {
-    throw InputError(file_ + ": xacro expression '${" + expr + "}': " + what + " (run xacro on this file first)");
+    // Quoted up to 80 characters: an expression 100,000 parentheses deep made a 200 KB message.
+    const std::string q = expr.size() > 80 ? expr.substr(0, 77) + "..." : expr;
+    throw InputError(file_ + ": xacro expression '${" + q + "}': " + what + " (run xacro on this file first)");
   }
 
   double number_of(const std::string& name, const std::string& expr, int depth) {
@@ -119,7 +134,7 @@ class Xacro {
       if (name == "pi") return std::numbers::pi;
       fail(expr, "'" + name + "' cannot be resolved");
     }
-    const std::string t = trim(expand(props_.at(name), depth + 1));
+    const std::string t = trim(property_text(name, expr, depth));
     double v = 0;
     const auto r = std::from_chars(t.data(), t.data() + t.size(), v);
     if (t.empty() || r.ec != std::errc() || r.ptr != t.data() + t.size())
@@ -202,6 +217,7 @@ class Xacro {
 
   std::string file_;
   std::map<std::string, std::string> props_;
+  std::map<std::string, std::string> done_;  // expanded property texts
 };
 
 }  // namespace

@@ -8,6 +8,7 @@
 
 #include "core/error.hpp"
 #include "core/fs.hpp"
+#include "core/text.hpp"
 #include "sim/world/yaml_reader.hpp"
 
 namespace rlnav {
@@ -156,6 +157,10 @@ GridMap load_ros_map(const std::string& yaml_file) {
   if (fre > occ) y.fail("free_thresh", "must not exceed occupied_thresh");
   if (mode != "trinary") y.fail("mode", "only 'trinary' is supported, got '" + mode + "'");
   if (origin[2] != 0.0) y.fail("origin", "rotated maps (yaw != 0) are not supported");
+  // Far origins are refused: 1e300 put the robot at x = 1e300, where no sensor or physics works.
+  if (std::abs(origin[0]) > kMaxOriginM || std::abs(origin[1]) > kMaxOriginM)
+    y.fail("origin", "must lie within " + std::to_string(static_cast<long long>(kMaxOriginM)) + " m of the map frame's 0, got [" + shortest_text(origin[0]) +
+                         ", " + shortest_text(origin[1]) + "]");
 
   std::filesystem::path img = image;
   if (img.is_relative()) img = std::filesystem::path(yaml_file).parent_path() / img;

@@ -17,6 +17,9 @@ struct CellXY {
   friend bool operator==(const CellXY&, const CellXY&) = default;
 };
 
+// The farthest a map_server map's origin may lie from 0 (m): kilometres beyond any real map.
+inline constexpr double kMaxOriginM = 1e6;
+
 struct GridMap {
   std::string source;            // file it came from, for messages
   int width = 0;                 // cells

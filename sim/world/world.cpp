@@ -153,7 +153,8 @@ std::shared_ptr<const World> load_world(const std::string& file) {
     for (const YamlReader& o : y.children("dynamic_obstacles")) {
       DynamicObstacleSpec d;
       d.radius = o.get_double("radius", 0.1);
-      if (d.radius <= 0) o.fail("radius", "must be positive");
+      // An obstacle of radius 1e300 passed: the robot drove inside it untouched.
+      if (!(d.radius > 0 && d.radius <= 100)) o.fail("radius", "must be in (0, 100] metres, got " + shortest_text(d.radius));
       d.speed_ratio = o.get_double("speed_ratio");
       if (d.speed_ratio <= 0 || d.speed_ratio > 1)
         o.fail("speed_ratio", "must be in (0, 1]: the obstacle is slower than the planning robot");

@@ -118,11 +118,16 @@ double YamlReader::as_double(const YAML::Node& n, const std::string& w) {
 
 long long YamlReader::as_int(const YAML::Node& n, const std::string& w) {
   if (!n.IsScalar()) throw InputError(w + ": expected an integer");
-  try {
-    return n.as<long long>();
-  } catch (const YAML::Exception&) {
-    throw InputError(w + ": expected an integer, got '" + n.Scalar() + "'");
-  }
+  // Decimal only, our own digits (yaml-cpp also reads 0x20, 0o17 and +5): the same on every library.
+  const std::string& t = n.Scalar();
+  const bool neg = !t.empty() && t[0] == '-';
+  std::uint64_t v = 0;
+  const std::string digits = neg ? t.substr(1) : t;
+  const bool decimal = !digits.empty() && digits.find_first_not_of("0123456789") == std::string::npos;
+  if (!decimal) throw InputError(w + ": expected a decimal integer, got '" + t + "'");
+  const std::uint64_t limit = neg ? 9223372036854775808ULL : 9223372036854775807ULL;
+  if (!parse_uint64(digits, v) || v > limit) throw InputError(w + ": integer '" + t + "' out of range");
+  return neg ? static_cast<long long>(0ULL - v) : static_cast<long long>(v);
 }
 
 bool YamlReader::as_bool(const YAML::Node& n, const std::string& w) {

@@ -136,4 +136,29 @@ TEST(Fs, DataFilesAreFoundBesideTheExecutable) {
   else ::unsetenv("RLNAV_DATA_DIR");
 }
 
+// A lock file that is a symlink is never written through (its target outside the folder kept
+// as it was), nor one that is not a regular file; a removed lock leaves no file.
+TEST(Fs, LocksRefuseSymlinksAndOtherFilesAndAreRemoved) {
+  const auto d = test::temp_dir();
+  const std::string target = test::write(d / "outside.txt", "precious");
+  std::filesystem::create_directories(d / "run");
+  std::filesystem::create_symlink(target, d / "run" / ".rlnav.lock");
+  try {
+    DirLock l((d / "run").string(), ".rlnav.lock", "run folder");
+    ADD_FAILURE() << "a symlink lock was taken";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("symbolic link"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(test::read(target), "precious");
+  std::filesystem::remove(d / "run" / ".rlnav.lock");
+  std::filesystem::create_directories(d / "run" / ".rlnav.lock");  // a folder in its place
+  EXPECT_THROW(DirLock((d / "run").string(), ".rlnav.lock", "run folder"), InputError);
+  std::filesystem::remove(d / "run" / ".rlnav.lock");
+  DirLock l((d / "run").string(), ".rlnav.lock", "run folder");
+  EXPECT_TRUE(std::filesystem::exists(d / "run" / ".rlnav.lock"));
+  l.remove();
+  EXPECT_FALSE(std::filesystem::exists(d / "run" / ".rlnav.lock"));
+  l.remove();  // twice is fine
+}
+
 }  // namespace rlnav

@@ -326,3 +326,57 @@ def test_with_gymnasium_the_envs_are_gymnasium_envs_and_registered(tmp_path):
     env = dict(os.environ, PYTHONPATH=f"{tmp_path}:{os.environ.get('PYTHONPATH', '')}")
     r = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
     assert r.returncode == 0 and r.stdout.strip() == "ok", r.stderr
+
+
+def test_methods_after_close_say_the_env_is_closed():
+    env = rlnav.make(PAPER, tier="grid")
+    env.reset(seed=0)
+    env.close()
+    for call in (lambda: env.reset(seed=0), lambda: env.step(0), lambda: env.reference_length_m, lambda: env.world):
+        with pytest.raises(RuntimeError, match="closed"):
+            call()
+    env.close()  # twice is fine
+    vec = rlnav.VectorEnv(PAPER, num_envs=2, tier="grid", threads=1)
+    vec.close()
+    with pytest.raises(RuntimeError, match="closed"):
+        vec.reset(seed=[0, 1])
+
+
+def test_out_of_range_integers_are_input_errors(tmp_path):
+    # pybind11 raised TypeError or RuntimeError for these; they are bad input like the CLI's.
+    env = rlnav.make(PAPER, tier="grid")
+    with pytest.raises(rlnav.InputError, match="0..18446744073709551615"):
+        env.reset(seed=2**64)
+    with pytest.raises(rlnav.InputError):
+        env.reset(seed=-1)
+    env.reset(seed=2**64 - 1)  # the largest seed is a seed
+    with pytest.raises(rlnav.InputError, match="out of range"):
+        env.step(2**40)
+    phys = rlnav.make(PAPER, tier="physics")
+    phys.reset(seed=0)
+    with pytest.raises(rlnav.InputError, match="action vector"):
+        phys.step(3)
+    vec = rlnav.VectorEnv(PAPER, num_envs=2, tier="grid", threads=1)
+    obs, _ = vec.reset(seed=2**64 - 1)  # env 1 gets seed 0: seed + i wraps
+    assert obs.shape[0] == 2
+    with pytest.raises(rlnav.InputError):
+        vec.reset(seed=[0, 2**64])
+    cfg = os.path.join(SRC, "experiments", "paper", "grid_q_learning.yaml")
+    s = rlnav.run(cfg, seed=1, overrides={"train.episodes": 3}, out=tmp_path / "run")
+    with pytest.raises(rlnav.InputError, match="seed"):
+        rlnav.eval(os.path.join(s["run_dir"], "checkpoint.bin"), episodes=2, seed=-1)
+    with pytest.raises(rlnav.InputError, match="episodes"):
+        rlnav.eval(os.path.join(s["run_dir"], "checkpoint.bin"), episodes=0)
+
+
+def test_threads_are_ranged_and_never_hang():
+    for t in (-1, 257, 100000):
+        with pytest.raises(rlnav.InputError, match="threads"):
+            rlnav.VectorEnv(PAPER, num_envs=2, tier="grid", threads=t)
+
+
+def test_a_config_keeps_its_own_tier_unless_one_is_given():
+    cfg = os.path.join(SRC, "experiments", "paper", "physics_improved_ddpg.yaml")
+    assert rlnav.make(config=cfg).tier == "physics"
+    assert rlnav.VectorEnv(None, 2, config=cfg, threads=1).tier == "physics"
+    assert rlnav.make(PAPER).tier == "grid"  # a world alone is the grid tier

@@ -547,8 +547,6 @@ TEST(Cli, ResumeRefusesCorruptedCheckpointsAndBadArguments) {
   EXPECT_NE(bad.out.find("checkpoint corrupted"), std::string::npos) << bad.out;
 }
 
-}  // namespace
-
 // An installed rlnav finds what it ships beside itself (<prefix>/share/rlnav): `cmake --install`
 // into a temp prefix, then `reproduce paper` (a shipped sweep, its configs and worlds, the plot
 // script) run from / with no source tree named anywhere.
@@ -574,3 +572,63 @@ TEST(Cli, AnInstalledRlnavWorksFromAnyFolder) {
   const std::string report = rlnav::test::read(out + "/report.md");
   EXPECT_NE(report.find(prefix + "/share/rlnav/"), std::string::npos) << "the report names the installed spec";
 }
+
+// Without --json, sense prints a short summary (it printed the whole JSON, 499 lines).
+TEST(Cli, SenseSummarisesWithoutJson) {
+  const auto r = rlnav("sense --world " + src + "/worlds/paper30.yaml --noise off");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_LT(std::count(r.out.begin(), r.out.end(), '\n'), 10) << r.out;
+  EXPECT_NE(r.out.find("lidar: 360 beams"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("state: "), std::string::npos) << r.out;
+}
+
+// --fps 1e-300 drew every frame, then failed in ffmpeg with exit 1: refused first.
+TEST(Cli, RenderFpsIsRangedBeforeAnyFrame) {
+  for (const char* fps : {"1e-300", "0.05", "1001", "-1"}) {
+    const auto r = rlnav("render --world " + src + "/worlds/paper30.yaml --cmd 0.1,0 --seconds 1 --out /tmp/never.mp4 --fps " + fps);
+    EXPECT_EQ(r.status, 2) << fps << ": " << r.out;
+    EXPECT_NE(r.out.find("--fps"), std::string::npos) << r.out;
+  }
+}
+
+TEST(Cli, RenderEpisodeNumbersAreReadWhole) {
+  const auto r = rlnav("render " + src + " --episode 18446744073709551617 --out /tmp/never.mp4");
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("--episode 18446744073709551617: expected an integer"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("9223372036854775807"), std::string::npos) << r.out;
+  EXPECT_EQ(rlnav("render " + src + " --episode -3 --out /tmp/never.mp4").status, 2);
+}
+
+// A checkpoint on two worlds: one result per world and their pool, the same whichever order the
+// worlds are given in; and a recorded test episode filmed with one command.
+TEST(Cli, EvalGivesEachWorldAndThePoolAndRecordingsFilmDirectly) {
+  const auto d = rlnav::test::temp_dir();
+  const auto run = rlnav("run " + src + "/experiments/paper/grid_ddpg.yaml --set train.episodes=3 --out " + (d / "run").string() + " --quiet");
+  ASSERT_EQ(run.status, 0) << run.out;
+  const std::string ck = (d / "run" / "checkpoint.bin").string();
+  const std::string a = src + "/worlds/paper30.yaml", b = src + "/worlds/heldout_rooms.yaml";
+  const auto ab = rlnav("eval " + ck + " --episodes 3 --world " + a + " --world " + b + " --json");
+  const auto ba = rlnav("eval " + ck + " --episodes 3 --world " + b + " --world " + a + " --json");
+  ASSERT_EQ(ab.status, 0) << ab.out;
+  auto j = nlohmann::json::parse(ab.out), k = nlohmann::json::parse(ba.out);
+  j.erase("wall_time_s");
+  k.erase("wall_time_s");
+  EXPECT_EQ(j, k);  // the order of the flags changes nothing
+  ASSERT_EQ(j.at("per_world").size(), 2u);
+  EXPECT_EQ(j.at("episodes"), 6);
+  EXPECT_EQ(j.at("per_world")[0].at("episodes"), 3);
+  EXPECT_EQ(j.at("successes").get<int>(), j.at("per_world")[0].at("successes").get<int>() + j.at("per_world")[1].at("successes").get<int>());
+  const auto text = rlnav("eval " + ck + " --episodes 2 --world " + a + " --world " + b);
+  EXPECT_NE(text.out.find("paper30.yaml: 2 episodes"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("all worlds: 4 episodes"), std::string::npos) << text.out;
+  // eval --record K, then render the file.
+  ASSERT_EQ(rlnav("eval " + ck + " --episodes 2 --record 1").status, 0);
+  const std::string rec = (d / "run" / "eval_recordings" / "test_000000.json").string();
+  ASSERT_TRUE(std::filesystem::exists(rec));
+  const auto film = rlnav("render " + rec + " --frames " + (d / "frames").string() + " --width 64 --height 48");
+  EXPECT_EQ(film.status, 0) << film.out;
+  EXPECT_TRUE(std::filesystem::exists(d / "frames" / "frame_000000.png"));
+  EXPECT_EQ(rlnav("render " + rec + " --episode 3 --frames " + (d / "f2").string()).status, 2);
+}
+
+}  // namespace

@@ -16,6 +16,7 @@
 #include <functional>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <system_error>
 #include <thread>
 
 #include "core/error.hpp"
@@ -246,17 +247,27 @@ py::tuple step_tuple(const TimeStep& ts) {
 class Pool {
  public:
   explicit Pool(int threads) {
-    for (int t = 1; t < threads; ++t) workers_.emplace_back([this, t] { loop(t); });
     threads_ = threads;
+    try {
+      for (int t = 1; t < threads; ++t) workers_.emplace_back([this, t] { loop(t); });
+    } catch (const std::system_error& e) {
+      // A thread that cannot start (a memory or process limit): the started ones are stopped,
+      // never left waiting for work.
+      stop_all();
+      throw InputError("threads " + std::to_string(threads) + ": only " + std::to_string(workers_.size() + 1) +
+                       " could start (" + e.what() + ")");
+    }
   }
-  ~Pool() {
+  ~Pool() { stop_all(); }
+  void stop_all() {
     {
       std::lock_guard<std::mutex> l(m_);
       stop_ = true;
       ++gen_;
     }
     cv_.notify_all();
-    for (auto& w : workers_) w.join();
+    for (auto& w : workers_)
+      if (w.joinable()) w.join();
   }
   int threads() const { return threads_; }
   void run(int n, const std::function<void(int)>& fn) {
@@ -315,6 +326,11 @@ class Pool {
   std::exception_ptr error_;
 };
 
+int checked_threads(int threads) {
+  if (threads < 0 || threads > 256) throw InputError("threads " + std::to_string(threads) + ": must be in 0..256 (0: one per core)");
+  return threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
 // N envs stepped together in C++ with the GIL released. Autoreset in the same step (the
 // convention of Gymnasium < 1.0 and Stable-Baselines3): an env whose episode ended is reset at
 // once; its last observation is in infos["final_observation"].
@@ -322,7 +338,7 @@ class CoreVectorEnv {
  public:
   CoreVectorEnv(const std::string& world, int n, const std::string& tier, const std::string& config,
                 const std::vector<std::string>& overrides, int threads)
-      : pool_(threads > 0 ? threads : std::max(1u, std::thread::hardware_concurrency())) {
+      : pool_(checked_threads(threads)) {
     if (n < 1 || n > 4096) throw InputError("num_envs " + std::to_string(n) + ": must be in 1..4096");
     for (int i = 0; i < n; ++i) envs_.push_back(std::make_unique<CoreEnv>(world, tier, config, overrides));
   }
@@ -554,15 +570,12 @@ PYBIND11_MODULE(_core, m) {
       [](const std::string& checkpoint, const std::vector<std::string>& worlds, int episodes, std::uint64_t seed,
          bool random_pairs) {
         if (episodes < 1 || episodes > 1000000) throw InputError("episodes " + std::to_string(episodes) + ": must be in 1..1000000");
-        exp::LoadedRun r = exp::load_checkpoint(checkpoint, worlds, random_pairs);
-        exp::EvalSummary s;
-        const auto t0 = std::chrono::steady_clock::now();
+        exp::CheckpointEval e;
         {
           py::gil_scoped_release nogil;
-          s = exp::evaluate(*r.env, *r.learner, episodes, seed, r.cfg);
+          e = exp::evaluate_checkpoint(checkpoint, worlds, episodes, seed, random_pairs);
         }
-        const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        const py::object d = to_py(exp::eval_report(checkpoint, r.cfg, random_pairs, seed, s, secs));
+        const py::object d = to_py(exp::eval_report(checkpoint, random_pairs, seed, e));
         return d;
       },
       py::arg("checkpoint"), py::arg("worlds"), py::arg("episodes"), py::arg("seed"), py::arg("random_pairs"));

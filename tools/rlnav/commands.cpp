@@ -264,9 +264,33 @@ int sense(const SenseArgs& a) {
   const nlohmann::json j = exp::sensor_reading(sensors, sim.pose(), perception);
   if (a.json) {
     std::printf("%s\n", j.dump().c_str());
-  } else {
-    std::printf("%s\n", j.dump(2).c_str());
+    return 0;
   }
+  // A short summary; every value is in --json.
+  const LaserScan& l = sensors.lidar();
+  double nearest = INFINITY, at = 0;
+  int returns = 0;
+  for (std::size_t i = 0; i < l.ranges.size(); ++i)
+    if (std::isfinite(l.ranges[i]) && l.ranges[i] > 0) {
+      ++returns;
+      if (l.ranges[i] < nearest) nearest = l.ranges[i], at = l.angle_min + static_cast<double>(i) * l.angle_increment;
+    }
+  const PlanarPose p = sim.pose();
+  std::printf("pose: x %.4f m, y %.4f m, yaw %.4f rad (noise %s, seed %s)\n", p.x, p.y, p.yaw, sc.noise ? "on" : "off",
+              a.seed.c_str());
+  std::printf("lidar: %zu beams, %d returns", l.ranges.size(), returns);
+  if (returns > 0) std::printf(", nearest %.3f m at %.1f deg (sensor frame)", nearest, at * 180.0 / M_PI);
+  std::printf("\nultrasonic:");
+  for (const RangeReading& u : sensors.ultrasonic())
+    std::printf(" %s %s", u.frame.c_str(), std::isfinite(u.range) ? (shortest_text(std::round(u.range * 1000) / 1000) + " m").c_str()
+                                                              : u.range < 0 ? "too close" : "no echo");
+  const ImuReading& m = sensors.imu();
+  std::printf("\nimu: angular velocity %.4f %.4f %.4f rad/s, specific force %.3f %.3f %.3f m/s^2\n",
+              m.angular_velocity.x(), m.angular_velocity.y(), m.angular_velocity.z(), m.linear_acceleration.x(),
+              m.linear_acceleration.y(), m.linear_acceleration.z());
+  std::printf("encoders: left %lld, right %lld ticks (%d per revolution)\n", static_cast<long long>(sensors.encoders().left),
+              static_cast<long long>(sensors.encoders().right), static_cast<int>(sensors.encoders().ticks_per_rev));
+  std::printf("state: %zu values (--json for every value)\n", perception.state().size());
   return 0;
 }
 
@@ -398,23 +422,24 @@ int soak(const SoakArgs& a) {
 }
 
 int eval(const EvalArgs& a) {
-  auto r = exp::load_checkpoint(a.checkpoint, a.worlds, a.random_pairs);
-  const auto t0 = std::chrono::steady_clock::now();
-  const std::string rec_dir = a.record > 0 ? (fs::path(a.checkpoint).parent_path() / "eval_recordings").string() : "";
+  const std::string rec_dir = a.record > 0 ? exp::RunDir(fs::path(a.checkpoint).parent_path()).eval_recordings().string() : "";
   const std::uint64_t seed = seed_arg(a.seed);
-  const exp::EvalSummary s = exp::evaluate(*r.env, *r.learner, a.episodes, seed, r.cfg,
-                                           rec_dir, a.record);
-  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const nlohmann::json j = exp::eval_report(a.checkpoint, r.cfg, a.random_pairs, seed, s, secs);
+  const exp::CheckpointEval e = exp::evaluate_checkpoint(a.checkpoint, a.worlds, a.episodes, seed, a.random_pairs, rec_dir, a.record);
   if (a.json) {
-    std::printf("%s\n", j.dump().c_str());
-  } else {
-    std::printf("%d episodes (%s tier%s): success %.3f [95%% CI %.3f, %.3f], wall %.3f, obstacle %.3f, time limit %.3f, "
-                "diverged %.3f\nSPL %.3f, mean path %s m, mean time to goal %s s (%.1f s wall)\n",
-                s.episodes, to_string(r.cfg.tier), a.random_pairs ? ", random pairs" : "", s.success_rate, s.success_lo,
-                s.success_hi, s.rate(s.wall), s.rate(s.obstacle), s.rate(s.time_limit), s.rate(s.diverged), s.spl,
-                md_number(s.mean_path_m, "%.2f").c_str(), md_number(s.mean_time_to_goal_s, "%.1f").c_str(), secs);
+    std::printf("%s\n", exp::eval_report(a.checkpoint, a.random_pairs, seed, e).dump().c_str());
+    return 0;
   }
+  auto line = [&](const char* what, const exp::EvalSummary& s) {
+    std::printf("%s%d episodes (%s tier%s): success %.3f [95%% CI %.3f, %.3f], wall %.3f, obstacle %.3f, time limit %.3f, "
+                "diverged %.3f\n  SPL %.3f, mean path %s m, mean time to goal %s s\n",
+                what, s.episodes, to_string(e.cfg.tier), a.random_pairs ? ", random pairs" : "", s.success_rate, s.success_lo,
+                s.success_hi, s.wall_rate, s.obstacle_rate, s.time_limit_rate, s.diverged_rate, s.spl,
+                md_number(s.mean_path_m, "%.2f").c_str(), md_number(s.mean_time_to_goal_s, "%.1f").c_str());
+  };
+  if (e.worlds.size() > 1)
+    for (const auto& [w, s] : e.worlds) line((fs::path(w).filename().string() + ": ").c_str(), s);
+  line(e.worlds.size() > 1 ? "all worlds: " : "", e.pooled);
+  std::printf("(%.1f s wall)\n", e.wall_time_s);
   return 0;
 }
 
@@ -444,18 +469,27 @@ int reproduce(const ReproduceArgs& a, const std::string& self_exe) {
 }
 
 int render(const RenderArgs& a) {
+  // The whole text is checked (a long long option reported 2^64 + 1 as 2^63 - 1).
+  long long episode = -1;
+  if (!a.episode.empty()) {
+    std::uint64_t e = 0;
+    if (!parse_uint64(a.episode, e) || e > 1000000000ULL)
+      throw InputError("--episode " + a.episode + ": expected an integer in 0..1000000000");
+    episode = static_cast<long long>(e);
+  }
   const bool from_run = !a.run_dir.empty(), from_cmd = !a.cmd.empty(), from_ckpt = !a.checkpoint.empty();
   if (from_run + from_cmd + from_ckpt != 1)
     throw InputError("render: give exactly one of RUN_DIR (with --episode), --cmd (with --world and --seconds) or --checkpoint");
   if (a.out.empty() && a.frames.empty()) throw InputError("render: give --out FILE.mp4, --frames DIR or both");
   check_frame_size(a.width, a.height);  // before any simulation, so a bad size fails at once
-  if (a.fps < 0 || a.fps > 1000 || !std::isfinite(a.fps)) throw InputError("--fps: must be in (0, 1000]");
+  // ffmpeg refuses rates far below one frame a second (1e-300 drew every frame, then failed).
+  if (a.fps != 0 && !(a.fps >= 0.1 && a.fps <= 1000)) throw InputError("--fps: must be in [0.1, 1000]");
   if (a.camera != "top" && a.camera != "chase") throw InputError("--camera '" + a.camera + "': expected top or chase");
   // Options of another mode are refused, not ignored.
   if (!from_cmd && !a.robot.empty())
     throw InputError("render: --robot is for --cmd (a run folder's or checkpoint's episode keeps its own robot)");
   if (!from_run && a.eval) throw InputError("render: --eval is for a run folder's recorded episodes");
-  if (from_cmd && a.episode >= 0) throw InputError("render --cmd: --episode is for a run folder");
+  if (from_cmd && episode >= 0) throw InputError("render --cmd: --episode is for a run folder");
   // Frames of an earlier render would mix with this one's: refused (files are never deleted).
   if (!a.frames.empty() && fs::is_directory(a.frames)) {
     std::error_code ec;
@@ -467,17 +501,29 @@ int render(const RenderArgs& a) {
     }
   }
   exp::EpisodeRecord rec;
-  if (from_run) {
-    if (a.episode < 0) throw InputError("render " + a.run_dir + ": --episode N is required");
+  // A recording file itself (rlnav eval --record's test_NNNNNN.json, or any episode's): one command.
+  const bool from_file = from_run && fs::path(a.run_dir).extension() == ".json" && !input_is_directory(a.run_dir);
+  if (from_file) {
+    if (episode >= 0 || a.eval) throw InputError("render " + a.run_dir + ": a recording file is one episode (no --episode or --eval)");
+    if (a.seconds > 0) throw InputError("render " + a.run_dir + ": --seconds is for --cmd");
+    if (!input_exists(a.run_dir)) throw InputError(a.run_dir + ": no such recording");
+    rec = exp::load_record(a.run_dir);
+    if (!a.world.empty()) {
+      if (!input_exists(a.world)) throw InputError("--world " + a.world + ": file not found");
+      rec.world = fs::absolute(a.world).lexically_normal().string();
+    }
+    if (a.lidar && !rec.has_lidar) throw InputError(a.run_dir + ": recorded without lidar");
+  } else if (from_run) {
+    if (episode < 0) throw InputError("render " + a.run_dir + ": --episode N is required (or give a recording file)");
     if (a.seconds > 0) throw InputError("render " + a.run_dir + ": --seconds is for --cmd");
     const exp::RunDir run(a.run_dir);
     if (!fs::is_directory(a.run_dir)) throw InputError(a.run_dir + ": no such run folder");
     const std::string kind = a.eval ? "eval" : "train";
-    const fs::path file = run.recording(kind, a.episode);
+    const fs::path file = run.recording(kind, episode);
     if (!fs::exists(file)) {
       std::string list;
       for (const auto h : run.recorded(kind)) list += (list.empty() ? "" : ", ") + std::to_string(h);
-      throw InputError(a.run_dir + ": episode " + std::to_string(a.episode) + (a.eval ? " (eval)" : "") +
+      throw InputError(a.run_dir + ": episode " + std::to_string(episode) + (a.eval ? " (eval)" : "") +
                        " was not recorded; recorded: " + (list.empty() ? "none (see the run config's record: key)" : list));
     }
     rec = exp::load_record(file.string());
@@ -500,7 +546,7 @@ int render(const RenderArgs& a) {
     const auto [v, omega] = parse_double_pair(a.cmd, "--cmd");
     rec = exp::drive_episode(a.world, a.robot, a.package_path, v, omega, a.seconds, a.lidar);
   } else {
-    if (a.episode >= 0 || a.seconds > 0) throw InputError("render --checkpoint: --episode and --seconds do not apply");
+    if (episode >= 0 || a.seconds > 0) throw InputError("render --checkpoint: --episode and --seconds do not apply");
     rec = exp::greedy_episode(a.checkpoint, a.world, a.lidar);
   }
   exp::FilmOptions fo;

@@ -78,7 +78,7 @@ int sense(const SenseArgs& a);
 struct RenderArgs {
   std::string run_dir, world, cmd, checkpoint, out, frames, camera = "top", robot;
   std::vector<std::string> package_path;
-  long long episode = -1;
+  std::string episode;  // empty: not given; parsed by render (0..1,000,000,000)
   bool eval = false, lidar = false, no_overlay = false;
   double seconds = 0, fps = 0;
   int width = 640, height = 480;

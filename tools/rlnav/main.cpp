@@ -54,8 +54,9 @@ int main(int argc, char** argv) {
 
   cli::RenderArgs rd;
   auto* rnd = app.add_subcommand("render", "Film an episode off-screen (OSMesa) to an H.264 MP4 and/or PNG frames");
-  rnd->add_option("run_dir", rd.run_dir, "Run folder whose recorded episode to film (with --episode)");
-  rnd->add_option("--episode", rd.episode, "Recorded training episode number")->check(CLI::NonNegativeNumber);
+  rnd->add_option("run_dir", rd.run_dir,
+                  "Run folder whose recorded episode to film (with --episode), or a recording file (RUN/eval_recordings/test_NNNNNN.json)");
+  rnd->add_option("--episode", rd.episode, "Recorded training episode number");
   rnd->add_flag("--eval", rd.eval, "The greedy evaluation recorded after that episode instead");
   rnd->add_option("--world", rd.world, "World file: with --cmd; or in place of the world of --checkpoint or of a recorded episode (a run folder whose world moved)");
   rnd->add_option("--cmd", rd.cmd, "Film the physics robot driving V,OMEGA (m/s, rad/s) from the world's start");
@@ -66,7 +67,7 @@ int main(int argc, char** argv) {
   rnd->add_option("--camera", rd.camera, "top (orthographic, whole map) or chase (behind the robot)");
   rnd->add_option("--width", rd.width, "Image width in pixels (even; default 640)");
   rnd->add_option("--height", rd.height, "Image height in pixels (even; default 480)");
-  rnd->add_option("--fps", rd.fps, "Frames per second (default: one control step per frame in real time; grid 5)");
+  rnd->add_option("--fps", rd.fps, "Frames per second in [0.1, 1000] (default: one control step per frame in real time; grid 5)");
   rnd->add_flag("--lidar", rd.lidar, "Draw the lidar beams and hits (recorded with --cmd and --checkpoint)");
   rnd->add_flag("--no-overlay", rd.no_overlay, "No text overlay");
   rnd->add_option("--robot", rd.robot, "URDF instead of the world's robot (--cmd)");

@@ -97,6 +97,14 @@ TEST(Film, NothingToWriteOrAMissingWorldAreInputErrors) {
   FilmOptions o;
   o.frames_dir = (test::temp_dir() / "f").string();
   EXPECT_THROW(film(moved, o), InputError);
+  // A recording that names no world says so (it printed "the recording's world  is not there").
+  moved.world = "";
+  try {
+    film(moved, o);
+    ADD_FAILURE() << "filmed without a world";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("names no world"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

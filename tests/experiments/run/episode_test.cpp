@@ -63,4 +63,23 @@ TEST(Episode, EvaluationCountsEveryOutcomeAndIsSeeded) {
   EXPECT_FALSE(std::filesystem::exists(d / "rec" / "test_000002.json"));
 }
 
+TEST(Episode, PoolingAddsCountsAndWeighsMeans) {
+  EvalSummary a, b;
+  a.episodes = 10, a.successes = 5, a.wall = 5, a.steps = 100, a.spl = 0.4, a.mean_path_m = 2.0, a.mean_time_to_goal_s = 10;
+  b.episodes = 30, b.successes = 30, b.steps = 300, b.spl = 0.8, b.mean_path_m = 4.0, b.mean_time_to_goal_s = 20;
+  const EvalSummary p = pool({a, b});
+  EXPECT_EQ(p.episodes, 40);
+  EXPECT_EQ(p.successes, 35);
+  EXPECT_EQ(p.steps, 400);
+  EXPECT_DOUBLE_EQ(p.success_rate, 35.0 / 40);
+  EXPECT_DOUBLE_EQ(p.wall_rate, 5.0 / 40);
+  EXPECT_DOUBLE_EQ(p.spl, (0.4 * 10 + 0.8 * 30) / 40);
+  EXPECT_DOUBLE_EQ(p.mean_path_m, (2.0 * 5 + 4.0 * 30) / 35);
+  EXPECT_LT(p.success_lo, p.success_rate);
+  EvalSummary none;
+  none.episodes = 4;
+  none.mean_path_m = NAN;
+  EXPECT_TRUE(std::isnan(pool({none}).mean_path_m));
+}
+
 }  // namespace rlnav::exp

@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
+#include <limits>
+#include <sstream>
+
 #include "core/error.hpp"
 #include "experiments/run/trainer.hpp"
 #include "sim/env/grid_env.hpp"
@@ -51,6 +55,35 @@ TEST(Make, ACheckpointLoadsWithItsFolderAndOtherWorlds) {
   const EpisodeRecord g = greedy_episode((d / "run" / "checkpoint.bin").string());
   EXPECT_EQ(g.kind, "greedy");
   EXPECT_EQ(g.episode, 5);
+}
+
+// Found by a probe: an old policy-only checkpoint with NaN weights, or with bytes after the
+// policy, was evaluated and filmed with exit 0.
+TEST(Make, PolicyOnlyCheckpointsAreCheckedLikeFullOnes) {
+  const auto d = maze_dir();
+  const std::string cfg_text = "world: ../maze.yaml\nseed: 2\nagent: {type: ddpg, hidden: 8, batch: 4, warmup: 4, buffer: 64}\n"
+                               "train: {episodes: 1}\n";
+  const RunConfig cfg = load_run_config(test::write(d / "old" / "config.resolved.yaml", cfg_text));
+  auto env = make_env(cfg);
+  auto learner = make_learner(cfg, env->spec());
+  std::ostringstream policy;
+  learner->save(policy);
+  const std::string good = policy.str();
+  test::write(d / "old" / "checkpoint.bin", good);
+  EXPECT_NO_THROW(load_checkpoint((d / "old" / "checkpoint.bin").string()));
+  test::write(d / "old" / "checkpoint.bin", good + "xx");
+  EXPECT_THROW(load_checkpoint((d / "old" / "checkpoint.bin").string()), InputError);
+  // NaN in every float of the second half (the actor's weights lie there).
+  std::string nan = good;
+  const float q = std::numeric_limits<float>::quiet_NaN();
+  for (std::size_t at = (nan.size() / 2) & ~std::size_t{3}; at + 4 <= nan.size() - 8; at += 4) std::memcpy(&nan[at], &q, 4);
+  test::write(d / "old" / "checkpoint.bin", nan);
+  try {
+    load_checkpoint((d / "old" / "checkpoint.bin").string());
+    ADD_FAILURE() << "a NaN policy was loaded";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("checkpoint.bin"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace rlnav::exp

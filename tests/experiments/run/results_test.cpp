@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -112,6 +114,9 @@ TEST(Results, ReadingNamesTheFileLineAndColumn) {
   l1 = l1.substr(0, l1.rfind(',')) + "\n";
   EXPECT_EQ(read_episodes(test::write(d / "v1.csv", h1 + l1)).at(0).episode, 7);
   EXPECT_THROW(read_episodes(test::write(d / "other.csv", "a,b\n1,2\n")), InputError);
+  // A FIFO in its place is refused at once (reading it would block).
+  ASSERT_EQ(::mkfifo((d / "fifo.csv").c_str(), 0644), 0);
+  EXPECT_THROW(read_episodes((d / "fifo.csv").string()), InputError);
 }
 
 TEST(Results, TheEvalSummaryHasOneSchema) {

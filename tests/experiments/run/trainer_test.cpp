@@ -47,6 +47,7 @@ TEST_F(RunTest, WritesTheRunFolder) {
   const auto r = run_training(load_run_config(config(kQ, 25)), o);
   for (const char* f : {"config.resolved.yaml", "episodes.csv", "summary.json", "checkpoint.bin"})
     EXPECT_TRUE(fs::exists(d / "run" / f)) << f;
+  EXPECT_FALSE(fs::exists(d / "run" / ".rlnav.lock"));  // a finished folder keeps no lock file
   const auto j = nlohmann::json::parse(read_text_file(d / "run" / "summary.json"));
   EXPECT_EQ(j["episodes"], 25);
   EXPECT_EQ(j["seed"], 1);
@@ -561,6 +562,33 @@ TEST_F(RunTest, ChangedConfigNeedsTheFlagAndIsRecorded) {
   const std::string log = read_text_file(d / "run" / "resume_changes.log");
   EXPECT_NE(log.find("agent.critic_lr: 0.001 -> 0.0005"), std::string::npos) << log;
   EXPECT_NE(read_text_file(d / "run" / "config.resolved.yaml").find("critic_lr: 0.0005"), std::string::npos);
+}
+
+// A lowered budget names train.episodes (it blamed checkpoint.bin), and an episodes.csv cut inside
+// its header says so (it said the run was started by another version).
+TEST_F(RunTest, ALoweredBudgetAndACutHeaderAreNamedForWhatTheyAre) {
+  RunOptions o = quiet_to(d / "run");
+  run_training(load_run_config(config(kQ, 10)), o);
+  ResumeOptions ro;
+  ro.overrides = {"train.episodes=3"};
+  ro.allow_config_change = true;
+  try {
+    resume_training((d / "run").string(), ro, o);
+    ADD_FAILURE() << "a run was shortened";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("key 'train.episodes': 3 is fewer than the 10 episodes"), std::string::npos) << m;
+    EXPECT_EQ(m.find("checkpoint.bin"), std::string::npos) << m;
+  }
+  run_training(load_run_config(config(kQ, 20, "  checkpoint_every: 5\n  checkpoint_interval_s: 0\n")), quiet_to(d / "cut"));
+  fs::resize_file(d / "cut" / "episodes.csv", 30);
+  fs::remove(d / "cut" / "summary.json");
+  try {
+    resume_training((d / "cut").string(), {}, quiet_to(d / "cut"));
+    ADD_FAILURE() << "resumed on a cut header";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("cut short inside its header"), std::string::npos) << e.what();
+  }
 }
 
 TEST_F(RunTest, NonFiniteLearningStopsNamingItAndKeepsTheLastCheckpoint) {

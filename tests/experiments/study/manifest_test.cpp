@@ -53,6 +53,44 @@ TEST(Manifest, RoundTripsWithStatusesSpelledOneWay) {
   EXPECT_FALSE(parse_trial_status("finished", t));
   test::write(d / "manifest.json", "{\"format\": \"other\"}");
   EXPECT_THROW(read_manifest(d.string()), InputError);
+  // A damaged manifest is bad input naming the file, never the JSON library's bare exception.
+  for (const char* text : {"{\"format\": \"rlnav-sweep-manifest\", \"trials\": [{\"group\": \"g\"}]}",
+                           "{\"format\": \"rlnav-sweep-manifest\", \"spec_hash\": \"zz\", \"trials\": []}",
+                           "{\"format\": \"rlnav-sweep-manifest\", \"trials\": [{\"id\": \"one\"}]}"}) {
+    test::write(d / "manifest.json", text);
+    try {
+      read_manifest(d.string());
+      ADD_FAILURE() << text;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("manifest.json"), std::string::npos) << e.what();
+    }
+  }
+}
+
+// Found by a probe: `id: 1e30` printed -2147483648, and `dir: ../outside/seed0` trained and read
+// outside the sweep folder.
+TEST(Manifest, IdsAreTheTrialsIndexAndFoldersLieUnderTrials) {
+  const auto d = test::temp_dir();
+  write_manifest(d.string(), two_trials());
+  const std::string good = read_text_file(d / "manifest.json");
+  auto expect_refused = [&](const std::string& from, const std::string& to, const std::string& what) {
+    std::string text = good;
+    const auto at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+    test::write(d / "manifest.json", text);
+    try {
+      read_manifest(d.string());
+      ADD_FAILURE() << to;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  expect_refused("\"id\": 0", "\"id\": 1e30", "key 'id'");
+  expect_refused("\"id\": 1", "\"id\": 5", "expected 1");
+  expect_refused("\"dir\": \"trials/g/seed0\"", "\"dir\": \"../outside/seed0\"", "not under trials/");
+  expect_refused("\"dir\": \"trials/g/seed0\"", "\"dir\": \"/tmp/seed0\"", "not under trials/");
+  expect_refused("\"dir\": \"trials/g/seed0\"", "\"dir\": \"trials/../../x\"", "not under trials/");
 }
 
 TEST(Manifest, ATrialsStateComesFromItsFolderFirst) {
@@ -71,6 +109,26 @@ TEST(Manifest, ATrialsStateComesFromItsFolderFirst) {
   Entry f = m.entries[1];
   f.status = TrialStatus::Failed;
   EXPECT_EQ(trial_status(d.string(), f), TrialStatus::Failed);
+}
+
+// What Slurm tasks recorded reaches the manifest (it said pending, 0 attempts, exit -1 after a
+// finished Slurm sweep).
+TEST(Manifest, RefreshingTakesTheTasksRecordsAndTheFolders) {
+  const auto d = test::temp_dir();
+  write_manifest(d.string(), two_trials());
+  test::write(status_file(d.string(), 0), "{\"status\": \"done\", \"attempts\": 2, \"exit_status\": 0}\n");
+  test::write(d / "trials/g/seed0/summary.json", "{}");
+  test::write(status_file(d.string(), 1), "{\"status\": \"failed\", \"attempts\": 3, \"exit_status\": 2}\n");
+  const Manifest m = refresh_manifest(d.string());
+  EXPECT_EQ(m.entries[0].status, TrialStatus::Done);
+  EXPECT_EQ(m.entries[0].attempts, 2);
+  EXPECT_EQ(m.entries[0].exit_status, 0);
+  EXPECT_EQ(m.entries[1].status, TrialStatus::Failed);
+  EXPECT_EQ(m.entries[1].attempts, 3);
+  EXPECT_EQ(m.entries[1].exit_status, 2);
+  const Manifest again = read_manifest(d.string());  // written back
+  EXPECT_EQ(again.entries[0].attempts, 2);
+  EXPECT_EQ(again.entries[1].status, TrialStatus::Failed);
 }
 
 TEST(Manifest, TheSweepsIdentityIsItsExpandedTrials) {

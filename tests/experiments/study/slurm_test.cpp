@@ -28,6 +28,23 @@ TEST(Slurm, TheBatchScriptRunsEachTaskThroughRunTask) {
       << s;
 }
 
+// A newline in --out split the `#SBATCH --output=` line and ran the rest as a command.
+TEST(Slurm, ControlCharactersNeverReachTheScript) {
+  SlurmConfig c;
+  EXPECT_NO_THROW(check_script_values("/tmp/a b's sweep", c));
+  try {
+    check_script_values("/tmp/x\ntouch /tmp/pwned", c);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--out"), std::string::npos) << e.what();
+  }
+  c.partition = "p\tx";
+  EXPECT_THROW(check_script_values("/tmp/ok", c), InputError);
+  c.partition.clear();
+  c.extra = {"--constraint=a\r"};
+  EXPECT_THROW(check_script_values("/tmp/ok", c), InputError);
+}
+
 TEST(Slurm, CaptureReturnsStdoutAndReportsFailures) {
   EXPECT_EQ(capture({"/bin/sh", "-c", "echo 123"}), "123\n");
   EXPECT_THROW(capture({"/bin/sh", "-c", "echo oops; exit 3"}), std::runtime_error);

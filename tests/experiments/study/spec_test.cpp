@@ -127,6 +127,10 @@ TEST(SweepSpec, BadSpecsNameTheKey) {
   const std::string cfg = paper("grid_q_learning.yaml");
   EXPECT_NE(error_of(test::write(d / "a.yaml", "seeds: [0]\n")).find("configs"), std::string::npos);
   EXPECT_NE(error_of(test::write(d / "b.yaml", "configs: [nope.yaml]\nseeds: [0]\n")).find("file not found"), std::string::npos);
+  // A device is named for what it is (it was "file not found").
+  const std::string dev = error_of(test::write(d / "dev.yaml", "configs: [/dev/zero]\nseeds: [0]\n"));
+  EXPECT_EQ(dev.find("file not found"), std::string::npos) << dev;
+  EXPECT_NE(dev.find("/dev/zero"), std::string::npos) << dev;
   EXPECT_NE(error_of(test::write(d / "c.yaml", "configs: [" + cfg + "]\ngrid: {agent.alpha: 0.5}\nseeds: [0]\n")).find("grid.agent.alpha"),
             std::string::npos);
   EXPECT_NE(error_of(test::write(d / "e.yaml", "configs: [" + cfg + "]\nseeds: [0, 0]\n")).find("duplicates"), std::string::npos);
@@ -134,6 +138,33 @@ TEST(SweepSpec, BadSpecsNameTheKey) {
   EXPECT_NE(error_of(test::write(d / "g.yaml", "configs: [" + cfg + "]\nseeds: [0]\nrandom: {samples: 2, params: {agent.alpha: {normal: [0, 1]}}}\n"))
                 .find("unknown distribution"),
             std::string::npos);
+}
+
+// Found by a probe: equal grid values put two trials into one folder, and 8 keys of 10 values
+// expanded to 10^8 trials before anything said no.
+TEST(SweepSpec, GridValuesAreDistinctAndTheProductIsBounded) {
+  const auto d = test::temp_dir();
+  const std::string cfg = paper("grid_q_learning.yaml");
+  const std::string dup = error_of(test::write(d / "a.yaml", "configs: [" + cfg + "]\ngrid: {agent.alpha: [0.5, 0.2, 0.5]}\nseeds: [0]\n"));
+  EXPECT_NE(dup.find("grid.agent.alpha[2]"), std::string::npos) << dup;
+  EXPECT_NE(dup.find("listed twice"), std::string::npos) << dup;
+  std::string grid = "grid:\n";
+  for (int k = 0; k < 8; ++k) grid += "  k" + std::to_string(k) + ".x: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]\n";
+  const std::string big = error_of(test::write(d / "b.yaml", "configs: [" + cfg + "]\n" + grid + "seeds: [0]\n"));
+  EXPECT_NE(big.find("'grid'"), std::string::npos) << big;
+  EXPECT_NE(big.find("100000000 points"), std::string::npos) << big;
+}
+
+// `slurm: {partition: "p\nx"}` was reported as key 'slurm.slurm'; each key is named.
+TEST(SweepSpec, SlurmValuesAreSingleLinesNamedByTheirKey) {
+  const auto d = test::temp_dir();
+  const std::string cfg = paper("grid_q_learning.yaml");
+  const std::string e = error_of(test::write(d / "s.yaml", "configs: [" + cfg + "]\nseeds: [0]\nslurm: {partition: \"p\\nx\"}\n"));
+  EXPECT_NE(e.find("key 'slurm.partition'"), std::string::npos) << e;
+  const std::string x = error_of(test::write(d / "t.yaml", "configs: [" + cfg + "]\nseeds: [0]\nslurm: {extra: [\"--a\", \"--b\\tc\"]}\n"));
+  EXPECT_NE(x.find("slurm.extra[1]"), std::string::npos) << x;
+  EXPECT_TRUE(has_control_character("a\x7f"));
+  EXPECT_FALSE(has_control_character("a b'c"));
 }
 
 TEST(SweepSpec, NamesAreFolderFriendly) {

@@ -80,6 +80,18 @@ TEST(Sweep, FailuresRetriesAndAForeignSpec) {
   EXPECT_EQ(manifest(d / "out")["trials"][2]["attempts"], 2);
   const std::string other = test::write(d / "o.yaml", "configs: [" + paper("grid_ddpg.yaml") + "]\nseeds: [5]\n");
   EXPECT_THROW(run_sweep(other, opts(d / "out")), InputError);
+  // A manifest whose trial folder was edited (inside trials/, so it reads) is not this spec's sweep.
+  std::string text = read_text_file(d / "out" / "manifest.json");
+  const std::string dir = m["trials"][0]["dir"].get<std::string>();
+  text.replace(text.find(dir), dir.size(), "trials/elsewhere/seed0");
+  write_file_atomic(d / "out" / "manifest.json", text);
+  try {
+    run_sweep(spec, opts(d / "out"));
+    ADD_FAILURE() << "an edited manifest was run";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("the manifest was edited"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(d / "out" / "trials" / "elsewhere"));
 }
 
 // Every trial killed part way (SIGKILL from the fault hook, as a pre-empted node): the sweep

@@ -4,6 +4,7 @@
 
 #include <signal.h>
 #include <sys/resource.h>
+#include <sys/stat.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -42,6 +43,22 @@ TEST(Video, Mp4HasTheSizeAndFrameCountAsked) {
   w.close();
   EXPECT_EQ(w.frames(), 17);
   EXPECT_EQ(test::probe_video(f), "h264,160,96,yuv420p,17\n");
+}
+
+// A video gets the mode any new file gets (it was 0600, from its temp file, whatever the umask).
+TEST(Video, AVideoHasTheUmasksMode) {
+  NEED_FFMPEG();
+  const mode_t was = ::umask(022);
+  const std::string f = (test::temp_dir() / "m.mp4").string();
+  {
+    Mp4Writer w(f, 64, 64, 10);
+    w.write(frame(64, 64, 0));
+    w.close();
+  }
+  ::umask(was);
+  struct stat st {};
+  ASSERT_EQ(::stat(f.c_str(), &st), 0);
+  EXPECT_EQ(st.st_mode & 0777, 0644u);
 }
 
 TEST(Video, FirstFrameMatchesWhatWasWritten) {

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "core/error.hpp"
 
 namespace rlnav {
@@ -56,6 +58,25 @@ TEST(Xacro, BadExpressionsNameTheExpression) {
   EXPECT_NE(error_of("<o a=\"${" + std::string(200, '(') + "1" + std::string(200, ')') + "}\"/>").find("nested too deeply"),
             std::string::npos);
   EXPECT_NE(error_of("<o a=\"${" + std::string(200, '-') + "1}\"/>").find("nested too deeply"), std::string::npos);
+}
+
+// Found by a probe: properties that each use the one before twice were expanded again at every
+// use (24 levels 34 s, 40 never finished), and a deep expression was quoted whole.
+TEST(Xacro, DoublingPropertiesAreExpandedOnceAndBounded) {
+  auto chain = [](int levels) {
+    std::string x = "<xacro:property name=\"p0\" value=\"1\"/>";
+    for (int k = 1; k <= levels; ++k)
+      x += "<xacro:property name=\"p" + std::to_string(k) + "\" value=\"${p" + std::to_string(k - 1) + "} ${p" +
+           std::to_string(k - 1) + "}\"/>";
+    return x + "<o a=\"${p" + std::to_string(levels) + "}\"/>";
+  };
+  // 18 levels: 2^18 ones, about 0.5 MB of text, expanded once per property.
+  const std::string t = tail(expand(chain(18)), "<o");
+  EXPECT_EQ(std::count(t.begin(), t.end(), '1'), 1 << 18);
+  EXPECT_NE(error_of(chain(40)).find("expand to more than"), std::string::npos);
+  const std::string deep = error_of("<o a=\"${" + std::string(100000, '(') + "1" + std::string(100000, ')') + "}\"/>");
+  EXPECT_LT(deep.size(), 300u) << deep.size();
+  EXPECT_NE(deep.find("..."), std::string::npos);
 }
 
 TEST(UrdfText, CountsEachLinksCollisionsAndVisuals) {

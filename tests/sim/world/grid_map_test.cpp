@@ -153,6 +153,14 @@ TEST_F(RosMap, BadYamlValues) {
   test::write(d / "bad.yaml", "image: m.pgm\nresolution: -0.1\norigin: [0, 0, 0]\nnegate: 0\n"
                               "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
   EXPECT_NE(error_of([&] { load_ros_map((d / "bad.yaml").string()); }).find("resolution"), std::string::npos);
+  // An origin at 1e300 put the robot where nothing works: bounded.
+  test::write(d / "far.yaml", "image: m.pgm\nresolution: 0.1\norigin: [1e300, 0, 0]\nnegate: 0\n"
+                              "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
+  const std::string far = error_of([&] { load_ros_map((d / "far.yaml").string()); });
+  EXPECT_NE(far.find("'origin': must lie within 1000000 m"), std::string::npos) << far;
+  test::write(d / "near.yaml", "image: m.pgm\nresolution: 0.1\norigin: [-999999, 1000, 0]\nnegate: 0\n"
+                               "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
+  EXPECT_NO_THROW(load_ros_map((d / "near.yaml").string()));
 }
 
 TEST(RosMapReal, TurtleBot3MapLoads) {

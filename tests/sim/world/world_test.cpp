@@ -73,6 +73,10 @@ TEST_F(WorldFile, ValidationErrors) {
   EXPECT_NE(error_of("map: m.txt\ncell_size: 1\nstart: {cell: [9, 9]}\n").find("outside"), std::string::npos);
   EXPECT_NE(error_of("map: m.txt\ncell_size: 1\ngoal: {cell: [1, 1]}\n").find("not a free cell"), std::string::npos);
   EXPECT_NE(error_of("map: m.txt\ncell_size: 1\ncolour: red\n").find("unknown key 'colour'"), std::string::npos);
+  EXPECT_NE(error_of("map: m.txt\ncell_size: 1\ndynamic_obstacles:\n  - {radius: 1e300, waypoints: [[1, 2], [4, 2]]}\n")
+                .find("must be in (0, 100] metres, got 1e+300"),
+            std::string::npos)
+      << error_of("map: m.txt\ncell_size: 1\ndynamic_obstacles:\n  - {radius: 1e300, waypoints: [[1, 2], [4, 2]]}\n");
   EXPECT_NE(error_of("map: m.txt\ncell_size: [1]\n").find("cell_size"), std::string::npos);
   EXPECT_NE(error_of("map: nope.txt\ncell_size: 1\n").find("nope.txt"), std::string::npos);
   EXPECT_NE(error_of("map: m.txt\ncell_size: 1\ndynamic_obstacles:\n  - {speed_ratio: 0.5, waypoints: [[2, 1]]}\n")

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "core/error.hpp"
 #include "test_util.hpp"
 
@@ -25,6 +27,17 @@ TEST(YamlReader, TypedGettersAndDefaults) {
   EXPECT_EQ(r.get_doubles("e", 2).size(), 2u);
   EXPECT_DOUBLE_EQ(r.get_double("missing", 7.0), 7.0);
   EXPECT_NO_THROW(r.finish());
+}
+
+// Integers are decimal, as the docs say (yaml-cpp alone also reads 0x20, 0o17 and +5).
+TEST(YamlReader, IntegersAreDecimalOnly) {
+  YamlReader r(YAML::Load("a: 0x20\nb: 0o17\nc: +5\nd: -12\ne: 9223372036854775807\nf: 9223372036854775808\ng: -9223372036854775808\n"),
+               "f.yaml");
+  for (const char* k : {"a", "b", "c"}) EXPECT_NE(error_of([&] { r.get_int(k); }).find("decimal integer"), std::string::npos) << k;
+  EXPECT_EQ(r.get_int("d"), -12);
+  EXPECT_EQ(r.get_int("e"), 9223372036854775807LL);
+  EXPECT_NE(error_of([&] { r.get_int("f"); }).find("out of range"), std::string::npos);
+  EXPECT_EQ(r.get_int("g"), std::numeric_limits<long long>::min());
 }
 
 TEST(YamlReader, ErrorsNameFileLineAndKey) {

@@ -90,6 +90,35 @@ class spaces:  # noqa: N801 - a namespace like gymnasium.spaces
     Discrete = _gym_spaces.Discrete if _gym_spaces else _Discrete
 
 
+class _Closed:
+    """Stands for the C++ env after close(): every use says so."""
+
+    def __init__(self, what):
+        self._what = what
+
+    def __getattr__(self, name):
+        raise RuntimeError(f"this {self._what} is closed (close() was called); make a new one")
+
+
+_U64 = 2**64
+
+
+def _uint64(value, what):
+    """A seed in 0..2^64-1 as an int, else InputError (pybind11 would raise TypeError)."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)) or not 0 <= int(value) < _U64:
+        raise InputError(f"{what} {value!r}: must be an int in 0..{_U64 - 1}")
+    return int(value)
+
+
+def _index(value, what, n):
+    """An action index in 0..n-1 as an int, else InputError."""
+    if n <= 0:
+        raise InputError("this env takes an action vector (Box), not an index")
+    if not 0 <= int(value) < n:
+        raise InputError(f"{what} {int(value)} out of range 0..{n - 1}")
+    return int(value)
+
+
 def _overrides(overrides):
     """{"agent.alpha": 0.5} or ["agent.alpha=0.5"] as the CLI's --set strings (values as YAML)."""
     if overrides is None:
@@ -130,10 +159,11 @@ class Env(_EnvBase):
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
 
-    def __init__(self, world=None, tier="grid", config=None, overrides=None, render_mode=None,
+    def __init__(self, world=None, tier=None, config=None, overrides=None, render_mode=None,
                  width=640, height=480, camera="top"):
         if render_mode not in (None, "rgb_array"):
             raise InputError(f"render_mode {render_mode!r}: only 'rgb_array'")
+        # A tier not given leaves a config's env.tier alone (a world alone is the grid tier).
         self._core = _core.Env(_path(world), tier or "", _path(config), _overrides(overrides))
         self._spec = self._core.spec
         self.observation_space, self.action_space = _spaces_of(self._spec)
@@ -155,18 +185,19 @@ class Env(_EnvBase):
     def reset(self, seed=None, options=None):
         if options:
             raise InputError(f"reset: options {sorted(options)} are not supported")
-        if seed is not None and (not isinstance(seed, (int, np.integer)) or seed < 0):
-            raise InputError(f"reset: seed {seed!r} must be a non-negative int")
+        if seed is not None:
+            seed = _uint64(seed, "reset: seed")
         if _gym:
             super().reset(seed=seed)
-        return self._core.reset(None if seed is None else int(seed))
+        return self._core.reset(seed)
 
     def step(self, action):
+        n = self._spec["num_actions"]
         if isinstance(action, (int, np.integer)) and not isinstance(action, (bool, np.bool_)):
-            return self._core.step(int(action))
+            return self._core.step(_index(action, "action", n))
         a = np.asarray(action)
         if a.dtype.kind in "iu" and a.ndim == 0:
-            return self._core.step(int(a))
+            return self._core.step(_index(a, "action", n))
         return self._core.step(np.asarray(a, dtype=np.float32))
 
     def render(self):
@@ -195,10 +226,10 @@ class Env(_EnvBase):
         return self._core.reference_length_m
 
     def close(self):
-        self._core = None
+        self._core = _Closed("env")
 
 
-def make(world=None, tier="grid", config=None, overrides=None, **kwargs):
+def make(world=None, tier=None, config=None, overrides=None, **kwargs):
     """An env for a world file (tier "grid" or "physics"), or for a run config (its env: section,
     reward and prior), with CLI-style overrides: {"reward.shaping": True}."""
     return Env(world=world, tier=tier, config=config, overrides=overrides, **kwargs)
@@ -214,7 +245,9 @@ class VectorEnv:
     True) holds the last one of the episode that ended; rewards, terminated and truncated are
     the ended episode's."""
 
-    def __init__(self, world=None, num_envs=2, tier="grid", config=None, overrides=None, threads=0):
+    def __init__(self, world=None, num_envs=2, tier=None, config=None, overrides=None, threads=0):
+        if not 0 <= int(threads) <= 256:
+            raise InputError(f"threads {int(threads)}: must be in 0..256 (0: one per core)")
         self._core = _core.VectorEnv(_path(world), int(num_envs), tier or "", _path(config), _overrides(overrides),
                                      int(threads))
         spec = self._core.spec
@@ -230,11 +263,10 @@ class VectorEnv:
         if seed is None:
             seeds = []
         elif isinstance(seed, (int, np.integer)):
-            seeds = [int(seed) + i for i in range(self.num_envs)]
+            # seed + i wraps at 2^64 like every seed arithmetic in rlnav: 2^64 - 1 is a valid seed too.
+            seeds = [(_uint64(seed, "reset: seed") + i) % _U64 for i in range(self.num_envs)]
         else:
-            seeds = [int(s) for s in seed]
-        if any(s < 0 for s in seeds):
-            raise InputError("reset: seeds must be non-negative")
+            seeds = [_uint64(s, "reset: seed") for s in seed]
         return self._core.reset(seeds)
 
     def step(self, actions):
@@ -247,7 +279,7 @@ class VectorEnv:
         return self._core.render(int(index), width, height, camera)
 
     def close(self):
-        self._core = None
+        self._core = _Closed("vector env")
 
 
 def run(config, seed=None, overrides=None, out=None, quiet=True):
@@ -302,7 +334,9 @@ def eval(checkpoint, episodes=100, seed=0, worlds=None, random_pairs=False):  # 
     """Greedy episodes of a checkpoint on a fixed seeded test set: the keys and values of
     `rlnav eval --json` (docs/formats.md#eval-json)."""
     ws = [] if worlds is None else [_path(w) for w in ([worlds] if isinstance(worlds, (str, os.PathLike)) else worlds)]
-    return _core.eval(_path(checkpoint), ws, int(episodes), int(seed), bool(random_pairs))
+    if isinstance(episodes, bool) or not isinstance(episodes, (int, np.integer)) or not 1 <= int(episodes) <= 1000000:
+        raise InputError(f"episodes {episodes!r}: must be an int in 1..1000000")
+    return _core.eval(_path(checkpoint), ws, int(episodes), _uint64(seed, "seed"), bool(random_pairs))
 
 
 def _register():
