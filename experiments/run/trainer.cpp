@@ -163,6 +163,7 @@ class Trainer {
       if (!fs::exists(f) || size < T_.bytes[k])
         throw InputError(f.string() + ": shorter than at the checkpoint (" + std::to_string(size) + " < " +
                          std::to_string(T_.bytes[k]) + " bytes): the run folder was changed");
+      if (k == 0) cut_bytes_ = size - T_.bytes[k];
       fs::resize_file(f, T_.bytes[k], ec);
       if (ec) throw std::runtime_error(f.string() + ": cannot cut back to the checkpoint (" + ec.message() + ")");
     }
@@ -171,6 +172,13 @@ class Trainer {
       if (e.path().filename().string().find(".tmp") != std::string::npos) fs::remove(e.path(), ec);
     open_files(false);
     resumed_ = true;
+    // Where it continues and what is redone, said once (also under --quiet: it is no progress line).
+    if (!finished())
+      std::fprintf(stderr, "rlnav: resuming %s from its checkpoint %s (%zu episodes kept%s; %llu bytes of episodes.csv "
+                           "written after it are recomputed)\n",
+                   res_.dir.c_str(), last_checkpoint_.c_str(), L_.rows.size(),
+                   L_.phase == LoopState::InEpisode ? (", " + std::to_string(L_.actions.size()) + " steps replayed").c_str() : "",
+                   static_cast<unsigned long long>(cut_bytes_));
   }
 
   bool finished() const { return L_.episode > cfg_.train.episodes; }
@@ -550,6 +558,7 @@ class Trainer {
   LoopState L_;
   Times T_;
   bool resumed_ = false, changed_ = false;
+  std::uint64_t cut_bytes_ = 0;  // episodes.csv written after the checkpoint, cut on resume
   std::string last_checkpoint_ = "none", changes_;
   double last_checkpoint_wall_ = 0;  // wall_now() at the last checkpoint written
   // Set again when the loop starts; from construction on so that the first checkpoint's times are sane.

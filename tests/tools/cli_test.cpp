@@ -42,6 +42,8 @@ const std::string src = RLNAV_SOURCE_DIR;
 
 TEST(Cli, HelpForEveryCommand) {
   EXPECT_EQ(rlnav("--help").status, 0);
+  const auto v = rlnav("--version");
+  EXPECT_NE(v.out.find("rlnav 0.1.0 (git "), std::string::npos) << v.out;  // the revision it was built from
   for (const char* c : {"check", "plan", "run", "eval", "reproduce", "drive", "sense", "robot-info", "render"}) {
     const auto r = rlnav(std::string(c) + " --help");
     EXPECT_EQ(r.status, 0) << c;
@@ -493,6 +495,10 @@ TEST(Cli, SigintAndSigtermCheckpointAndTheRunResumesExactly) {
   ::kill(c.pid, SIGTERM);
   EXPECT_EQ(wait_exit(c), 143);
   EXPECT_NE(rlnav::read_text_file(d / "2.log").find("terminated (SIGTERM)"), std::string::npos);
+  // The resume said where it continued and what it redoes.
+  const std::string log2 = rlnav::read_text_file(d / "2.log");
+  EXPECT_NE(log2.find("rlnav: resuming " + run + " from its checkpoint"), std::string::npos) << log2;
+  EXPECT_NE(log2.find("episodes kept"), std::string::npos) << log2;
 
   // Two SIGINTs: the second exits at once; the run still resumes from its last checkpoint.
   const long before2 = lines(run + "/episodes.csv");

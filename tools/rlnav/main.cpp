@@ -4,13 +4,14 @@
 #include <exception>
 
 #include "core/error.hpp"
+#include "experiments/run/trainer.hpp"
 #include "tools/rlnav/commands.hpp"
 
 int main(int argc, char** argv) {
   using namespace rlnav;
   CLI::App app{"rlnav: reinforcement-learning path planning testbed for mobile robots"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", std::string("rlnav 0.1.0"));
+  app.set_version_flag("--version", "rlnav 0.1.0 (git " + rlnav::exp::git_revision() + ")");
   int status = 0;
 
   std::vector<std::string> check_files, check_pkg;
