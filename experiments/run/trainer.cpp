@@ -500,7 +500,11 @@ class Trainer {
     res_.episodes_done = static_cast<int>(L_.rows.size());
     res_.total_steps = L_.total_steps;
     res_.metrics = compute_metrics(res_.rows, res_.reference_m);
-    if (res_.already_finished) return;
+    if (!res_.already_finished) write_summary();
+    if (lock_) lock_->remove();  // a finished folder keeps no lock file
+  }
+
+  void write_summary() {
     const RunMetrics& m = res_.metrics;
     const double cell = env_->scene_info().world->map.resolution;
     const EpisodeRow& lastrow = res_.rows.back();
@@ -543,7 +547,6 @@ class Trainer {
     j["checkpoint_bytes"] = res_.checkpoint_bytes;
     j["checkpoint_write_s"] = res_.checkpoint_seconds;
     rd_.write_summary(j);
-    if (lock_) lock_->remove();  // a finished folder keeps no lock file
   }
 
   RunConfig cfg_;

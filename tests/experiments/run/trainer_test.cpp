@@ -515,6 +515,7 @@ TEST_F(RunTest, ResumingAFinishedRunDoesNothing) {
   EXPECT_TRUE(r.already_finished);
   EXPECT_EQ(r.episodes_done, 5);
   EXPECT_EQ(read_text_file(d / "run" / "episodes.csv"), before);
+  EXPECT_FALSE(fs::exists(d / "run" / ".rlnav.lock"));  // the resume's lock is gone too
 }
 
 TEST_F(RunTest, RefusesFoldersHoldingRunFilesAndBadResumes) {
