@@ -8,10 +8,6 @@
 
 namespace rlnav::exp {
 
-namespace {
-nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-}  // namespace
-
 nlohmann::json eval_report(const std::string& checkpoint, const RunConfig& cfg, bool random_pairs, std::uint64_t seed,
                            const EvalSummary& s, double wall_time_s) {
   nlohmann::json j;

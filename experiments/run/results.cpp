@@ -77,8 +77,6 @@ struct Get {
   }
 };
 
-nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-
 struct Json {
   nlohmann::json& j;
   bool evaluated = true;
@@ -121,6 +119,8 @@ struct CsvRead {
 };
 
 }  // namespace
+
+nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 const std::vector<std::string>& episode_columns() {
   static const std::vector<std::string> c = [] {

@@ -171,6 +171,9 @@ std::vector<EpisodeRow> read_episodes(const std::string& file);
 void put_row(std::ostream& o, const EpisodeRow& r);
 EpisodeRow get_row(std::istream& i);
 
+// A number in JSON, null when not finite (JSON has no NaN or infinity).
+nlohmann::json finite_or_null(double v);
+
 nlohmann::json to_json(const EpisodeRow& r);
 nlohmann::json to_json(const EvalSummary& s);
 

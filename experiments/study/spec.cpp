@@ -31,13 +31,6 @@ std::string last_component(const std::string& key) {
   return d == std::string::npos ? key : key.substr(d + 1);
 }
 
-// A count as whole digits (1e8 as 100000000).
-std::string fixed_count(double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.0f", v);
-  return b;
-}
-
 }  // namespace
 
 std::string sanitize_name(const std::string& s) {
@@ -106,7 +99,7 @@ SweepSpec load_sweep_spec(const std::string& file) {
     double product = 1;
     for (const auto& kv : s.grid) product *= static_cast<double>(kv.second.size());
     if (product > static_cast<double>(kMaxGridPoints))
-      y.fail("grid", "its cartesian product has " + fixed_count(product) + " points; the limit is " +
+      y.fail("grid", "its cartesian product has " + csv_number(product, "%.0f") + " points; the limit is " +
                          std::to_string(kMaxGridPoints) + " (split the study, or use random: samples)");
   }
   if (y.has("variants")) {

@@ -184,12 +184,6 @@ class CoreEnv {
     return *r;
   }
 
-  static std::string join(const std::vector<std::string>& v) {
-    std::string s;
-    for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
-    return s;
-  }
-
   const TimeStep& place(double x, double y, double yaw) {
     RobotEnv& r = robot_env();
     const GridMap& map = r.world().map;
