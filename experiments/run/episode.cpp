@@ -17,6 +17,22 @@ namespace rlnav::exp {
 
 namespace fs = std::filesystem;
 
+namespace {
+// The rates, interval and means of a summary from its counts and sums (SPL over every episode,
+// path and time over every success).
+void close_summary(EvalSummary& s, double spl_sum, double path_sum, double time_sum) {
+  s.success_rate = s.rate(s.successes);
+  s.wall_rate = s.rate(s.wall);
+  s.obstacle_rate = s.rate(s.obstacle);
+  s.time_limit_rate = s.rate(s.time_limit);
+  s.diverged_rate = s.rate(s.diverged);
+  if (s.episodes > 0) std::tie(s.success_lo, s.success_hi) = wilson_ci(s.successes, s.episodes);
+  s.spl = s.episodes ? spl_sum / s.episodes : 0.0;
+  s.mean_path_m = s.successes ? path_sum / s.successes : std::nan("");
+  s.mean_time_to_goal_s = s.successes ? time_sum / s.successes : std::nan("");
+}
+}  // namespace
+
 EvalSummary pool(const std::vector<EvalSummary>& parts) {
   EvalSummary s;
   double spl_sum = 0, path = 0, time = 0;
@@ -34,15 +50,7 @@ EvalSummary pool(const std::vector<EvalSummary>& parts) {
       time += p.mean_time_to_goal_s * p.successes;
     }
   }
-  s.success_rate = s.rate(s.successes);
-  s.wall_rate = s.rate(s.wall);
-  s.obstacle_rate = s.rate(s.obstacle);
-  s.time_limit_rate = s.rate(s.time_limit);
-  s.diverged_rate = s.rate(s.diverged);
-  if (s.episodes > 0) std::tie(s.success_lo, s.success_hi) = wilson_ci(s.successes, s.episodes);
-  s.spl = s.episodes ? spl_sum / s.episodes : 0.0;
-  s.mean_path_m = s.successes ? path / s.successes : std::nan("");
-  s.mean_time_to_goal_s = s.successes ? time / s.successes : std::nan("");
+  close_summary(s, spl_sum, path, time);
   return s;
 }
 
@@ -172,15 +180,7 @@ EvalSummary evaluate(Env& env, agent::Learner& learner, int episodes, std::uint6
     }
     spl_sum += spl(e.success(), env.reference_length_m(), e.path_m);
   }
-  s.success_rate = s.rate(s.successes);
-  s.wall_rate = s.rate(s.wall);
-  s.obstacle_rate = s.rate(s.obstacle);
-  s.time_limit_rate = s.rate(s.time_limit);
-  s.diverged_rate = s.rate(s.diverged);
-  std::tie(s.success_lo, s.success_hi) = wilson_ci(s.successes, episodes);
-  s.spl = spl_sum / episodes;
-  s.mean_path_m = s.successes ? path / s.successes : std::nan("");
-  s.mean_time_to_goal_s = s.successes ? time / s.successes : std::nan("");
+  close_summary(s, spl_sum, path, time);
   return s;
 }
 

@@ -163,18 +163,22 @@ TrialStatus trial_status(const std::string& dir, const Entry& e) {
   return TrialStatus::Pending;
 }
 
+void merge_status(const std::string& dir, Entry& e) {
+  const nlohmann::json st = read_status(dir, e.t.id);
+  if (st.contains("attempts") && st["attempts"].is_number_integer()) e.attempts = std::max(e.attempts, st["attempts"].get<int>());
+  if (st.contains("exit_status") && st["exit_status"].is_number_integer()) e.exit_status = st["exit_status"].get<int>();
+  TrialStatus s = TrialStatus::Pending;
+  if (st.contains("status") && st["status"].is_string() && parse_trial_status(st["status"].get<std::string>(), s) &&
+      s == TrialStatus::Failed)
+    e.status = TrialStatus::Failed;
+}
+
 Manifest refresh_manifest(const std::string& dir) {
   Manifest m = read_manifest(dir);
   bool changed = false;
   for (Entry& e : m.entries) {
-    const nlohmann::json st = read_status(dir, e.t.id);
-    Entry was = e;
-    if (st.contains("attempts") && st["attempts"].is_number_integer()) e.attempts = std::max(e.attempts, st["attempts"].get<int>());
-    if (st.contains("exit_status") && st["exit_status"].is_number_integer()) e.exit_status = st["exit_status"].get<int>();
-    TrialStatus s = TrialStatus::Pending;
-    if (st.contains("status") && st["status"].is_string() && parse_trial_status(st["status"].get<std::string>(), s) &&
-        s == TrialStatus::Failed)
-      e.status = TrialStatus::Failed;
+    const Entry was = e;
+    merge_status(dir, e);
     e.status = trial_status(dir, e);
     if (e.status == TrialStatus::Done && e.exit_status < 0) e.exit_status = 0;
     changed |= e.status != was.status || e.attempts != was.attempts || e.exit_status != was.exit_status;

@@ -44,6 +44,10 @@ nlohmann::json read_status(const std::string& dir, int id);
 // status file's word.
 TrialStatus trial_status(const std::string& dir, const Entry& e);
 
+// What a Slurm task recorded of the trial (its status file) taken into the entry: the larger
+// attempt count, the exit status, and a failure.
+void merge_status(const std::string& dir, Entry& e);
+
 // The manifest brought up to date with what the Slurm tasks recorded (status/ID.json: attempts,
 // status, exit status) and the folders' states, written back: after a Slurm sweep it said every
 // trial was pending with 0 attempts.

@@ -127,9 +127,7 @@ int submit_slurm(const std::string& out, const SweepSpec& spec, Manifest& m, con
   const std::string dir = fs::absolute(out).lexically_normal().string();
   std::vector<int> todo;
   for (Entry& e : m.entries) {
-    const nlohmann::json st = read_status(dir, e.t.id);
-    e.attempts = std::max(e.attempts, st.value("attempts", 0));
-    if (st.value("status", "") == "failed") e.status = TrialStatus::Failed;
+    merge_status(dir, e);
     const TrialStatus now = trial_status(dir, e);
     if (now == TrialStatus::Done) continue;
     if (now == TrialStatus::Failed && (!o.retry_failed || e.attempts >= spec.max_attempts)) continue;
