@@ -58,8 +58,10 @@ extern "C" void on_child_stop(int sig) {
   ::_exit(rc);
 }
 
+std::string log_of(const Job& j) { return j.log.empty() ? j.dir + ".log" : j.log; }
+
 pid_t start(Job& j) {
-  const std::string log = j.log.empty() ? j.dir + ".log" : j.log;
+  const std::string log = log_of(j);
   if (j.body) {
     std::fflush(nullptr);  // nothing buffered here is written twice by the child
     const pid_t pid = ::fork();
@@ -112,7 +114,7 @@ std::vector<std::string> run_jobs(std::vector<Job>& todo, int jobs, const std::s
     j.running = false;
     j.exit_status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
     if (j.exit_status != 0)
-      failed.push_back(j.label + " seed " + std::to_string(j.seed) + " (log " + (j.log.empty() ? j.dir + ".log" : j.log) + ")");
+      failed.push_back(j.label + " seed " + std::to_string(j.seed) + " (log " + log_of(j) + ")");
     running.erase(it);
     ++done;
     ++ran;
