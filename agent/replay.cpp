@@ -131,6 +131,10 @@ void PrioritizedReplay::update_priorities(const std::vector<int>& idx, const Eig
   RLNAV_CHECK(static_cast<Eigen::Index>(idx.size()) == td_abs.size());
   for (std::size_t k = 0; k < idx.size(); ++k) {
     const double p = std::pow(std::abs(static_cast<double>(td_abs[static_cast<Eigen::Index>(k)])) + c_.eps, c_.alpha);
+    // Learning that diverged, not a broken invariant: the trainer reports it and keeps the last checkpoint.
+    if (!std::isfinite(p))
+      throw std::runtime_error("a replay priority is not finite (|TD error| " +
+                               std::to_string(td_abs[static_cast<Eigen::Index>(k)]) + ", alpha " + std::to_string(c_.alpha) + ")");
     tree_.set(idx[k], p);
     max_priority_ = std::max(max_priority_, p);
   }

@@ -112,8 +112,8 @@ std::string portable_path(const std::filesystem::path& target, const std::filesy
 
 std::string resolve_portable(const std::string& stored, const std::filesystem::path& base, const std::string& fallback) {
   const std::filesystem::path p(stored);
-  if (p.is_absolute()) return p.lexically_normal().string();
-  const std::string here = absolute_normal(base / p).string();
+  // An absolute path that is gone gets the fallback too (a folder written with absolute names, then moved).
+  const std::string here = p.is_absolute() ? p.lexically_normal().string() : absolute_normal(base / p).string();
   std::error_code ec;
   if (!std::filesystem::exists(here, ec) && !fallback.empty() && std::filesystem::exists(fallback, ec)) return fallback;
   return here;

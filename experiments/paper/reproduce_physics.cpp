@@ -13,6 +13,7 @@
 #include "core/error.hpp"
 #include "core/text.hpp"
 #include "core/fs.hpp"
+#include "experiments/run/results.hpp"
 #include "experiments/run/config.hpp"
 #include "experiments/media/film.hpp"
 #include "experiments/paper/reproduce.hpp"
@@ -43,7 +44,7 @@ bool finished_eval(const std::string& file, int episodes) {
   std::error_code ec;
   if (!std::filesystem::exists(file, ec)) return false;
   try {
-    return nlohmann::json::parse(read_text_file(file)).value("episodes", -1) == episodes;
+    return parse_json_input(read_text_file(file), file, "an evaluation").value("episodes", -1) == episodes;
   } catch (const std::exception&) {
     return false;
   }
@@ -137,8 +138,8 @@ int reproduce_physics(const ReproduceOptions& o) {
       auto rows = std::move(f.rows);
       const nlohmann::json& sum = f.summary;
       const RunMetrics& m = f.metrics;
-      const auto ep = nlohmann::json::parse(read_text_file(r.dir + "/eval_paper.json")),
-                 er = nlohmann::json::parse(read_text_file(r.dir + "/eval_random.json"));
+      const auto ep = parse_json_input(read_text_file(r.dir + "/eval_paper.json"), r.dir + "/eval_paper.json", "an evaluation"),
+                 er = parse_json_input(read_text_file(r.dir + "/eval_random.json"), r.dir + "/eval_random.json", "an evaluation");
       ++l.seeds;
       l.converged += m.converged;
       l.fs.push_back(m.final_success);

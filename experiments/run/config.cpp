@@ -19,12 +19,7 @@ void apply_override(YAML::Node& root, const std::string& assignment) {
   if (eq == std::string::npos || eq == 0)
     throw InputError("--set '" + assignment + "': expected key=value (for example agent.alpha=0.5)");
   const std::string key = assignment.substr(0, eq), value = assignment.substr(eq + 1);
-  YAML::Node parsed;
-  try {
-    parsed = YAML::Load(value);
-  } catch (const YAML::Exception& e) {
-    throw InputError("--set " + key + ": cannot read value '" + value + "': " + e.msg);
-  }
+  const YAML::Node parsed = load_yaml_text(value, "--set " + key);
   std::vector<std::string> parts;
   std::size_t start = 0;
   for (;;) {
@@ -112,7 +107,7 @@ static AgentConfig parse_agent(const YamlReader& r) {
     t.alpha = unit(r, "alpha", t.alpha);
     t.gamma = unit(r, "gamma", t.gamma);
     if (t.kind == agent::TabularConfig::Kind::DynaQ) t.planning_steps = count(r, "planning_steps", 25, 0, 100000);
-    t.q_init = r.get_double("q_init", 0.0);
+    t.q_init = r.get_double_in("q_init", 0.0, -1e6, 1e6);
     t.epsilon = parse_epsilon(r.child("epsilon"));
   } else if (a.type == "ddpg" || a.type == "td3") {
     auto& d = a.ddpg;
@@ -120,24 +115,25 @@ static AgentConfig parse_agent(const YamlReader& r) {
     d.hidden = count(r, "hidden", d.hidden, 1, 4096);
     d.actor_lr = positive(r, "actor_lr", d.actor_lr);
     d.critic_lr = positive(r, "critic_lr", d.critic_lr);
+    // No upper bound: a rate too high for the network ends in the divergence error (NaN weights
+    // or TD errors stop the run with its last checkpoint kept), never in a crash.
     d.gamma = unit(r, "gamma", d.gamma);
     d.tau = unit(r, "tau", d.tau);
     d.batch = count(r, "batch", d.batch, 1, 65536);
     d.buffer = count(r, "buffer", d.buffer, 1, 100000000);
     d.warmup = count(r, "warmup", d.warmup, 0, 100000000);
     d.updates_per_step = count(r, "updates_per_step", d.updates_per_step, 0, 1000);
-    d.action_l2 = r.get_double("action_l2", d.action_l2);
-    if (d.action_l2 < 0) r.fail("action_l2", "must be >= 0");
+    d.action_l2 = r.get_double_in("action_l2", d.action_l2, 0, 1e6);
     if (r.has("replay")) {
       const YamlReader p = r.child("replay");
       const std::string kind = p.get_string("kind");
       if (kind != "uniform" && kind != "prioritized") p.fail("kind", "expected uniform or prioritized, got '" + kind + "'");
       d.prioritized = kind == "prioritized";
-      d.per_alpha = p.get_double("alpha", d.per_alpha);
+      // Priorities are (|TD| + eps)^alpha: alpha 1000 overflowed them (Schaul et al. 2016 use 0.6 and 0.7).
+      d.per_alpha = p.get_double_in("alpha", d.per_alpha, 0, 1);
       d.per_beta0 = unit(p, "beta0", d.per_beta0);
       d.per_beta_steps = count(p, "beta_steps", d.per_beta_steps, 1, 1000000000);
-      d.per_eps = positive(p, "eps", d.per_eps);
-      if (d.per_alpha < 0) p.fail("alpha", "must be >= 0");
+      d.per_eps = p.get_double_in("eps", d.per_eps, 1e-12, 1);
       p.finish();
     }
     if (r.has("noise")) {
@@ -145,12 +141,14 @@ static AgentConfig parse_agent(const YamlReader& r) {
       const std::string kind = p.get_string("kind");
       if (kind != "gaussian" && kind != "ou") p.fail("kind", "expected gaussian or ou, got '" + kind + "'");
       d.ou_noise = kind == "ou";
-      d.noise_sigma = p.get_double("sigma", d.noise_sigma);
-      if (d.noise_sigma < 0) p.fail("sigma", "must be >= 0");
+      d.noise_sigma = p.get_double_in("sigma", d.noise_sigma, 0, 100);
       d.ou.sigma = d.noise_sigma;
-      d.ou.theta = p.get_double("theta", d.ou.theta);
-      d.ou.mu = p.get_double("mu", d.ou.mu);
-      d.ou.dt = positive(p, "dt", d.ou.dt);
+      d.ou.theta = p.get_double_in("theta", d.ou.theta, 0, 1000);
+      d.ou.mu = p.get_double_in("mu", d.ou.mu, -1, 1);
+      d.ou.dt = p.get_double_in("dt", d.ou.dt, 1e-6, 10, "seconds");
+      // x += theta (mu - x) dt + ...: the discretized process grows without bound for theta dt >= 2.
+      if (d.ou.theta * d.ou.dt > 1)
+        p.fail("theta", "theta * dt must be at most 1 (here " + shortest_text(d.ou.theta * d.ou.dt) + "); the discretized process diverges beyond 2");
       if (!d.ou_noise)
         for (const char* k : {"theta", "mu", "dt"})
           if (p.has(k)) p.fail(k, "only for kind: ou");
@@ -158,8 +156,8 @@ static AgentConfig parse_agent(const YamlReader& r) {
     }
     if (r.has("epsilon")) d.epsilon = parse_epsilon(r.child("epsilon"));
     if (d.td3) {
-      d.policy_noise = r.get_double("policy_noise", d.policy_noise);
-      d.noise_clip = r.get_double("noise_clip", d.noise_clip);
+      d.policy_noise = r.get_double_in("policy_noise", d.policy_noise, 0, 10);
+      d.noise_clip = r.get_double_in("noise_clip", d.noise_clip, 0, 10);
       d.policy_delay = count(r, "policy_delay", d.policy_delay, 1, 1000);
     }
   } else {
@@ -275,6 +273,7 @@ static RunConfig parse_config(YAML::Node node, const std::string& file, const Ya
       t.time = bounded("time", t.time);
       t.proximity = bounded("proximity", t.proximity);
       t.proximity_m = positive(r, "proximity_m", t.proximity_m);
+      if (t.proximity_m > 100) r.fail("proximity_m", "must be in (0, 100] metres");
       t.heading = bounded("heading", t.heading);
       t.shaping = r.get_bool("shaping", t.shaping);
       t.shaping_scale = bounded("shaping_scale", t.shaping_scale);

@@ -11,9 +11,11 @@
 #include "experiments/run/checkpoint.hpp"
 #include "experiments/run/episode.hpp"
 #include "sim/env/checked_env.hpp"
+#include "sim/env/feasibility.hpp"
 #include "sim/env/grid_env.hpp"
 #include "sim/env/robot_env.hpp"
 #include "sim/sensors/sensors.hpp"
+#include "sim/world/yaml_reader.hpp"
 
 namespace rlnav::exp {
 
@@ -22,7 +24,12 @@ namespace fs = std::filesystem;
 std::unique_ptr<CheckedEnv> make_env(const RunConfig& cfg) {
   if (cfg.tier == Tier::Physics) {
     std::vector<Scenario> sc;
-    for (const auto& w : cfg.worlds) sc.push_back(load_scenario(w));
+    for (const auto& w : cfg.worlds) {
+      sc.push_back(load_scenario(w));
+      // A world no run can solve is refused before training spends hours on it, as an unreachable goal is.
+      const Feasibility f = physics_feasibility(*sc.back().world, *sc.back().robot, cfg.robot.physics.limits);
+      if (!f.impossible.empty()) throw NoAnswer(w + ": no episode can succeed: " + f.impossible.front() + " (rlnav check " + w + ")");
+    }
     return std::make_unique<CheckedEnv>(std::make_unique<RobotEnv>(std::move(sc), cfg.robot));
   }
   const auto world = load_world(cfg.world);
@@ -83,7 +90,7 @@ LoadedRun load_checkpoint(const std::string& checkpoint, const std::vector<std::
     one << abs.front();
     list << YAML::Flow << abs;
     sets.push_back(std::string("world=") + one.c_str());
-    const YAML::Node n = YAML::Load(read_text_file(cfg_file));
+    const YAML::Node n = load_yaml_file(cfg_file);
     if (n["env"] && n["env"]["worlds"]) sets.push_back(std::string("env.worlds=") + list.c_str());
   }
   r.cfg = load_run_config(cfg_file, sets);

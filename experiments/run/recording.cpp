@@ -7,6 +7,7 @@
 
 #include "core/error.hpp"
 #include "core/fs.hpp"
+#include "experiments/run/results.hpp"
 
 namespace rlnav::exp {
 
@@ -83,12 +84,7 @@ void save_record(const std::string& file, const EpisodeRecord& r) {
 
 EpisodeRecord load_record(const std::string& file) {
   const std::string text = read_text_file(file);
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(file + ": not a recording (" + e.what() + ")");
-  }
+  const nlohmann::json j = parse_json_input(text, file, "a recording");
   auto need = [&](const char* key) -> const nlohmann::json& {
     if (!j.is_object() || !j.contains(key)) throw InputError(file + ": recording lacks key '" + std::string(key) + "'");
     return j.at(key);

@@ -122,6 +122,32 @@ struct CsvRead {
 
 nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
+nlohmann::json parse_json_input(const std::string& text, const std::string& file, const char* what) {
+  // A scan before the parser: brackets outside strings, so the depth is known before anything recurses.
+  int depth = 0;
+  bool in_string = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (c == '\\') ++i;
+      else if (c == '"') in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxJsonDepth)
+        throw InputError(file + ": not " + what + " (JSON nested deeper than " + std::to_string(kMaxJsonDepth) +
+                         " levels at byte " + std::to_string(i) + ")");
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(file + ": not " + what + " (" + e.what() + ")");
+  }
+}
+
 const std::vector<std::string>& episode_columns() {
   static const std::vector<std::string> c = [] {
     Names n;

@@ -173,6 +173,11 @@ EpisodeRow get_row(std::istream& i);
 
 // A number in JSON, null when not finite (JSON has no NaN or infinity).
 nlohmann::json finite_or_null(double v);
+// Every JSON file rlnav reads (recordings, manifests, summaries, status files) is parsed here:
+// nesting deeper than kMaxJsonDepth is refused, since nlohmann's dump and comparisons recurse
+// and a file of 100,000 brackets would overflow the stack. Errors name `file`.
+inline constexpr int kMaxJsonDepth = 64;
+nlohmann::json parse_json_input(const std::string& text, const std::string& file, const char* what);
 
 nlohmann::json to_json(const EpisodeRow& r);
 nlohmann::json to_json(const EvalSummary& s);

@@ -5,6 +5,7 @@
 
 #include "core/error.hpp"
 #include "core/fs.hpp"
+#include "experiments/run/results.hpp"
 #include "core/text.hpp"
 #include "sim/world/yaml_reader.hpp"
 
@@ -64,7 +65,7 @@ FinishedRun RunDir::read() const {
   if (state() != State::Finished) throw InputError(str() + ": unfinished (no summary.json)");
   FinishedRun r;
   try {
-    r.summary = nlohmann::json::parse(read_text_file(summary()));
+    r.summary = parse_json_input(read_text_file(summary().string()), summary().string(), "a run summary");
     r.rows = read_episodes(episodes().string());
     if (r.rows.empty()) throw InputError(episodes().string() + ": no episodes");
     r.metrics = compute_metrics(r.rows, r.summary.at("reference_length_m").get<double>());

@@ -386,7 +386,7 @@ class Trainer {
 
   std::string provenance_file() const {
     const YAML::Node p = cfg_.node["provenance"];
-    if (resumed_ && p && p["config_file"]) return p["config_file"].as<std::string>();
+    if (resumed_ && p && p.IsMap() && p["config_file"] && p["config_file"].IsScalar()) return p["config_file"].Scalar();
     return cfg_.file;
   }
   // The --set overrides the run started with (a resumed run: from its provenance).

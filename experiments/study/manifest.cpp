@@ -6,6 +6,7 @@
 
 #include "core/error.hpp"
 #include "core/fs.hpp"
+#include "experiments/run/results.hpp"
 #include "core/serial.hpp"
 #include "experiments/run/run_dir.hpp"
 
@@ -53,18 +54,16 @@ nlohmann::json to_json(const Manifest& m) {
 
 Manifest read_manifest(const std::string& dir) {
   const std::string file = dir + "/manifest.json";
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(read_text_file(file));
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(file + ": not a sweep manifest (" + e.what() + ")");
-  }
-  if (j.value("format", "") != "rlnav-sweep-manifest") throw InputError(file + ": not a sweep manifest");
+  const nlohmann::json j = parse_json_input(read_text_file(file), file, "a sweep manifest");
+  if (!j.is_object() || j.value("format", "") != "rlnav-sweep-manifest") throw InputError(file + ": not a sweep manifest");
   Manifest m;
   try {
     m.spec = j.value("spec", "");
     m.spec_hash = std::stoull(j.value("spec_hash", "0"), nullptr, 16);
-    for (const auto& t : j["trials"]) {
+    // at, not []: [] on a const json without the key is undefined (fuzz_manifest: a use after free).
+    const nlohmann::json& trials = j.at("trials");
+    if (!trials.is_array()) throw InputError(file + ": key 'trials': expected a list");
+    for (const auto& t : trials) {
       Entry e;
       const auto& id = t.at("id");
       if (!id.is_number_integer() || id.get<long long>() != static_cast<long long>(m.entries.size()))
@@ -137,7 +136,7 @@ nlohmann::json read_status(const std::string& dir, int id) {
   const std::string f = status_file(dir, id);
   if (!fs::exists(f, ec)) return nlohmann::json::object();
   try {
-    return nlohmann::json::parse(read_text_file(f));
+    return parse_json_input(read_text_file(f), f, "a status file");
   } catch (const std::exception&) {
     return nlohmann::json::object();
   }

@@ -13,6 +13,7 @@
 
 #include "core/error.hpp"
 #include "core/fs.hpp"
+#include "experiments/run/results.hpp"
 #include "core/serial.hpp"
 #include "experiments/run/run_dir.hpp"
 #include "experiments/study/summary.hpp"
@@ -235,7 +236,9 @@ bool wait_for_slurm(const std::string& dir, double poll_s, const volatile std::s
   for (std::string l; std::getline(jobs, l);)
     if (!l.empty()) last = l;
   if (last.empty()) return true;  // nothing was submitted (every trial was done)
-  const auto j = nlohmann::json::parse(last);
+  const std::string jobs_file = (fs::path(dir) / "slurm" / "jobs.jsonl").string();
+  const auto j = parse_json_input(last, jobs_file, "a Slurm job list");
+  if (!j.is_object()) throw InputError(jobs_file + ": not a Slurm job list (a line is not an object)");
   const std::string ids = j.value("array_job", std::string()) + "," + j.value("summary_job", std::string());
   const Manifest m = read_manifest(dir);
   std::size_t shown = SIZE_MAX;
@@ -261,7 +264,8 @@ void print_slurm_jobs(const std::string& dir) {
   std::string ids;
   for (std::string l; std::getline(jobs, l);) {
     try {
-      const auto j = nlohmann::json::parse(l);
+      const auto j = parse_json_input(l, "jobs.jsonl", "a Slurm job list");
+      if (!j.is_object()) continue;
       ids += (ids.empty() ? "" : ",") + j.value("array_job", std::string()) + "," + j.value("summary_job", std::string());
     } catch (const std::exception&) {
     }

@@ -26,6 +26,12 @@ std::string yaml_text(const YAML::Node& n) {
   return em.c_str();
 }
 
+// A mapping's key as text; a key that is not a scalar ("? [a]: 1") is refused where it is.
+std::string key_text(const YAML::Node& k, const std::string& where) {
+  if (!k.IsScalar()) throw InputError(where + ": a key must be plain text (line " + std::to_string(k.Mark().line + 1) + ")");
+  return k.Scalar();
+}
+
 std::string last_component(const std::string& key) {
   const auto d = key.rfind('.');
   return d == std::string::npos ? key : key.substr(d + 1);
@@ -82,7 +88,7 @@ SweepSpec load_sweep_spec(const std::string& file) {
     if (!y.raw("grid").IsMap()) y.fail("grid", "expected a mapping of dotted keys to lists of values");
     const YamlReader g = y.child("grid");
     for (const auto& kv : y.raw("grid")) {
-      const std::string key = kv.first.as<std::string>();
+      const std::string key = key_text(kv.first, y.where("grid"));
       const YAML::Node vals = g.raw(key);
       if (!vals.IsSequence() || vals.size() == 0) g.fail(key, "expected a non-empty list of values");
       std::vector<std::string> v;
@@ -107,7 +113,7 @@ SweepSpec load_sweep_spec(const std::string& file) {
     const YamlReader v = y.child("variants");
     for (const auto& kv : y.raw("variants")) {
       Variant var;
-      var.name = kv.first.as<std::string>();
+      var.name = key_text(kv.first, y.where("variants"));
       const YAML::Node ovs = v.raw(var.name);
       if (sanitize_name(var.name) != var.name || var.name.empty())
         v.fail(var.name, "a variant name may hold letters, digits and ._-+= only");
@@ -119,13 +125,13 @@ SweepSpec load_sweep_spec(const std::string& file) {
         if (lf.has("config")) var.config = config_file(lf.get_string("config"), lf.where("config"));
         if (lf.has("set")) {
           if (!lf.raw("set").IsMap()) lf.fail("set", "expected a mapping of dotted keys to values");
-          for (const auto& o : lf.raw("set")) var.overrides.push_back(o.first.as<std::string>() + "=" + yaml_text(o.second));
+          for (const auto& o : lf.raw("set")) var.overrides.push_back(key_text(o.first, lf.where("set")) + "=" + yaml_text(o.second));
         }
         var.what = lf.get_string("what", "");
         var.panel = lf.get_string("panel", "");
         lf.finish();
       } else {
-        for (const auto& o : ovs) var.overrides.push_back(o.first.as<std::string>() + "=" + yaml_text(o.second));
+        for (const auto& o : ovs) var.overrides.push_back(key_text(o.first, v.where(var.name)) + "=" + yaml_text(o.second));
       }
       s.variants.push_back(var);
     }
@@ -148,12 +154,12 @@ SweepSpec load_sweep_spec(const std::string& file) {
     const YamlReader pr = r.child("params");
     for (const auto& kv : ps) {
       RandomParam p;
-      p.key = kv.first.as<std::string>();
+      p.key = key_text(kv.first, r.where("params"));
       pr.raw(p.key);
       const std::string where = pr.where(p.key);
       if (!kv.second.IsMap() || kv.second.size() != 1)
         throw InputError(where + ": expected one of uniform: [lo, hi], log_uniform: [lo, hi], choice: [values]");
-      const std::string kind = kv.second.begin()->first.as<std::string>();
+      const std::string kind = key_text(kv.second.begin()->first, where);
       const YAML::Node arg = kv.second.begin()->second;
       if (kind == "choice") {
         p.kind = RandomParam::Kind::Choice;
@@ -162,12 +168,8 @@ SweepSpec load_sweep_spec(const std::string& file) {
       } else if (kind == "uniform" || kind == "log_uniform") {
         p.kind = kind == "uniform" ? RandomParam::Kind::Uniform : RandomParam::Kind::LogUniform;
         if (!arg.IsSequence() || arg.size() != 2) throw InputError(where + "." + kind + ": expected [lo, hi]");
-        try {
-          p.lo = arg[0].as<double>();
-          p.hi = arg[1].as<double>();
-        } catch (const YAML::Exception&) {
-          throw InputError(where + "." + kind + ": expected two numbers");
-        }
+        p.lo = YamlReader::as_double(arg[0], where + "." + kind + "[0]");
+        p.hi = YamlReader::as_double(arg[1], where + "." + kind + "[1]");
         if (!std::isfinite(p.lo) || !std::isfinite(p.hi) || !(p.lo < p.hi))
           throw InputError(where + "." + kind + ": expected finite lo < hi");
         if (p.kind == RandomParam::Kind::LogUniform && p.lo <= 0) throw InputError(where + ".log_uniform: lo must be > 0");

@@ -107,7 +107,8 @@ void add_trimesh(MeshData& m, const Eigen::Isometry3f& X, const TriMesh& mesh) {
   }
 }
 
-void add_ribbon(MeshData& m, const std::vector<Eigen::Vector2d>& points, float width, float z) {
+void add_ribbon(MeshData& m, const std::vector<Eigen::Vector2d>& points, float width, float z, std::vector<int>* prefix) {
+  if (prefix) prefix->clear();
   const Eigen::Vector3f up = Eigen::Vector3f::UnitZ();
   const float h = width / 2;
   for (std::size_t i = 0; i < points.size(); ++i) {
@@ -115,14 +116,17 @@ void add_ribbon(MeshData& m, const std::vector<Eigen::Vector2d>& points, float w
     // A square at every point hides the gaps between segments at the corners.
     m.add_triangle(p + Eigen::Vector3f(-h, -h, 0), p + Eigen::Vector3f(h, -h, 0), p + Eigen::Vector3f(h, h, 0), up);
     m.add_triangle(p + Eigen::Vector3f(-h, -h, 0), p + Eigen::Vector3f(h, h, 0), p + Eigen::Vector3f(-h, h, 0), up);
-    if (i == 0) continue;
-    const Eigen::Vector3f q(static_cast<float>(points[i - 1].x()), static_cast<float>(points[i - 1].y()), z);
-    Eigen::Vector3f d = p - q;
-    if (d.norm() < 1e-6f) continue;
-    d.normalize();
-    const Eigen::Vector3f s(-d.y() * h, d.x() * h, 0);
-    m.add_triangle(q - s, p - s, p + s, up);
-    m.add_triangle(q - s, p + s, q + s, up);
+    if (i > 0) {
+      const Eigen::Vector3f q(static_cast<float>(points[i - 1].x()), static_cast<float>(points[i - 1].y()), z);
+      Eigen::Vector3f d = p - q;
+      if (d.norm() >= 1e-6f) {
+        d.normalize();
+        const Eigen::Vector3f s(-d.y() * h, d.x() * h, 0);
+        m.add_triangle(q - s, p - s, p + s, up);
+        m.add_triangle(q - s, p + s, q + s, up);
+      }
+    }
+    if (prefix) prefix->push_back(m.vertices());
   }
 }
 

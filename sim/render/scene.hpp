@@ -74,7 +74,10 @@ void add_cylinder(MeshData& m, const Eigen::Isometry3f& X, float radius, float l
 void add_sphere(MeshData& m, const Eigen::Isometry3f& X, float radius, int segments = 16);
 void add_trimesh(MeshData& m, const Eigen::Isometry3f& X, const TriMesh& mesh);
 // A flat quad strip on the ground plane along a polyline, `width` wide, at height z.
-void add_ribbon(MeshData& m, const std::vector<Eigen::Vector2d>& points, float width, float z);
+// The vertices of the first k points are a prefix of the whole strip's: `prefix` (optional) gets
+// m.vertices() after each point, so one upload of an episode's trail draws every frame's part.
+void add_ribbon(MeshData& m, const std::vector<Eigen::Vector2d>& points, float width, float z,
+                std::vector<int>* prefix = nullptr);
 
 // Cameras: column-vector view-projection matrices to OpenGL clip space.
 // Top: orthographic, straight down, the map's known part (the bounding box of its free and

@@ -262,6 +262,11 @@ RobotModel load_robot(const std::string& file, const RobotLoadOptions& opt) {
         case urdf::Joint::PRISMATIC: J.type = RobotJoint::Type::Prismatic; break;
         default: J.type = RobotJoint::Type::Other; break;
       }
+      // urdfdom gives floating and planar joints a zero axis: say what is wrong, not that.
+      if (j->type == urdf::Joint::FLOATING || j->type == urdf::Joint::PLANAR)
+        throw InputError(file + ": " + jw + ": type '" + (j->type == urdf::Joint::FLOATING ? "floating" : "planar") +
+                         "' is not supported (joints must be fixed, continuous, revolute or prismatic; the base's own "
+                         "motion is the simulator's)");
       if (J.type != RobotJoint::Type::Fixed) {
         const Eigen::Vector3d a(j->axis.x, j->axis.y, j->axis.z);
         if (!a.allFinite() || a.norm() < 1e-9) throw InputError(file + ": " + jw + ": axis must be a non-zero finite vector");

@@ -19,9 +19,8 @@ double yaw_of(const Eigen::Isometry3d& X) {
   return std::atan2(a.y(), a.x());
 }
 
-void nonneg(const YamlReader& y, const std::string& k, double v) {
-  if (!(v >= 0)) y.fail(k, "must be >= 0");
-}
+// The longest range a lidar or sonar may have: a map is at most 1e6 m across (docs/formats.md#limits).
+constexpr double kMaxRange = 1e6;
 
 }  // namespace
 
@@ -38,21 +37,20 @@ SensorConfig load_sensor_config(const std::string& world_file) {
     const long long beams = y.get_int("beams", l.beams);
     if (beams < 1 || beams > 100000) y.fail("beams", "must be in 1..100000");
     l.beams = static_cast<int>(beams);
-    l.angle_min = y.get_double("angle_min", l.angle_min);
+    l.angle_min = y.get_double_in("angle_min", l.angle_min, -2 * std::numbers::pi, 2 * std::numbers::pi, "rad");
     l.fov = y.get_double("fov", l.fov);
     if (!(l.fov > 0 && l.fov <= 2 * std::numbers::pi + 1e-9)) y.fail("fov", "must be in (0, 2 pi]");
-    l.range_min = y.get_double("range_min", l.range_min);
-    l.range_max = y.get_double("range_max", l.range_max);
-    if (!(l.range_min >= 0 && l.range_max > l.range_min)) y.fail("range_max", "must exceed range_min >= 0");
+    l.range_min = y.get_double_in("range_min", l.range_min, 0, kMaxRange, "metres");
+    l.range_max = y.get_double_in("range_max", l.range_max, 0, kMaxRange, "metres");
+    if (!(l.range_max > l.range_min)) y.fail("range_max", "must exceed range_min");
     const std::string no_return = y.get_string("no_return", "inf");
     if (no_return != "zero" && no_return != "inf") y.fail("no_return", "must be 'inf' (REP-117) or 'zero' (the LDS driver)");
     l.no_return_zero = no_return == "zero";
-    for (auto [k, v] : {std::pair{"sigma", &l.sigma}, std::pair{"sigma_proportional", &l.sigma_proportional},
-                        std::pair{"angular_jitter", &l.angular_jitter}}) {
-      *v = y.get_double(k, *v);
-      nonneg(y, k, *v);
-    }
-    l.bias = y.get_double("bias", l.bias);
+    // A jitter of 1e308 rad passed and made the beam's direction NaN in the ray caster.
+    l.sigma = y.get_double_in("sigma", l.sigma, 0, 10, "metres");
+    l.sigma_proportional = y.get_double_in("sigma_proportional", l.sigma_proportional, 0, 1);
+    l.angular_jitter = y.get_double_in("angular_jitter", l.angular_jitter, 0, std::numbers::pi, "rad");
+    l.bias = y.get_double_in("bias", l.bias, -10, 10, "metres");
     l.dropout = y.get_double("dropout", l.dropout);
     if (!(l.dropout >= 0 && l.dropout <= 1)) y.fail("dropout", "must be in [0, 1]");
     y.finish();
@@ -61,12 +59,11 @@ SensorConfig load_sensor_config(const std::string& world_file) {
     const YamlReader y = s.child("imu");
     ImuConfig& m = c.imu;
     m.frame = y.get_string("frame", m.frame);
-    for (auto [k, v] : {std::pair{"rate_hz", &m.rate_hz}, std::pair{"gyro_sigma", &m.gyro_sigma},
-                        std::pair{"accel_sigma", &m.accel_sigma}, std::pair{"gyro_bias_walk", &m.gyro_bias_walk},
-                        std::pair{"accel_bias_walk", &m.accel_bias_walk}}) {
-      *v = y.get_double(k, *v);
-      nonneg(y, k, *v);
-    }
+    m.rate_hz = y.get_double_in("rate_hz", m.rate_hz, 0, 100000, "Hz");
+    m.gyro_sigma = y.get_double_in("gyro_sigma", m.gyro_sigma, 0, 10, "rad/s");
+    m.accel_sigma = y.get_double_in("accel_sigma", m.accel_sigma, 0, 100, "m/s^2");
+    m.gyro_bias_walk = y.get_double_in("gyro_bias_walk", m.gyro_bias_walk, 0, 10, "rad/s per sqrt(s)");
+    m.accel_bias_walk = y.get_double_in("accel_bias_walk", m.accel_bias_walk, 0, 100, "m/s^2 per sqrt(s)");
     c.imu_rate_where = y.where("rate_hz");
     y.finish();
   }
@@ -82,16 +79,15 @@ SensorConfig load_sensor_config(const std::string& world_file) {
         u.frames.push_back(f[i].Scalar());
       }
     }
-    u.range_min = y.get_double("range_min", u.range_min);
-    u.range_max = y.get_double("range_max", u.range_max);
-    if (!(u.range_min >= 0 && u.range_max > u.range_min)) y.fail("range_max", "must exceed range_min >= 0");
+    u.range_min = y.get_double_in("range_min", u.range_min, 0, kMaxRange, "metres");
+    u.range_max = y.get_double_in("range_max", u.range_max, 0, kMaxRange, "metres");
+    if (!(u.range_max > u.range_min)) y.fail("range_max", "must exceed range_min");
     u.fov = y.get_double("fov", u.fov);
     if (!(u.fov >= 0 && u.fov < std::numbers::pi)) y.fail("fov", "must be in [0, pi)");
     const long long rays = y.get_int("rays", u.rays);
     if (rays < 1 || rays > 1000) y.fail("rays", "must be in 1..1000");
     u.rays = static_cast<int>(rays);
-    u.sigma = y.get_double("sigma", u.sigma);
-    nonneg(y, "sigma", u.sigma);
+    u.sigma = y.get_double_in("sigma", u.sigma, 0, 10, "metres");
     y.finish();
   }
   if (s.has("encoders")) {
@@ -99,8 +95,7 @@ SensorConfig load_sensor_config(const std::string& world_file) {
     const long long t = y.get_int("ticks_per_rev", c.encoders.ticks_per_rev);
     if (t < 1 || t > 100000000) y.fail("ticks_per_rev", "must be in 1..100000000");
     c.encoders.ticks_per_rev = static_cast<int>(t);
-    c.encoders.slip_sigma = y.get_double("slip_sigma", c.encoders.slip_sigma);
-    nonneg(y, "slip_sigma", c.encoders.slip_sigma);
+    c.encoders.slip_sigma = y.get_double_in("slip_sigma", c.encoders.slip_sigma, 0, 1);
     y.finish();
   }
   s.finish();

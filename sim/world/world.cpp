@@ -1,6 +1,7 @@
 #include "sim/world/world.hpp"
 
 #include <cmath>
+#include <numbers>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -62,7 +63,7 @@ static CellXY read_place(const YamlReader& parent, const std::string& key, const
     const auto xy = r.get_doubles("xy", 2);
     c = m.cell_at(xy[0], xy[1]);
   }
-  if (yaw) *yaw = r.get_double("yaw", 0.0);
+  if (yaw) *yaw = r.get_double_in("yaw", 0.0, -2 * std::numbers::pi, 2 * std::numbers::pi, "rad");
   r.finish();
   if (!m.in_bounds(c)) parent.fail(key, cell_str(c) + " is outside the " + std::to_string(m.width) + "x" +
                                             std::to_string(m.height) + " map");
@@ -160,7 +161,7 @@ std::shared_ptr<const World> load_world(const std::string& file) {
         o.fail("speed_ratio", "must be in (0, 1]: the obstacle is slower than the planning robot");
       d.loop = o.get_bool("loop", true);
       d.height = o.get_double("height", 0.2);
-      if (d.height <= 0) o.fail("height", "must be positive");
+      if (!(d.height > 0 && d.height <= 100)) o.fail("height", "must be in (0, 100] metres, got " + shortest_text(d.height));
       const YAML::Node wps = o.raw("waypoints");
       if (!wps.IsSequence() || wps.size() == 0) o.fail("waypoints", "expected a non-empty list of [x, y] cells");
       for (std::size_t i = 0; i < wps.size(); ++i) {

@@ -50,6 +50,17 @@ YAML::Node load_yaml_file(const std::string& file) {
   return n;
 }
 
+YAML::Node load_yaml_text(const std::string& text, const std::string& where) {
+  YAML::Node n;
+  try {
+    n = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(where + ": cannot read value '" + text + "': " + e.msg);
+  }
+  check_keys(n, where, 0);
+  return n;
+}
+
 static std::string line_of(const YAML::Node& n) {
   const auto m = n.Mark();
   if (m.line < 0) return "";
@@ -142,6 +153,13 @@ bool YamlReader::as_bool(const YAML::Node& n, const std::string& w) {
 double YamlReader::get_double(const std::string& key) const { return as_double(need(key), where(key)); }
 double YamlReader::get_double(const std::string& key, double fallback) const {
   return has(key) ? get_double(key) : fallback;
+}
+double YamlReader::get_double_in(const std::string& key, double fallback, double lo, double hi, const char* unit) const {
+  const double v = get_double(key, fallback);
+  if (!(v >= lo && v <= hi))
+    fail(key, "must be in [" + shortest_text(lo) + ", " + shortest_text(hi) + "]" + (*unit ? std::string(" ") + unit : "") +
+                  ", got " + shortest_text(v));
+  return v;
 }
 long long YamlReader::get_int(const std::string& key) const { return as_int(need(key), where(key)); }
 std::uint64_t YamlReader::get_uint64(const std::string& key, std::uint64_t fallback) const {

@@ -16,6 +16,9 @@ namespace rlnav {
 
 // Parses a YAML document from a file; InputError with the file and line on a syntax error.
 YAML::Node load_yaml_file(const std::string& file);
+// The same checks (duplicate keys, depth) for YAML given as text, a --set value say; `where`
+// begins each message.
+YAML::Node load_yaml_text(const std::string& text, const std::string& where);
 
 // Decimal digits only, 0..18446744073709551615; false for anything else (signs, overflow).
 bool parse_uint64(const std::string& text, std::uint64_t& out);
@@ -32,6 +35,9 @@ class YamlReader {
   bool has(const std::string& key) const;
   double get_double(const std::string& key) const;
   double get_double(const std::string& key, double fallback) const;
+  // A number in [lo, hi] (`unit` follows the range in the message, "metres" say): every key is
+  // bounded so that what is accepted cannot overflow what is computed from it.
+  double get_double_in(const std::string& key, double fallback, double lo, double hi, const char* unit = "") const;
   long long get_int(const std::string& key) const;
   long long get_int(const std::string& key, long long fallback) const;
   // The whole range of a seed, 0..2^64-1 (get_int stops at 2^63-1).

@@ -116,6 +116,17 @@ TEST(Prioritized, NewTransitionsGetMaxPriorityAndWrapUpdatesTheTree) {
   EXPECT_FLOAT_EQ(r.reward(1), 6.0f);
 }
 
+// A priority that overflows is learning that diverged: an error the trainer reports with its
+// checkpoint, not a failed internal check.
+TEST(Prioritized, ANonFinitePriorityIsAnErrorNotAnAbort) {
+  PrioritizedConfig c;
+  c.alpha = 1.0;
+  PrioritizedReplay r(2, 1, 1, c);
+  for (int i = 0; i < 2; ++i) r.add(v1(0), v1(0), 0, v1(0), false, false);
+  const float inf = std::numeric_limits<float>::infinity();
+  EXPECT_THROW(r.update_priorities({0, 1}, (Vec(2) << 1.0f, inf).finished()), std::runtime_error);
+}
+
 TEST(Prioritized, SavedBufferSamplesAndUpdatesIdentically) {
   PrioritizedConfig pc;
   PrioritizedReplay a(50, 3, 2, pc), b(50, 3, 2, pc);

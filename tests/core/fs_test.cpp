@@ -118,6 +118,10 @@ TEST(Fs, PortablePathsResolveAgainstTheirFolderAndFallBackToTheAbsolutePath) {
   fs::remove(d / "a" / "w.yaml");
   EXPECT_EQ(resolve_portable("../../w.yaml", d / "b" / "runs" / "r", old_abs), (d / "b" / "w.yaml").string());
   EXPECT_EQ(resolve_portable("/x/./y.yaml", d, ""), "/x/y.yaml");
+  // A stored absolute path that is gone gets the fallback too (it was returned as it was).
+  test::write(d / "a" / "w.yaml", "y");
+  EXPECT_EQ(resolve_portable((d / "gone" / "w.yaml").string(), d, old_abs), old_abs);
+  EXPECT_EQ(resolve_portable(old_abs, d, (d / "other.yaml").string()), old_abs);
 }
 
 // Shipped files are found beside the running executable (an installed rlnav and the build tree

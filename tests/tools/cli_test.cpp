@@ -235,6 +235,26 @@ TEST(Cli, RobotInfo) {
   }
 }
 
+// A world without time_limit_s gets max_steps x control_dt (40 s), shorter than paper30's route
+// at the Burger's top speed (about 46 s): check says so and run refuses it before training.
+TEST(Cli, CheckAndRunRefuseAWorldNoEpisodeCanSolve) {
+  const auto d = rlnav::test::temp_dir();
+  const std::string w = rlnav::test::write(d / "w.yaml", "map: " + src + "/worlds/paper30.txt\ncell_size: 0.25\n"
+                                           "start: {cell: [2, 2]}\ngoal: {cell: [26, 2]}\nrobot: " + src +
+                                           "/robots/turtlebot3_burger/turtlebot3_burger.urdf\n");
+  const auto c = rlnav("check " + w);
+  EXPECT_EQ(c.status, 3) << c.out;
+  EXPECT_NE(c.out.find("physics time limit 40.0 s (no time_limit_s: max_steps x control step)"), std::string::npos) << c.out;
+  EXPECT_NE(c.out.find("more than the time limit of 40.0 s (set time_limit_s)"), std::string::npos) << c.out;
+  const auto r = rlnav("run " + src + "/experiments/paper/physics_improved_ddpg.yaml --quiet --set world=" + w +
+                       " --set train.episodes=2 --out " + (d / "r").string());
+  EXPECT_EQ(r.status, 3) << r.out;
+  EXPECT_NE(r.out.find("no episode can succeed"), std::string::npos) << r.out;
+  const auto ok = rlnav("check " + src + "/worlds/paper30.yaml");
+  EXPECT_EQ(ok.status, 0) << ok.out;
+  EXPECT_NE(ok.out.find("route for the robot's 0.178 m width"), std::string::npos) << ok.out;
+}
+
 TEST(Cli, RunPrintsTheFolder) {
   const auto d = rlnav::test::temp_dir();
   const auto r = rlnav("run " + src + "/experiments/paper/grid_q_learning.yaml --quiet --set train.episodes=5 --seed 4 --out " +

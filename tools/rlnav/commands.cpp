@@ -25,6 +25,7 @@
 #include "experiments/media/film.hpp"
 #include "experiments/paper/reproduce.hpp"
 #endif
+#include "sim/env/feasibility.hpp"
 #include "sim/fusion/pipeline.hpp"
 #include "sim/physics/physics_sim.hpp"
 #include "sim/plan/astar.hpp"
@@ -162,6 +163,15 @@ int check(const std::vector<std::string>& files, const std::vector<std::string>&
         const PhysicsSim sim(w, r);
         const SensorSuite sensors(sim, sc, 0);
         std::printf("  robot %s (%s)\n", r->name.c_str(), w->robot.c_str());
+        const Feasibility fe = physics_feasibility(*w, *r, PhysicsOptions{}.limits);
+        std::printf("  physics time limit %.1f s%s\n", fe.time_limit_s,
+                    w->time_limit_s > 0 ? "" : " (no time_limit_s: max_steps x control step)");
+        if (fe.body_passes)
+          std::printf("  route for the robot's %.3f m width: %.2f m, %.1f s at its top speed of %.3f m/s\n", 2 * fe.half_width_m,
+                      fe.route_m, fe.time_needed_s, fe.top_speed);
+        for (const auto& m : fe.warnings) std::printf("  WARNING: %s\n", m.c_str());
+        if (!fe.impossible.empty())
+          throw NoAnswer(f + ": no physics episode can succeed: " + fe.impossible.front());
       }
     } else if (n["agent"]) {
       const auto c = exp::load_run_config(f);

@@ -64,7 +64,28 @@ TEST(RunConfig, OverridesAreTypedAndValidated) {
   EXPECT_EQ(e.find(".yaml:1"), std::string::npos) << e;
   const std::string n = error_of(paper("grid_improved_ddpg.yaml"), {"agent.noise={kind: pink}"});
   EXPECT_NE(n.find("--set agent.noise={kind: pink}: key 'agent.noise.kind'"), std::string::npos) << n;
+  // A flow mapping given to --set holds each key once, as a file must.
+  const std::string dup = error_of(paper("grid_improved_ddpg.yaml"), {"agent.noise={kind: ou, kind: gaussian}"});
+  EXPECT_NE(dup.find("--set agent.noise:1: duplicate key 'kind'"), std::string::npos) << dup;
   EXPECT_NE(error_of(paper("grid_q_learning.yaml"), {"agent.colour=red"}).find("--set agent.colour=red"), std::string::npos);
+}
+
+// Every learning key has a range, so that nothing accepted overflows: alpha 1000 made the replay's
+// priorities infinite and aborted on an internal check.
+TEST(RunConfig, LearningKeysAreBoundedSoNothingOverflows) {
+  const std::string d = paper("grid_improved_ddpg.yaml");
+  for (const char* bad : {"agent.replay.alpha=1000", "agent.replay.eps=1e-300",
+                          "agent.action_l2=1e300", "agent.noise.sigma=1e300", "agent.noise.theta=1e300",
+                          "agent.noise.mu=1e300", "agent.noise.dt=1e-300"}) {
+    const std::string key = std::string(bad).substr(0, std::string(bad).find('='));
+    const std::string e = error_of(d, {bad});
+    EXPECT_NE(e.find("key '" + key + "'"), std::string::npos) << bad << ": " << e;
+    EXPECT_NE(e.find("must be"), std::string::npos) << bad << ": " << e;
+  }
+  // The discretized OU process diverges for theta * dt >= 2: refused above 1.
+  EXPECT_NE(error_of(d, {"agent.noise.theta=3"}).find("theta * dt must be at most 1"), std::string::npos);
+  EXPECT_NE(error_of(paper("grid_q_learning.yaml"), {"agent.q_init=1e300"}).find("agent.q_init"), std::string::npos);
+  EXPECT_NO_THROW(load_run_config(d, {"agent.replay.alpha=1", "agent.noise.theta=1"}));
 }
 
 // The physics filter's escape options: physics only, in range, and never a silent no-op.

@@ -138,4 +138,21 @@ TEST(Results, TheEvalSummaryHasOneSchema) {
   EXPECT_EQ(row.substr(0, 18), "5,4,0.75,0.3,0.95,");
 }
 
+TEST(Results, JsonInputIsBoundedInDepthAndNamesItsFile) {
+  // 100,000 brackets would overflow the stack in nlohmann's recursive dump and comparisons.
+  const std::string deep = "{\"version\":" + std::string(100000, '[') + std::string(100000, ']') + "}";
+  try {
+    parse_json_input(deep, "r.json", "a recording");
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("r.json: not a recording (JSON nested deeper than 64"), std::string::npos) << e.what();
+  }
+  // Brackets inside strings do not count, escaped quotes do not end a string.
+  const std::string in_string = "{\"a\":\"\\\"" + std::string(1000, '[') + "\"}";
+  EXPECT_EQ(parse_json_input(in_string, "s.json", "x").at("a").get<std::string>().size(), 1001u);
+  EXPECT_EQ(parse_json_input(std::string(64, '[') + std::string(64, ']'), "ok.json", "x").size(), 1u);
+  EXPECT_THROW(parse_json_input(std::string(65, '[') + std::string(65, ']'), "k.json", "x"), InputError);
+  EXPECT_THROW(parse_json_input("{", "cut.json", "x"), InputError);
+}
+
 }  // namespace rlnav::exp

@@ -56,8 +56,12 @@ TEST(Manifest, RoundTripsWithStatusesSpelledOneWay) {
   // A damaged manifest is bad input naming the file, never the JSON library's bare exception.
   for (const char* text : {"{\"format\": \"rlnav-sweep-manifest\", \"trials\": [{\"group\": \"g\"}]}",
                            "{\"format\": \"rlnav-sweep-manifest\", \"spec_hash\": \"zz\", \"trials\": []}",
-                           "{\"format\": \"rlnav-sweep-manifest\", \"trials\": [{\"id\": \"one\"}]}"}) {
-    test::write(d / "manifest.json", text);
+                           "{\"format\": \"rlnav-sweep-manifest\", \"trials\": [{\"id\": \"one\"}]}",
+                           "{\"format\": \"rlnav-sweep-manifest\", \"trials\": {\"id\": 0}}", "[1, 2]", "\"text\"",
+                           // fuzz_manifest's finding: no trials key read through [] of a const json, a use after free.
+                           "@tests/fuzz/regressions/manifest_no_trials.json"}) {
+    const std::string body = text[0] == '@' ? read_text_file(test::source_dir() + "/" + (text + 1)) : text;
+    test::write(d / "manifest.json", body);
     try {
       read_manifest(d.string());
       ADD_FAILURE() << text;

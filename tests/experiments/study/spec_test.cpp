@@ -5,6 +5,7 @@
 #include <set>
 
 #include "core/error.hpp"
+#include "core/fs.hpp"
 #include "test_util.hpp"
 
 namespace rlnav::exp {
@@ -125,6 +126,15 @@ TEST(SweepSpec, VariantsWithTheirOwnConfigs) {
 TEST(SweepSpec, BadSpecsNameTheKey) {
   const auto d = test::temp_dir();
   const std::string cfg = paper("grid_q_learning.yaml");
+  // fuzz_sweep_spec's finding: a key that is not plain text escaped as yaml-cpp's "bad conversion" (exit 1).
+  test::write(d / "c.yaml", "x\n");
+  const std::string list_key =
+      error_of(test::write(d / "k.yaml", read_text_file(test::source_dir() + "/tests/fuzz/regressions/sweep_spec_list_key.yaml")));
+  EXPECT_NE(list_key.find("key 'variants': a key must be plain text (line 4)"), std::string::npos) << list_key;
+  for (const char* spec : {"configs: [c.yaml]\ngrid: {? [x] : [1]}\n", "configs: [c.yaml]\nvariants: {a: {? {b: 1} : 2}}\n",
+                           "configs: [c.yaml]\nrandom: {samples: 1, params: {a: {? [u] : [0, 1]}}}\n",
+                           "configs: [c.yaml]\nrandom: {samples: 1, params: {a: {uniform: [0x10, 1]}}}\n"})
+    EXPECT_NE(error_of(test::write(d / "k2.yaml", spec)), "") << spec;
   EXPECT_NE(error_of(test::write(d / "a.yaml", "seeds: [0]\n")).find("configs"), std::string::npos);
   EXPECT_NE(error_of(test::write(d / "b.yaml", "configs: [nope.yaml]\nseeds: [0]\n")).find("file not found"), std::string::npos);
   // A device is named for what it is (it was "file not found").

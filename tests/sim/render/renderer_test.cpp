@@ -183,6 +183,32 @@ TEST(Renderer, ChaseCameraStaysOnThisSideOfTheWallBehind) {
   EXPECT_NEAR(w_near / w_far, 1.1 / 0.3, 0.05 * 1.1 / 0.3);
 }
 
+// A film's frames share one trail (to_frames): it is built and uploaded once per episode and each
+// frame draws its prefix (redrawn whole every frame, render time grew with the square of the
+// length), with the same pixels as the trail given whole.
+TEST(Renderer, ASharedTrailIsBuiltOncePerEpisodeAndDrawsAsItsPrefix) {
+  const auto world = test::render_room();
+  Renderer shared(world, nullptr, opts()), whole(world, nullptr, opts());
+  auto trail = std::make_shared<std::vector<Eigen::Vector2d>>();
+  for (int i = 0; i < 60; ++i) trail->emplace_back(1.0 + 0.03 * i, 1.0 + 0.04 * i);
+  for (std::size_t k : {1u, 2u, 17u, 60u}) {
+    Frame a = frame_at(1.25, 1.25), b = a;
+    a.shared_trail = trail;
+    a.trail_count = k;
+    b.trail.assign(trail->begin(), trail->begin() + static_cast<std::ptrdiff_t>(k));
+    EXPECT_EQ(shared.render(a), whole.render(b)) << k;
+  }
+  EXPECT_EQ(shared.trail_builds(), 1);
+  EXPECT_EQ(whole.trail_builds(), 0);
+  // Another episode's trail is another build.
+  auto other = std::make_shared<std::vector<Eigen::Vector2d>>(*trail);
+  Frame c = frame_at(1.25, 1.25);
+  c.shared_trail = other;
+  c.trail_count = 5;
+  shared.render(c);
+  EXPECT_EQ(shared.trail_builds(), 2);
+}
+
 TEST(Renderer, SameFramesGiveIdenticalImages) {
   const auto world = test::render_room();
   Renderer a(world, test::burger(), opts()), b(world, test::burger(), opts());

@@ -89,6 +89,13 @@ class BadUrdf : public ::testing::Test {
 TEST_F(BadUrdf, ValidOneLinkRobotLoads) { EXPECT_EQ(error_of(link("a")), ""); }
 
 TEST_F(BadUrdf, ErrorsNameTheProblem) {
+  // A floating or planar joint was refused as "axis must be a non-zero finite vector".
+  for (const char* type : {"floating", "planar"}) {
+    const std::string e = error_of(link("a") + link("b") + "<joint name=\"j\" type=\"" + type +
+                                   "\"><parent link=\"a\"/><child link=\"b\"/></joint>");
+    EXPECT_NE(e.find("joint 'j': type '" + std::string(type) + "' is not supported"), std::string::npos) << e;
+    EXPECT_EQ(e.find("axis"), std::string::npos) << e;
+  }
   EXPECT_NE(error_of(link("a") + "<joint name=\"j\" type=\"fixed\"><parent link=\"nope\"/><child link=\"a\"/></joint>")
                 .find("invalid URDF"),
             std::string::npos);

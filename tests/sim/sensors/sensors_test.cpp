@@ -424,6 +424,19 @@ TEST(SensorConfig, LoadsAndRejects) {
   EXPECT_NE(err("sensors: {lidar: {no_return: nan}}\n").find("no_return"), std::string::npos);
   EXPECT_NE(err("sensors: {imu: {gyro_sigma: -1}}\n").find("gyro_sigma"), std::string::npos);
   EXPECT_NE(err("sensors: {sonar: {}}\n").find("unknown key 'sensors.sonar'"), std::string::npos);
+  // Every number has a range, so nothing accepted overflows what is computed from it (a jitter of
+  // 1e308 rad passed check and aborted sense inside the ray caster).
+  for (const char* bad : {"lidar: {angular_jitter: 1e308}", "lidar: {sigma: 1e300}", "lidar: {bias: -1e300}",
+                          "lidar: {angle_min: 1e300}", "lidar: {range_max: 1e300}", "lidar: {sigma_proportional: 5}",
+                          "imu: {accel_sigma: 1e300}", "imu: {rate_hz: 1e300}", "imu: {gyro_bias_walk: 1e300}",
+                          "ultrasonic: {range_max: 1e300}", "ultrasonic: {sigma: 1e300}", "encoders: {slip_sigma: 1e3}"}) {
+    const std::string e = err(std::string("sensors: {") + bad + "}\n");
+    const std::string key = std::string(bad).substr(0, std::string(bad).find(':')) + "." +
+                            std::string(bad).substr(std::string(bad).find('{') + 1, std::string(bad).rfind(':') - std::string(bad).find('{') - 1);
+    EXPECT_NE(e.find("sensors." + key + "'"), std::string::npos) << bad << ": " << e;
+    EXPECT_NE(e.find("must be in ["), std::string::npos) << bad << ": " << e;
+  }
+  EXPECT_EQ(load_sensor_config(room_file("sensors: {lidar: {angular_jitter: 0.01}}\n")).lidar.angular_jitter, 0.01);
   // A frame the robot lacks, and an IMU rate that does not divide the physics rate.
   auto w = load_world(room_file());
   PhysicsSim sim(w, burger());

@@ -77,6 +77,11 @@ TEST_F(WorldFile, ValidationErrors) {
                 .find("must be in (0, 100] metres, got 1e+300"),
             std::string::npos)
       << error_of("map: m.txt\ncell_size: 1\ndynamic_obstacles:\n  - {radius: 1e300, waypoints: [[1, 2], [4, 2]]}\n");
+  EXPECT_NE(error_of("map: m.txt\ncell_size: 1\ndynamic_obstacles:\n  - {height: 1e300, speed_ratio: 0.5, waypoints: [[1, 2]]}\n")
+                .find("'dynamic_obstacles[0].height': must be in (0, 100] metres"),
+            std::string::npos);
+  EXPECT_NE(error_of("map: m.txt\ncell_size: 1\nstart: {cell: [1, 1], yaw: 1e300}\n").find("'start.yaw': must be in ["),
+            std::string::npos);
   EXPECT_NE(error_of("map: m.txt\ncell_size: [1]\n").find("cell_size"), std::string::npos);
   EXPECT_NE(error_of("map: nope.txt\ncell_size: 1\n").find("nope.txt"), std::string::npos);
   EXPECT_NE(error_of("map: m.txt\ncell_size: 1\ndynamic_obstacles:\n  - {speed_ratio: 0.5, waypoints: [[2, 1]]}\n")
