@@ -2,6 +2,7 @@
 // Numbers as text, the same on every standard library: read with strtod in the "C" locale's
 // format, written as the shortest %g text that reads back to the same double.
 #include <string>
+#include <vector>
 
 namespace rlnav {
 
@@ -24,5 +25,10 @@ bool parse_double(const std::string& text, double& out, std::string& why);
 // skip a multi-byte character by its lead byte read past the end of a cut one (TinyXML 2.6, under
 // urdfdom, did: fuzz_urdf), so text goes to them only once this holds.
 std::size_t invalid_utf8_at(const std::string& text);
+
+// The candidate closest to `word` by edit distance (insertions, deletions, substitutions and
+// swaps of neighbours), when it is close enough to be a typo (at most a third of the word's
+// length, and at least 1); "" otherwise. For "did you mean" in messages.
+std::string closest_word(const std::string& word, const std::vector<std::string>& candidates);
 
 }  // namespace rlnav

@@ -38,8 +38,10 @@ std::vector<Frame> to_frames(const EpisodeRecord& r, bool overlay) {
         std::snprintf(b, sizeof b, "DRIVE  T %.1f S  CMD %.2f M/S %.2f RAD/S%s", static_cast<double>(i) / r.fps, a[0],
                       a.size() > 1 ? a[1] : 0.0, tail.c_str());
       } else {
-        std::snprintf(b, sizeof b, "%s %d  STEP %zu/%d  RETURN %.2f%s", r.kind.c_str(), r.episode, i, r.steps(), ret,
-                      tail.c_str());
+        // A checkpoint's greedy film is named by the episode whose policy it drives.
+        const bool policy = r.kind == "policy" || r.kind == "kept policy";
+        std::snprintf(b, sizeof b, "%s %s%d  STEP %zu/%d  RETURN %.2f%s", r.kind.c_str(), policy ? "OF EPISODE " : "", r.episode,
+                      i, r.steps(), ret, tail.c_str());
       }
       f.text = b;
     }

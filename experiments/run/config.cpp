@@ -99,6 +99,30 @@ static int count(const YamlReader& r, const std::string& k, long long fallback, 
 static AgentConfig parse_agent(const YamlReader& r) {
   AgentConfig a;
   a.type = r.get_string("type");
+  // A changed agent.type (--set agent.type=q_learning on a DDPG config) is named as the mistake,
+  // not the first key the other family does not know.
+  static const std::vector<std::string> tabular_keys = {"alpha", "planning_steps", "q_init"};
+  static const std::vector<std::string> deep_keys = {"hidden", "actor_lr", "critic_lr", "tau", "batch", "buffer", "warmup",
+                                                     "updates_per_step", "action_l2", "replay", "noise",
+                                                     "policy_noise", "noise_clip", "policy_delay"};
+  static const std::vector<std::string> td3_keys = {"policy_noise", "noise_clip", "policy_delay"};
+  auto present = [&](const std::vector<std::string>& keys) {
+    std::string found;
+    for (const auto& k : keys)
+      if (r.has(k)) found += (found.empty() ? "" : ", ") + k;
+    return found;
+  };
+  if (a.is_tabular() || a.type == "ddpg" || a.type == "td3") {
+    const std::string wrong = present(a.is_tabular() ? deep_keys : tabular_keys);
+    if (!wrong.empty())
+      r.fail("type", "'" + a.type + "' is " + (a.is_tabular() ? "tabular" : "a deep learner") + ", but this agent section has " +
+                         (a.is_tabular() ? "DDPG/TD3" : "tabular") + " keys (" + wrong + "): start from a config of that kind (" +
+                         (a.is_tabular() ? "experiments/paper/grid_q_learning.yaml" : "experiments/paper/grid_improved_ddpg.yaml") +
+                         ") instead of changing agent.type");
+    if (a.type == "ddpg")
+      for (const auto& k : td3_keys)
+        if (r.has(k)) r.fail(k, "only for agent.type td3");
+  }
   if (a.is_tabular()) {
     auto& t = a.tabular;
     t.kind = a.type == "q_learning" ? agent::TabularConfig::Kind::QLearning
@@ -350,12 +374,40 @@ static RunConfig parse_config(YAML::Node node, const std::string& file, const Ya
 
 RunConfig parse_run_config(YAML::Node node, const std::string& file) { return parse_config(std::move(node), file, nullptr); }
 
+// A world given with --set is a path the user typed: relative to the working directory, not to the
+// config's folder as the config's own `world:` is.
+static std::string world_override_from_cwd(const std::string& o) {
+  const auto eq = o.find('=');
+  if (eq == std::string::npos) return o;
+  const std::string key = o.substr(0, eq), value = o.substr(eq + 1);
+  if (key != "world" && key != "env.worlds") return o;
+  YAML::Node v = load_yaml_text(value, "--set " + key);
+  auto abs = [](const YAML::Node& n) {
+    if (!n.IsScalar() || n.Scalar().empty() || fs::path(n.Scalar()).is_absolute()) return n;
+    std::error_code ec;
+    const fs::path a = fs::absolute(n.Scalar(), ec);
+    return ec ? n : YAML::Node(a.lexically_normal().string());
+  };
+  YAML::Emitter em;
+  em << YAML::Flow << YAML::DoubleQuoted;
+  if (v.IsSequence()) {
+    YAML::Node out(YAML::NodeType::Sequence);
+    for (const auto& x : v) out.push_back(abs(x));
+    em << out;
+  } else if (v.IsScalar()) {
+    em << abs(v);
+  } else {
+    return o;
+  }
+  return key + "=" + em.c_str();
+}
+
 RunConfig load_run_config(const std::string& file, const std::vector<std::string>& overrides) {
   YAML::Node node = load_yaml_file(file);
   if (!node.IsMap()) throw InputError(file + ": expected a mapping of keys");
   auto sets = std::make_shared<std::vector<std::pair<std::string, std::string>>>();
   for (const auto& o : overrides) {
-    apply_override(node, o);
+    apply_override(node, world_override_from_cwd(o));
     sets->emplace_back(o.substr(0, o.find('=')), o);
   }
   RunConfig c = parse_config(node, file, sets);

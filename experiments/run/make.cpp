@@ -8,8 +8,10 @@
 #include "core/error.hpp"
 #include "core/fs.hpp"
 #include "core/rng.hpp"
+#include "core/text.hpp"
 #include "experiments/run/checkpoint.hpp"
 #include "experiments/run/episode.hpp"
+#include "experiments/run/loop_state.hpp"
 #include "sim/env/checked_env.hpp"
 #include "sim/env/feasibility.hpp"
 #include "sim/env/grid_env.hpp"
@@ -111,6 +113,20 @@ LoadedRun load_checkpoint(const std::string& checkpoint, const std::vector<std::
       MemBuf mb(c.data.data() + c.learner_offset, c.data.size() - c.learner_offset);
       std::istream in(&mb);
       r.learner->load(in);  // the policy: the prefix of the training state
+      try {
+        const LoopState L = decode_loop(c.sections.loop, r.cfg);
+        if (L.episode > r.cfg.train.episodes && r.cfg.train.keep_best && L.best_episode > 0) {
+          r.policy_episode = L.best_episode;
+          r.kept = true;
+          r.policy = "the kept policy (train.keep_best) of episode " + std::to_string(L.best_episode) + ", test success " +
+                     csv_number(L.best_success, "%.2f");
+        } else {
+          r.policy_episode = L.episode - 1;
+          r.policy = "the policy after episode " + std::to_string(L.episode - 1);
+        }
+      } catch (const std::runtime_error&) {
+        r.policy = "the checkpoint's policy";
+      }
     } else {
       std::istringstream in(read_text_file(checkpoint, kMaxCheckpointBytes));
       r.learner->load(in);
@@ -146,6 +162,8 @@ CheckpointEval evaluate_checkpoint(const std::string& checkpoint, const std::vec
     out.pooled = evaluate(*r.env, *r.learner, episodes, seed, r.cfg, record_dir, record);
     if (!ws.empty()) out.worlds.emplace_back(ws.front(), out.pooled);
     out.cfg = std::move(r.cfg);
+    out.policy_episode = r.policy_episode;
+    out.policy = r.policy;
   } else {
     std::vector<EvalSummary> parts;
     for (std::size_t k = 0; k < ws.size(); ++k) {
@@ -154,7 +172,11 @@ CheckpointEval evaluate_checkpoint(const std::string& checkpoint, const std::vec
           record_dir.empty() ? "" : (fs::path(record_dir) / (std::to_string(k) + "_" + fs::path(ws[k]).stem().string())).string();
       parts.push_back(evaluate(*r.env, *r.learner, episodes, seed, r.cfg, rec, record));
       out.worlds.emplace_back(ws[k], parts.back());
-      if (k == 0) out.cfg = std::move(r.cfg);
+      if (k == 0) {
+        out.cfg = std::move(r.cfg);
+        out.policy_episode = r.policy_episode;
+        out.policy = r.policy;
+      }
     }
     out.cfg.worlds = ws;
     out.pooled = pool(parts);
@@ -168,8 +190,9 @@ EpisodeRecord greedy_episode(const std::string& checkpoint, const std::string& w
   RunConfig rc = r.cfg;
   rc.record.lidar = lidar;
   Recorder recorder = make_recorder(rc);
-  run_episode(*r.env, *r.learner, EpisodeMode::Eval, derive_seed(r.cfg.seed, "eval"), &recorder, r.cfg.train.episodes,
-              "greedy");
+  // Numbered by the episode whose policy it is (it was train.episodes: a kept policy read as the last one's).
+  run_episode(*r.env, *r.learner, EpisodeMode::Eval, derive_seed(r.cfg.seed, "eval"), &recorder, r.policy_episode,
+              r.kept ? "kept policy" : "policy");
   return recorder.record();
 }
 

@@ -33,6 +33,11 @@ struct LoadedRun {
   RunConfig cfg;
   std::unique_ptr<CheckedEnv> env;
   std::unique_ptr<agent::Learner> learner;
+  // Which policy the checkpoint holds: the kept one of a finished train.keep_best run, else that
+  // after the last episode done (0 and "a policy-only checkpoint's policy" when not known).
+  int policy_episode = 0;
+  bool kept = false;
+  std::string policy = "a policy-only checkpoint's policy";
 };
 LoadedRun load_checkpoint(const std::string& checkpoint, const std::vector<std::string>& worlds = {},
                           bool random_pairs = false);
@@ -46,6 +51,8 @@ struct CheckpointEval {
   EvalSummary pooled;                                       // every episode of every world
   std::vector<std::pair<std::string, EvalSummary>> worlds;  // per world (absolute path), when given
   double wall_time_s = 0;
+  int policy_episode = 0;  // LoadedRun's: which policy was evaluated
+  std::string policy;
 };
 CheckpointEval evaluate_checkpoint(const std::string& checkpoint, const std::vector<std::string>& worlds, int episodes,
                                    std::uint64_t seed, bool random_pairs, const std::string& record_dir = {}, int record = 0);

@@ -52,6 +52,7 @@ RunMetrics compute_metrics(const std::vector<EpisodeRow>& rows, double reference
     }
   }
   m.final_success = evals ? static_cast<double>(succ) / evals : 0.0;
+  m.final_evaluations = evals;
   m.path_ratio = succ ? (path / succ) / reference_m : std::numeric_limits<double>::quiet_NaN();
   m.mean_return_last = ret / (n - from);
   long long steps = 0, illegal = 0;

@@ -10,6 +10,7 @@ namespace rlnav::exp {
 struct RunMetrics {
   int episodes = 0;
   double final_success = 0.0;          // greedy success over the last `window` episodes
+  int final_evaluations = 0;           // the one-episode evaluations it averages (train.eval_every apart)
   bool converged = false;
   int episodes_to_converge = 0;        // first evaluated E starting 20 successful evaluations in a row; the budget when never
   double path_ratio = 0.0;             // mean successful greedy path (m) over the last window / reference (m); NaN if none

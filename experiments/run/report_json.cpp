@@ -23,6 +23,8 @@ nlohmann::json eval_report(const std::string& checkpoint, const RunConfig& cfg, 
 
 nlohmann::json eval_report(const std::string& checkpoint, bool random_pairs, std::uint64_t seed, const CheckpointEval& e) {
   nlohmann::json j = eval_report(checkpoint, e.cfg, random_pairs, seed, e.pooled, e.wall_time_s);
+  j["policy"] = e.policy;
+  j["policy_episode"] = e.policy_episode > 0 ? nlohmann::json(e.policy_episode) : nlohmann::json(nullptr);
   if (!e.worlds.empty()) {
     j["per_world"] = nlohmann::json::array();
     for (const auto& [w, s] : e.worlds) {

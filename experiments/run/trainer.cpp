@@ -183,6 +183,23 @@ class Trainer {
 
   bool finished() const { return L_.episode > cfg_.train.episodes; }
 
+  // The last kConvergeRun evaluations (rows without one are skipped) and the kept policy so far.
+  ProgressStatus progress_status() const {
+    ProgressStatus p;
+    int succ = 0;
+    for (auto it = L_.rows.rbegin(); it != L_.rows.rend() && p.evaluations < kConvergeRun; ++it)
+      if (it->evaluated) {
+        ++p.evaluations;
+        succ += it->eval_success;
+      }
+    p.success = p.evaluations ? static_cast<double>(succ) / p.evaluations : 0.0;
+    if (cfg_.train.keep_best && L_.best_episode > 0) {
+      p.kept_episode = L_.best_episode;
+      p.kept_success = L_.best_success;
+    }
+    return p;
+  }
+
   // Failures inside the loop (non-finite values, a full disk) name the episode and leave the
   // last good checkpoint as it was.
   RunResult run() {
@@ -350,7 +367,7 @@ class Trainer {
       L_.row = EpisodeRow{};
       L_.phase = LoopState::Start;
       ++L_.episode;
-      progress.update(ep, L_.recent_sum / static_cast<double>(std::min(ep, kConvergeRun)));
+      progress.update(ep, progress_status());
       const bool last = ep == cfg_.train.episodes;
       // train.keep_best: the run ends with the best tested policy (its replay, optimiser state and
       // schedules as they ended), so the final checkpoint is the policy the record chose.
@@ -372,7 +389,7 @@ class Trainer {
         return res_;
       }
     }
-    progress.finish(cfg_.train.episodes, L_.recent_sum / static_cast<double>(std::min(cfg_.train.episodes, kConvergeRun)));
+    progress.finish(cfg_.train.episodes, progress_status());
     finish();
     return res_;
   }
@@ -500,6 +517,11 @@ class Trainer {
     res_.episodes_done = static_cast<int>(L_.rows.size());
     res_.total_steps = L_.total_steps;
     res_.metrics = compute_metrics(res_.rows, res_.reference_m);
+    if (cfg_.train.keep_best && L_.best_episode > 0) {
+      res_.kept_episode = L_.best_episode;
+      res_.kept_success = L_.best_success;
+      res_.test_episodes = cfg_.train.test_episodes;
+    }
     if (!res_.already_finished) write_summary();
     if (lock_) lock_->remove();  // a finished folder keeps no lock file
   }
@@ -520,6 +542,11 @@ class Trainer {
     j["git_revision"] = git_revision();
     j["episodes"] = m.episodes;
     j["final_success"] = m.final_success;
+    // What final_success averages: one greedy episode after each evaluated episode of the last window.
+    j["final_success_evaluations"] = m.final_evaluations;
+    j["final_success_window"] = std::min(m.episodes, kFinalWindow);
+    // The policy the final checkpoint holds (what eval and render use).
+    j["checkpoint_policy"] = cfg_.train.keep_best && L_.best_episode > 0 ? "kept" : "final";
     j["converged"] = m.converged;
     j["episodes_to_converge"] = m.episodes_to_converge;
     j["path_ratio"] = std::isfinite(m.path_ratio) ? nlohmann::json(m.path_ratio) : nlohmann::json(nullptr);

@@ -40,6 +40,10 @@ struct RunResult {
   double checkpoint_seconds = 0;  // the last checkpoint's write time and size
   std::uint64_t checkpoint_bytes = 0;
   int checkpoints_written = 0;    // by this call (a resume counts its own)
+  // train.keep_best: the kept policy the final checkpoint holds (0: none, the final policy).
+  int kept_episode = 0;
+  double kept_success = 0;
+  int test_episodes = 0;
 };
 
 RunResult run_training(const RunConfig& cfg, const RunOptions& opt);

@@ -230,7 +230,10 @@ void YamlReader::finish() const {
     const std::string k = it->first.Scalar();
     if (!used_.count(k)) {
       const std::string full = prefix_.empty() ? k : prefix_ + "." + k;
-      throw InputError(place(full, it->first) + ": unknown key '" + full + "'");
+      // The keys this section asked for are the ones it knows.
+      const std::string near = closest_word(k, std::vector<std::string>(used_.begin(), used_.end()));
+      throw InputError(place(full, it->first) + ": unknown key '" + full + "'" +
+                       (near.empty() ? "" : " (did you mean '" + (prefix_.empty() ? near : prefix_ + "." + near) + "'?)"));
     }
   }
 }

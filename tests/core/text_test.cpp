@@ -54,4 +54,15 @@ TEST(Text, InvalidUtf8IsFoundWhereItStarts) {
   EXPECT_EQ(invalid_utf8_at("\xFF"), 0u);
 }
 
+TEST(Text, ClosestWordFindsTyposOnly) {
+  const std::vector<std::string> keys = {"hidden", "actor_lr", "critic_lr", "episodes", "eval_every"};
+  EXPECT_EQ(closest_word("hiden", keys), "hidden");
+  EXPECT_EQ(closest_word("actro_lr", keys), "actor_lr");  // a swap of neighbours is one edit
+  EXPECT_EQ(closest_word("episods", keys), "episodes");
+  EXPECT_EQ(closest_word("colour", keys), "");
+  EXPECT_EQ(closest_word("hidden", keys), "");  // the word itself is not a suggestion
+  EXPECT_EQ(closest_word("", keys), "");
+  EXPECT_EQ(closest_word(std::string(1000, 'a'), keys), "");
+}
+
 }  // namespace rlnav

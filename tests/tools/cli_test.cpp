@@ -262,6 +262,15 @@ TEST(Cli, RunPrintsTheFolder) {
   EXPECT_EQ(r.status, 0) << r.out;
   EXPECT_NE(r.out.find("run folder"), std::string::npos);
   EXPECT_TRUE(std::filesystem::exists(d / "r" / "summary.json"));
+  // The last lines say which policy the checkpoint holds and what final_success averages.
+  EXPECT_NE(r.out.find("checkpoint: the policy after the last episode\ntraining: final_success "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("(greedy, 5 one-episode evaluations in the last 5 episodes)"), std::string::npos) << r.out;
+  const auto k = rlnav("run " + src + "/experiments/paper/grid_q_learning.yaml --quiet --set train.episodes=20 --set train.test_every=10 "
+                       "--set train.test_episodes=2 --set train.keep_best=true --out " + (d / "k").string());
+  EXPECT_EQ(k.status, 0) << k.out;
+  EXPECT_NE(k.out.find("checkpoint: the kept policy (train.keep_best) of episode "), std::string::npos) << k.out;
+  const auto e = rlnav("eval " + (d / "k" / "checkpoint.bin").string() + " --episodes 2");
+  EXPECT_NE(e.out.find("checkpoint.bin: the kept policy (train.keep_best) of episode "), std::string::npos) << e.out;
 }
 
 // --seed takes 0..2^64-1 exactly: the largest seeds stay distinct; out of range is exit 2.
@@ -328,7 +337,7 @@ TEST(Cli, EvalAGridAndAPhysicsCheckpoint) {
   EXPECT_EQ(nlohmann::json::parse(p.out)["tier"], "physics");
   // A physics checkpoint on the grid's config-less world: its sensors give another size, exit 2.
   rlnav::test::write(d / "nosonar.yaml", "map: " + src + "/worlds/paper30.txt\ncell_size: 0.25\nrobot: " + src +
-                                            "/robots/turtlebot3_burger/turtlebot3_burger.urdf\nsensors: {ultrasonic: {frames: []}}\n");
+                                            "/robots/turtlebot3_burger/turtlebot3_burger.urdf\ntime_limit_s: 150\nsensors: {ultrasonic: {frames: []}}\n");
   const auto m = rlnav("eval " + (d / "p" / "checkpoint.bin").string() + " --episodes 1 --world " + (d / "nosonar.yaml").string());
   EXPECT_EQ(m.status, 2);
   EXPECT_NE(m.out.find("observation size"), std::string::npos) << m.out;

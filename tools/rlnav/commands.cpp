@@ -405,9 +405,16 @@ int run(const RunArgs& a) {
   }
   const auto& m = r.metrics;
   std::printf("run folder: %s\n", r.dir.c_str());
-  std::printf("final_success %.3f  converged %s at episode %d  path_ratio %s  cpu %.3fs\n", m.final_success,
-              m.converged ? "yes" : "no", m.episodes_to_converge, md_number(m.path_ratio, "%.4f").c_str(),
-              r.rows.back().cpu_time_s);
+  // Which policy the checkpoint holds comes first: it is what eval and render use.
+  if (r.kept_episode > 0)
+    std::printf("checkpoint: the kept policy (train.keep_best) of episode %d, test success %.2f over %d episodes; eval and render use it\n",
+                r.kept_episode, r.kept_success, r.test_episodes);
+  else
+    std::printf("checkpoint: the policy after the last episode\n");
+  std::printf("training: final_success %.3f (greedy, %d one-episode evaluations in the last %d episodes)  converged %s at episode %d  "
+              "path_ratio %s  cpu %.3fs\n",
+              m.final_success, m.final_evaluations, std::min(m.episodes, exp::kFinalWindow), m.converged ? "yes" : "no",
+              m.episodes_to_converge, md_number(m.path_ratio, "%.4f").c_str(), r.rows.back().cpu_time_s);
   return 0;
 }
 
@@ -446,6 +453,7 @@ int eval(const EvalArgs& a) {
                 s.success_hi, s.wall_rate, s.obstacle_rate, s.time_limit_rate, s.diverged_rate, s.spl,
                 md_number(s.mean_path_m, "%.2f").c_str(), md_number(s.mean_time_to_goal_s, "%.1f").c_str());
   };
+  std::printf("%s: %s\n", a.checkpoint.c_str(), e.policy.c_str());
   if (e.worlds.size() > 1)
     for (const auto& [w, s] : e.worlds) line((fs::path(w).filename().string() + ": ").c_str(), s);
   line(e.worlds.size() > 1 ? "all worlds: " : "", e.pooled);

@@ -37,6 +37,22 @@ TEST(Frames, AGridEpisodeGivesAFramePerPoseWithOneSharedTrail) {
   EXPECT_TRUE(to_frames(rec.record(), false)[2].text.empty());
 }
 
+// A checkpoint's film is named by the episode whose policy it drives (a kept policy read as the
+// last episode's).
+TEST(Frames, APolicysFilmNamesTheEpisodeOfThePolicy) {
+  EpisodeRecord r;
+  r.robot_poses = {{0.125, 0.125, 0}, {0.375, 0.125, 0}};
+  r.obstacles = {{}, {}};
+  r.actions = {{0}};
+  r.rewards = {-0.1};
+  r.fps = 5;
+  r.kind = "kept policy";
+  r.episode = 180;
+  EXPECT_NE(to_frames(r)[1].text.find("kept policy OF EPISODE 180  STEP 1/1"), std::string::npos) << to_frames(r)[1].text;
+  r.kind = "eval";
+  EXPECT_NE(to_frames(r)[1].text.find("eval 180  STEP 1/1"), std::string::npos) << to_frames(r)[1].text;
+}
+
 TEST(Frames, AnEpisodeOfNoStepsIsOneFrame) {
   EpisodeRecord r;
   r.robot_poses = {{0.125, 0.125, 0}};

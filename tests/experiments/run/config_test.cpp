@@ -10,6 +10,8 @@
 
 namespace rlnav::exp {
 
+namespace fs = std::filesystem;
+
 static std::string paper(const std::string& f) { return test::source_dir() + "/experiments/paper/" + f; }
 
 static std::string error_of(const std::string& file, const std::vector<std::string>& sets) {
@@ -68,6 +70,41 @@ TEST(RunConfig, OverridesAreTypedAndValidated) {
   const std::string dup = error_of(paper("grid_improved_ddpg.yaml"), {"agent.noise={kind: ou, kind: gaussian}"});
   EXPECT_NE(dup.find("--set agent.noise:1: duplicate key 'kind'"), std::string::npos) << dup;
   EXPECT_NE(error_of(paper("grid_q_learning.yaml"), {"agent.colour=red"}).find("--set agent.colour=red"), std::string::npos);
+}
+
+// `--set world=PATH` is a path the user typed: from the working directory (it was resolved against
+// the config's folder, as the config's own `world:` is).
+TEST(RunConfig, AWorldFromSetIsRelativeToTheWorkingDirectory) {
+  const auto d = test::temp_dir();
+  const fs::path was = fs::current_path();
+  test::write(d / "here" / "w.txt", read_text_file(test::source_dir() + "/worlds/paper30.txt"));
+  test::write(d / "here" / "w.yaml", "map: w.txt\ncell_size: 0.25\nstart: {cell: [2, 2]}\ngoal: {cell: [26, 2]}\n");
+  fs::current_path(d / "here");
+  const auto c = load_run_config(paper("grid_q_learning.yaml"), {"world=w.yaml"});
+  EXPECT_EQ(c.world, (d / "here" / "w.yaml").string());
+  const auto l = load_run_config(paper("physics_improved_ddpg.yaml"), {"env.worlds=[w.yaml, ./w.yaml]"});
+  ASSERT_EQ(l.worlds.size(), 2u);
+  EXPECT_EQ(l.worlds[1], (d / "here" / "w.yaml").string());
+  fs::current_path(was);
+  // The config's own world stays relative to its folder.
+  EXPECT_EQ(load_run_config(paper("grid_q_learning.yaml")).world, fs::path(test::source_dir() + "/worlds/paper30.yaml").lexically_normal().string());
+}
+
+// A changed agent.type is named as the mistake (it was "unknown key 'agent.hidden'"), and an
+// unknown key gets the known key it is closest to.
+TEST(RunConfig, AChangedAgentTypeAndTyposAreNamedForWhatTheyAre) {
+  const std::string t = error_of(paper("grid_improved_ddpg.yaml"), {"agent.type=q_learning"});
+  EXPECT_NE(t.find("--set agent.type=q_learning: key 'agent.type': 'q_learning' is tabular, but this agent section has DDPG/TD3 keys (hidden"),
+            std::string::npos) << t;
+  const std::string b = error_of(paper("grid_q_learning.yaml"), {"agent.type=ddpg"});
+  EXPECT_NE(b.find("'ddpg' is a deep learner, but this agent section has tabular keys (alpha)"), std::string::npos) << b;
+  EXPECT_NE(error_of(paper("grid_td3.yaml"), {"agent.type=ddpg"}).find("key 'agent.policy_noise': only for agent.type td3"),
+            std::string::npos);
+  const std::string typo = error_of(paper("grid_improved_ddpg.yaml"), {"agent.hiden=64"});
+  EXPECT_NE(typo.find("unknown key 'agent.hiden' (did you mean 'agent.hidden'?)"), std::string::npos) << typo;
+  const std::string far = error_of(paper("grid_improved_ddpg.yaml"), {"agent.colour=red"});
+  EXPECT_EQ(far.find("did you mean"), std::string::npos) << far;
+  EXPECT_NE(error_of(paper("grid_q_learning.yaml"), {"train.episods=3"}).find("(did you mean 'train.episodes'?)"), std::string::npos);
 }
 
 // Every learning key has a range, so that nothing accepted overflows: alpha 1000 made the replay's

@@ -4,9 +4,11 @@
 
 #include <cstring>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/fs.hpp"
 #include "experiments/run/trainer.hpp"
 #include "sim/env/grid_env.hpp"
 #include "test_util.hpp"
@@ -53,8 +55,39 @@ TEST(Make, ACheckpointLoadsWithItsFolderAndOtherWorlds) {
   EXPECT_THROW(load_checkpoint((d / "run" / "nope.bin").string()), InputError);
   EXPECT_THROW(load_checkpoint((d / "run" / "checkpoint.bin").string(), {}, true), InputError);  // random pairs: physics only
   const EpisodeRecord g = greedy_episode((d / "run" / "checkpoint.bin").string());
-  EXPECT_EQ(g.kind, "greedy");
+  EXPECT_EQ(g.kind, "policy");
   EXPECT_EQ(g.episode, 5);
+  EXPECT_EQ(r.policy, "the policy after episode 5");
+}
+
+// train.keep_best: the checkpoint holds the kept policy, and what evaluates or films it says so
+// (the film was numbered as the last episode, and eval said nothing of which policy it was).
+TEST(Make, AKeptPolicyIsNamedByTheEpisodeItComesFrom) {
+  const auto d = maze_dir();
+  RunOptions o;
+  o.out_dir = (d / "run").string();
+  o.quiet = true;
+  const RunResult res =
+      run_training(load_run_config(test::write(d / "c.yaml", "world: maze.yaml\nseed: 2\nagent: {type: q_learning, epsilon: {schedule: fixed, value: 0.1}}\n"
+                                                             "train: {episodes: 40, test_every: 10, test_episodes: 3, keep_best: true}\n")),
+                   o);
+  ASSERT_GT(res.kept_episode, 0);
+  EXPECT_EQ(res.test_episodes, 3);
+  const LoadedRun r = load_checkpoint((d / "run" / "checkpoint.bin").string());
+  EXPECT_TRUE(r.kept);
+  EXPECT_EQ(r.policy_episode, res.kept_episode);
+  EXPECT_NE(r.policy.find("the kept policy (train.keep_best) of episode " + std::to_string(res.kept_episode)), std::string::npos)
+      << r.policy;
+  const EpisodeRecord g = greedy_episode((d / "run" / "checkpoint.bin").string());
+  EXPECT_EQ(g.kind, "kept policy");
+  EXPECT_EQ(g.episode, res.kept_episode);
+  const CheckpointEval e = evaluate_checkpoint((d / "run" / "checkpoint.bin").string(), {}, 2, 1, false);
+  EXPECT_EQ(e.policy_episode, res.kept_episode);
+  const auto summary = nlohmann::json::parse(read_text_file(d / "run" / "summary.json"));
+  EXPECT_EQ(summary.at("checkpoint_policy"), "kept");
+  EXPECT_EQ(summary.at("kept_policy_episode"), res.kept_episode);
+  EXPECT_EQ(summary.at("final_success_window"), 40);
+  EXPECT_EQ(summary.at("final_success_evaluations"), 40);
 }
 
 // Found by a probe: an old policy-only checkpoint with NaN weights, or with bytes after the

@@ -12,8 +12,8 @@ static std::string run(int total, bool quiet, int every, int first) {
   ::testing::internal::CaptureStderr();
   {
     Progress p("cfg", total, quiet, every, first);
-    for (int done = first + 1; done <= total; ++done) p.update(done, 0.5);
-    p.finish(total, 1.0);
+    for (int done = first + 1; done <= total; ++done) p.update(done, {0.5, 20, 0, 0});
+    p.finish(total, {1.0, 20, 40, 0.95});
   }
   return ::testing::internal::GetCapturedStderr();
 }
@@ -27,7 +27,9 @@ TEST(Progress, PlainLinesEveryTenthAndAtTheEnd) {
   EXPECT_EQ(lines(s), 10);  // episodes 10, 20, ..., 90 and the final line
   EXPECT_NE(s.find("cfg: episode 50/100"), std::string::npos) << s;
   EXPECT_NE(s.find("episode 100/100"), std::string::npos);
-  EXPECT_NE(s.find("greedy success (last 20) 1.00\n"), std::string::npos);
+  // What the number averages, and the policy keep_best keeps (the progress line said "(last 20)").
+  EXPECT_NE(s.find("greedy success 1.00 (last 20 evaluations, one episode each)  kept: episode 40, test 0.95\n"), std::string::npos) << s;
+  EXPECT_NE(s.find("greedy success 0.50 (last 20 evaluations, one episode each)\n"), std::string::npos) << s;
   EXPECT_EQ(lines(run(100, false, 25, 0)), 4);  // 25, 50, 75, the end
   // A resumed run counts from where it was: lines after episode 40 only.
   const std::string r = run(100, false, 0, 40);

@@ -470,7 +470,8 @@ TEST_F(RunTest, ARunFolderMovedAloneOrWithItsProjectResumesUnchanged) {
     EXPECT_NE(m.find((d / "proj2" / "maze.yaml").string()), std::string::npos) << m;
     EXPECT_NE(m.find("nor at " + (p / "maze.yaml").string()), std::string::npos) << m;
   }
-  // An override of the world is used as given, never replaced by the fallback (which is there).
+  // An override of the world is used as given, never replaced by the fallback (which is there), and
+  // a relative one is the user's: from the working directory, not the run folder's config.
   test::write(p / "maze.txt", read_text_file(d / "maze.txt"));
   test::write(p / "maze.yaml", read_text_file(d / "maze.yaml"));
   ResumeOptions ro;
@@ -479,7 +480,8 @@ TEST_F(RunTest, ARunFolderMovedAloneOrWithItsProjectResumesUnchanged) {
     resume_training((d / "proj2" / "runs" / "r").string(), ro, quiet_to(d / "proj2" / "runs" / "r"));
     ADD_FAILURE() << "the override was not used";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("file not found: " + (d / "proj2" / "nothing.yaml").string()), std::string::npos) << e.what();
+    const std::string from_cwd = (fs::current_path() / "../../nothing.yaml").lexically_normal().string();
+    EXPECT_NE(std::string(e.what()).find("file not found: " + from_cwd), std::string::npos) << e.what();
   }
 }
 
