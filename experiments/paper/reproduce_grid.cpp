@@ -206,13 +206,15 @@ int reproduce_paper(const ReproduceOptions& o) {
         "counts as its whole budget (see `converged`). Intervals: 95% stratified bootstrap over seeds (2000 resamples).\n";
   std::vector<std::string> panels;
   for (const auto& a : res)
-    if (std::find(panels.begin(), panels.end(), a.v.panel) == panels.end()) panels.push_back(a.v.panel);
+    for (const auto& p : split_panels(a.v.panel))
+      if (std::find(panels.begin(), panels.end(), p) == panels.end()) panels.push_back(p);
   for (const auto& p : panels) {
     md << "\n### " << (p.empty() ? "algorithms" : p) << "\n\n"
        << "| algorithm | budget | converged | episodes to converge, IQM | mean | env steps to converge | CPU s to "
           "converge | final success | path ratio |\n|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& a : res) {
-      if (a.v.panel != p) continue;
+      const auto ps = split_panels(a.v.panel);
+      if (std::find(ps.begin(), ps.end(), p) == ps.end()) continue;
       md << "| " << a.v.name << " | " << a.budget << " | " << a.converged << "/" << a.seeds << " | "
          << interval(a.etc_iqm, 0) << " | " << interval(a.etc_mean, 1) << " | " << interval(a.steps, 0) << " | "
          << interval(a.cpu, 2) << " | " << interval(a.success, 2) << " | " << fmt(a.path_ratio, 3) << " |\n";

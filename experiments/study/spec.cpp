@@ -32,6 +32,21 @@ std::string key_text(const YAML::Node& k, const std::string& where) {
   return k.Scalar();
 }
 
+}  // namespace
+
+std::vector<std::string> split_panels(const std::string& panel) {
+  std::vector<std::string> out;
+  for (std::size_t a = 0;;) {
+    const std::size_t b = panel.find("; ", a);
+    out.push_back(panel.substr(a, b == std::string::npos ? std::string::npos : b - a));
+    if (b == std::string::npos) break;
+    a = b + 2;
+  }
+  return out;
+}
+
+namespace {
+
 std::string last_component(const std::string& key) {
   const auto d = key.rfind('.');
   return d == std::string::npos ? key : key.substr(d + 1);
@@ -128,7 +143,23 @@ SweepSpec load_sweep_spec(const std::string& file) {
           for (const auto& o : lf.raw("set")) var.overrides.push_back(key_text(o.first, lf.where("set")) + "=" + yaml_text(o.second));
         }
         var.what = lf.get_string("what", "");
-        var.panel = lf.get_string("panel", "");
+        if (lf.has("panel")) {
+          const YAML::Node pn = lf.raw("panel");
+          std::vector<std::string> names;
+          if (pn.IsScalar()) names.push_back(pn.Scalar());
+          else if (pn.IsSequence())
+            for (std::size_t i = 0; i < pn.size(); ++i) {
+              if (!pn[i].IsScalar()) throw InputError(lf.where("panel", i) + ": expected a panel name");
+              names.push_back(pn[i].Scalar());
+            }
+          else lf.fail("panel", "expected a panel name or a list of them");
+          for (const auto& n : names) {
+            // They are joined with "; " and written unquoted into curves.csv.
+            if (n.empty() || n.find_first_of(";,\"") != std::string::npos || has_control_character(n))
+              lf.fail("panel", "'" + n + "': a panel name is not empty and holds no ';', ',', '\"' or control character");
+            var.panel += (var.panel.empty() ? "" : "; ") + n;
+          }
+        }
         lf.finish();
       } else {
         for (const auto& o : ovs) var.overrides.push_back(key_text(o.first, v.where(var.name)) + "=" + yaml_text(o.second));

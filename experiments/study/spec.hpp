@@ -35,8 +35,11 @@ struct Variant {
   std::vector<std::string> overrides;  // "key=value"
   std::string config;                  // absolute, or empty: every config of `configs`
   std::string what;                    // one line saying what it is
-  std::string panel;                   // curves of one panel are drawn together
+  std::string panel;                   // curves of one panel are drawn together; several joined by "; "
 };
+
+// A variant's panels (`panel: NAME` or `panel: [A, B]`: the full method beside its ablations, say).
+std::vector<std::string> split_panels(const std::string& panel);
 
 struct SweepSpec {
   std::string file;                  // the spec as given

@@ -16,6 +16,7 @@
 #include "experiments/study/jobs.hpp"
 #include "experiments/study/manifest.hpp"
 #include "experiments/study/slurm.hpp"
+#include "sim/world/yaml_reader.hpp"
 
 namespace rlnav::exp {
 
@@ -28,6 +29,7 @@ void summarize_sweep(const std::string& dir) {
     RunMetrics metrics;
     double wall = NAN, sps = NAN;
     bool done = false;
+    bool shaped = false;  // its return holds the shaping term (reward.shaping)
     std::vector<EpisodeRow> rows;
   };
   std::vector<Run> runs;
@@ -44,6 +46,12 @@ void summarize_sweep(const std::string& dir) {
       r.wall = f.summary.value("wall_time_s", NAN);
       r.sps = f.summary.value("steps_per_second", NAN);
       r.done = true;
+      try {
+        const YAML::Node c = load_yaml_file(d.config().string());
+        const YAML::Node rw = c.IsMap() ? c["reward"] : YAML::Node();
+        r.shaped = rw && rw.IsMap() && rw["shaping"] && rw["shaping"].IsScalar() && rw["shaping"].Scalar() == "true";
+      } catch (const InputError&) {
+      }
     }
     runs.push_back(r);
   }
@@ -90,13 +98,21 @@ void summarize_sweep(const std::string& dir) {
   sc << "\n";
   md << "# Sweep summary\n\n" << m.entries.size() << " trials from `" << m.spec << "`. Per configuration over its finished "
      << "seeds: mean and interquartile mean (IQM), each with a 95% stratified-bootstrap interval (2000 resamples; "
-        "Agarwal et al. 2021). `episodes_to_converge` is the budget where a seed never converged.\n\n"
+        "Agarwal et al. 2021) where at least " << kMinSeedsForInterval << " seeds finished. Success is each seed's greedy "
+        "success over the one-episode evaluations of its last " << kFinalWindow << " episodes; `episodes_to_converge` is "
+        "the budget where a seed never converged.\n\n"
      << "| configuration | seeds done | converged | success mean [95% CI] | success IQM [95% CI] | episodes to converge IQM "
         "[95% CI] | path ratio IQM | return IQM |\n|---|---|---|---|---|---|---|---|\n";
   std::uint64_t bseed = 1;
   auto mdn = [](double v) { return md_number(v, "%.6g"); };
+  // An interval over fewer seeds than kMinSeedsForInterval says nothing (2 equal seeds gave "1 [1, 1]"): none is given.
+  auto fmt_n = [&](const Interval& i, std::size_t n) {
+    return n >= kMinSeedsForInterval ? mdn(i.point) + " [" + mdn(i.lo) + ", " + mdn(i.hi) + "]"
+                                     : mdn(i.point) + " (" + std::to_string(n) + (n == 1 ? " seed" : " seeds") + ": no interval)";
+  };
   auto fmt = [&](const Interval& i) { return mdn(i.point) + " [" + mdn(i.lo) + ", " + mdn(i.hi) + "]"; };
   std::map<std::string, std::vector<double>> success;
+  std::vector<std::string> short_budgets;
   for (const auto& g : order) {
     const auto& rs = by_group[g];
     int total = 0, conv = 0;
@@ -104,20 +120,35 @@ void summarize_sweep(const std::string& dir) {
     for (const Run* r : rs) conv += r->metrics.converged;
     sc << g << "," << total << "," << rs.size() << "," << conv;
     std::vector<Interval> iq;
+    std::vector<std::size_t> iq_n;
     for (const Metric& mt : metrics) {
       std::vector<double> v;
       for (const Run* r : rs)
         if (std::isfinite(mt.get(*r))) v.push_back(mt.get(*r));
       if (std::string(mt.name) == "final_success") success[g] = v;
       const Interval a = stratified_bootstrap({v}, mean, ++bseed), b = stratified_bootstrap({v}, iqm, ++bseed);
-      sc << "," << num(a.point) << "," << num(a.lo) << "," << num(a.hi) << "," << num(b.point) << "," << num(b.lo) << ","
-         << num(b.hi);
+      const bool ci = v.size() >= kMinSeedsForInterval;
+      sc << "," << num(a.point) << "," << (ci ? num(a.lo) : "") << "," << (ci ? num(a.hi) : "") << "," << num(b.point) << ","
+         << (ci ? num(b.lo) : "") << "," << (ci ? num(b.hi) : "");
       iq.push_back(b);
-      if (std::string(mt.name) == "final_success") iq.push_back(a);
+      iq_n.push_back(v.size());
+      if (std::string(mt.name) == "final_success") {
+        iq.push_back(a);
+        iq_n.push_back(v.size());
+      }
     }
     sc << "\n";
-    md << "| " << g << " | " << rs.size() << "/" << total << " | " << conv << " | " << fmt(iq[1]) << " | " << fmt(iq[0])
-       << " | " << fmt(iq[2]) << " | " << mdn(iq[3].point) << " | " << mdn(iq[4].point) << " |\n";
+    std::size_t budget = SIZE_MAX;
+    for (const Run* r : rs) budget = std::min(budget, r->rows.size());
+    if (!rs.empty() && budget < static_cast<std::size_t>(kFinalWindow)) short_budgets.push_back(g + " (" + std::to_string(budget) + ")");
+    md << "| " << g << " | " << rs.size() << "/" << total << " | " << conv << " | " << fmt_n(iq[1], iq_n[1]) << " | "
+       << fmt_n(iq[0], iq_n[0]) << " | " << fmt_n(iq[2], iq_n[2]) << " | " << mdn(iq[3].point) << " | " << mdn(iq[4].point) << " |\n";
+  }
+  if (!short_budgets.empty()) {
+    md << "\nThe success window is " << kFinalWindow << " episodes; these configurations ran fewer, so their success is "
+       << "that of every evaluation of the run:";
+    for (const auto& b : short_budgets) md << " " << b;
+    md << " episodes.\n";
   }
   write_file_atomic(fs::path(dir) / "summary.csv", sc.str());
   if (order.size() >= 2) {
@@ -135,7 +166,9 @@ void summarize_sweep(const std::string& dir) {
           md << " | ";
           continue;
         }
-        md << fmt(probability_of_improvement({success[a]}, {success[b]}, ++bseed)) << " | ";
+        const Interval pi = probability_of_improvement({success[a]}, {success[b]}, ++bseed);
+        md << (std::min(success[a].size(), success[b].size()) >= kMinSeedsForInterval ? fmt(pi) : mdn(pi.point) + " (too few seeds)")
+           << " | ";
       }
       md << "\n";
     }
@@ -144,7 +177,7 @@ void summarize_sweep(const std::string& dir) {
   // last 10 episodes; per configuration, their IQM across seeds with a 95% stratified-bootstrap
   // band (500 resamples) and the mean wall time, at every episode all its finished seeds reached.
   std::ostringstream cc;
-  cc << "group,panel,episode,seeds,success_iqm,success_lo,success_hi,return_iqm,return_lo,return_hi,wall_time_s\n";
+  cc << "group,panel,episode,seeds,success_iqm,success_lo,success_hi,return_iqm,return_lo,return_hi,wall_time_s,shaped\n";
   for (const auto& g : order) {
     const auto& rs = by_group[g];
     if (rs.empty()) continue;
@@ -165,9 +198,15 @@ void summarize_sweep(const std::string& dir) {
         ret[k].push_back(rsum / static_cast<double>(std::min<std::size_t>(i + 1, 10)));
       }
     }
-    // At most about 200 points per curve.
+    bool shaped = false;
+    for (const Run* r : rs) shaped |= r->shaped;
+    // At most about 200 points per curve, the first episode always among them (a 20,000-episode
+    // curve began at episode 100).
     const std::size_t step = std::max<std::size_t>(1, n / 200);
-    for (std::size_t i = step - 1; i < n; i += step) {
+    std::vector<std::size_t> at{0};
+    for (std::size_t i = step - 1; i < n; i += step)
+      if (i > 0) at.push_back(i);
+    for (std::size_t i : at) {
       std::vector<double> s, r;
       double wall = 0;
       for (std::size_t k = 0; k < rs.size(); ++k) {
@@ -178,7 +217,7 @@ void summarize_sweep(const std::string& dir) {
       const Interval a = stratified_bootstrap({s}, iqm, ++bseed, 500), b = stratified_bootstrap({r}, iqm, ++bseed, 500);
       cc << g << "," << rs[0]->e->t.panel << "," << rs[0]->rows[i].episode << "," << rs.size() << "," << num(a.point) << "," << num(a.lo) << ","
          << num(a.hi) << "," << num(b.point) << "," << num(b.lo) << "," << num(b.hi) << ","
-         << num(wall / static_cast<double>(rs.size())) << "\n";
+         << num(wall / static_cast<double>(rs.size())) << "," << (shaped ? 1 : 0) << "\n";
     }
   }
   write_file_atomic(fs::path(dir) / "curves.csv", cc.str());

@@ -36,7 +36,7 @@ variants:
     config: ../paper/grid_improved_ddpg.yaml
     set: {train.episodes: 300}
     what: DDPG + prioritized replay + OU noise + adaptive epsilon + a priori knowledge
-    panel: the paper's algorithms
+    panel: [the paper's algorithms, ablations of the improved DDPG]  # the reference beside its ablations
   # Tuned baselines: the same learners with settings chosen for this task (how: docs/results/paper.md#tuned-baselines).
   q_learning_tuned:
     config: ../paper/grid_q_learning.yaml

@@ -123,6 +123,21 @@ TEST(SweepSpec, VariantsWithTheirOwnConfigs) {
             std::string::npos);
 }
 
+// A variant may be drawn in several panels (the full method beside its ablations).
+TEST(SweepSpec, AVariantMayBeInSeveralPanels) {
+  const auto d = test::temp_dir();
+  test::write(d / "c.yaml", "x\n");
+  const auto s = load_sweep_spec(test::write(d / "s.yaml", "seeds: [0]\nvariants:\n  full: {config: c.yaml, set: {a.b: 1}, panel: [main, ablations]}\n"
+                                                          "  part: {config: c.yaml, set: {a.b: 2}, panel: ablations}\n"));
+  EXPECT_EQ(s.variants[0].panel, "main; ablations");
+  EXPECT_EQ(split_panels(s.variants[0].panel), (std::vector<std::string>{"main", "ablations"}));
+  EXPECT_EQ(split_panels(s.variants[1].panel), (std::vector<std::string>{"ablations"}));
+  EXPECT_NE(error_of(test::write(d / "b.yaml", "seeds: [0]\nvariants:\n  v: {config: c.yaml, set: {a.b: 1}, panel: [\"a;b\"]}\n")).find("no ';'"),
+            std::string::npos);
+  EXPECT_NE(error_of(test::write(d / "m.yaml", "seeds: [0]\nvariants:\n  v: {config: c.yaml, set: {a.b: 1}, panel: {x: 1}}\n")).find("variants.v.panel"),
+            std::string::npos);
+}
+
 TEST(SweepSpec, BadSpecsNameTheKey) {
   const auto d = test::temp_dir();
   const std::string cfg = paper("grid_q_learning.yaml");

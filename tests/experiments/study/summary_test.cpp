@@ -34,8 +34,23 @@ TEST(Summary, TrialsConfigurationsCurvesAndProfiles) {
   const std::string summary = read_text_file(d / "sw" / "summary.csv");
   EXPECT_EQ(std::count(summary.begin(), summary.end(), '\n'), 3);
   EXPECT_NE(read_text_file(d / "sw" / "summary.md").find("Probability of improvement"), std::string::npos);
+  // Two seeds give no interval, and a 25-episode budget is named against the 50-episode window
+  // (summary.md said "1 [1, 1]" and "last 50 episodes" for such runs).
+  const std::string md = read_text_file(d / "sw" / "summary.md");
+  EXPECT_NE(md.find("(2 seeds: no interval)"), std::string::npos) << md;
+  EXPECT_EQ(md.find(" [0"), std::string::npos) << md;
+  EXPECT_NE(md.find("these configurations ran fewer, so their success is that of every evaluation of the run: "
+                    "q__alpha=0.1 (25) q__alpha=0.5 (25) episodes."),
+            std::string::npos) << md;
+  EXPECT_NE(md.find("(too few seeds)"), std::string::npos) << md;
+  EXPECT_NE(summary.find(",,"), std::string::npos) << summary;  // empty interval columns
   EXPECT_NE(read_text_file(d / "sw" / "profiles.csv").find("\nq__alpha=0.5,"), std::string::npos);
-  EXPECT_GT(read_text_file(d / "sw" / "curves.csv").size(), 100u);
+  const std::string curves = read_text_file(d / "sw" / "curves.csv");
+  EXPECT_GT(curves.size(), 100u);
+  // Every curve starts at episode 1 and says whether its return is shaped (q.yaml: no).
+  EXPECT_NE(curves.find(",wall_time_s,shaped\n"), std::string::npos);
+  EXPECT_NE(curves.find("\nq__alpha=0.1,,1,2,"), std::string::npos) << curves;
+  EXPECT_NE(curves.find(",0\n"), std::string::npos);
   // sweep status: one line per trial, then the counts.
   std::fflush(stdout);
   testing::internal::CaptureStdout();
