@@ -76,7 +76,7 @@ EpisodeRecord drive_episode(const std::string& world_file, const std::string& ur
   const auto robot = load_world_robot(*world, urdf, package_path_opt);
   if (!std::isfinite(v) || !std::isfinite(omega)) throw InputError("--cmd: V and OMEGA must be finite");
   check_drive_seconds(*world, seconds);
-  PhysicsSim sim(world, robot);
+  PhysicsSim sim(world, robot, options_for_robot(*robot));
   EpisodeRecord r;
   r.tier = Tier::Physics;
   r.kind = "drive";

@@ -29,7 +29,8 @@ std::unique_ptr<CheckedEnv> make_env(const RunConfig& cfg) {
     for (const auto& w : cfg.worlds) {
       sc.push_back(load_scenario(w));
       // A world no run can solve is refused before training spends hours on it, as an unreachable goal is.
-      const Feasibility f = physics_feasibility(*sc.back().world, *sc.back().robot, cfg.robot.physics.limits);
+      const Feasibility f = physics_feasibility(*sc.back().world, *sc.back().robot,
+                                                   options_for_robot(*sc.back().robot, cfg.robot.physics).limits);
       if (!f.impossible.empty()) throw NoAnswer(w + ": no episode can succeed: " + f.impossible.front() + " (rlnav check " + w + ")");
     }
     return std::make_unique<CheckedEnv>(std::make_unique<RobotEnv>(std::move(sc), cfg.robot));

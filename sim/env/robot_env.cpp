@@ -75,13 +75,14 @@ RobotEnv::RobotEnv(std::vector<Scenario> scenarios, RobotEnvConfig cfg) : cfg_(s
         !std::isfinite(distance_field(rig->plan, w.goal)[static_cast<std::size_t>(w.map.index(w.start))]))
       rig->plan = w.map;
     rig->clearance = clearance_field(w.map, std::max(cfg_.starts.clearance_m, radius) + w.map.resolution);
-    rig->sim = std::make_unique<PhysicsSim>(rig->sc.world, rig->sc.robot, cfg_.physics);
+    // The drive limits are the robot's own (a Waffle is faster than a Burger and turns slower).
+    rig->sim = std::make_unique<PhysicsSim>(rig->sc.world, rig->sc.robot, options_for_robot(*rig->sc.robot, cfg_.physics));
     rig->sensors = std::make_unique<SensorSuite>(*rig->sim, rig->sc.sensors, 0);
     rig->perception = std::make_unique<Perception>(*rig->sensors, *rig->sim, cfg_.state);
     SafetyConfig sc = cfg_.safety;
     sc.radius_m = radius;
     footprint_box(*rig->sc.robot, sc.x_min, sc.x_max, sc.y_min, sc.y_max);
-    rig->safety = std::make_unique<SafetyFilter>(w.map, sc, cfg_.physics.limits);
+    rig->safety = std::make_unique<SafetyFilter>(w.map, sc, rig->sim->options().limits);
     rig->world_field = GeodesicField(rig->plan, w.goal);
     rig->X_RS = rig->sc.robot->X_RL.at(rig->sc.sensors.lidar.frame);
     rig->info.world = rig->sc.world;
@@ -135,11 +136,11 @@ const Perception& RobotEnv::perception() const { return *rigs_[static_cast<std::
 const SafetyFilter& RobotEnv::safety() const { return *rigs_[static_cast<std::size_t>(k_)]->safety; }
 
 void RobotEnv::command_of(const std::vector<float>& a, double& v, double& omega) const {
-  box_to_command(a, cfg_.reverse, cfg_.physics.limits, v, omega);
+  box_to_command(a, cfg_.reverse, limits(), v, omega);
 }
 
 std::vector<float> RobotEnv::action_of(double v, double omega) const {
-  return command_to_box(v, omega, cfg_.reverse, cfg_.physics.limits);
+  return command_to_box(v, omega, cfg_.reverse, limits());
 }
 
 void RobotEnv::begin_episode(const PlanarPose& start, CellXY goal_cell, std::uint64_t sensor_seed) {
@@ -200,7 +201,7 @@ void RobotEnv::update_filter_points() {
   const LaserScan& s = R.sensors->lidar();
   const PlanarPose est = R.perception->ekf().pose();
   const SafetyConfig& c = R.safety->config();
-  const double reach = cfg_.physics.limits.v_max * c.horizon_s + c.radius_m + c.margin_m +
+  const double reach = limits().v_max * c.horizon_s + c.radius_m + c.margin_m +
                        c.obstacle_speed * (c.horizon_s + c.lead_s) + 0.1;
   double ox, oy;
   robot_to_world(est, R.X_RS.translation().x(), R.X_RS.translation().y(), ox, oy);
@@ -371,7 +372,7 @@ bool RobotEnv::expert_action(EnvAction& out) {
     }
   const double alpha = wrap(std::atan2(t.y - p.y, t.x - p.x) - p.yaw);
   const double L = std::max(0.05, std::hypot(t.x - p.x, t.y - p.y));
-  const DiffDriveLimits& lim = cfg_.physics.limits;
+  const DiffDriveLimits& lim = limits();
   double v = 0, omega = 0;
   if (std::abs(alpha) > 0.7) {
     omega = std::clamp(3.0 * alpha, -lim.omega_max, lim.omega_max);  // turn in place towards the route

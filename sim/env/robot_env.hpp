@@ -73,6 +73,8 @@ class RobotEnv final : public Env {
   TimeStep place(const PlanarPose& pose);
   const Scenario& scenario() const;
   const PhysicsSim& sim() const;
+  // The drive limits of the current world's robot (options_for_robot).
+  const DiffDriveLimits& limits() const { return sim().options().limits; }
   const SensorSuite& sensors() const;
   const Perception& perception() const;
   const SafetyFilter& safety() const;

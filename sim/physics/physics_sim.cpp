@@ -161,6 +161,56 @@ void check_drive_seconds(const World& world, double seconds, const std::string& 
                      " Hz; the limit is " + std::to_string(kMaxDrivePhysicsSteps) + " (" + world.file + ")");
 }
 
+namespace {
+
+struct PublishedDrive {
+  const char* name;
+  double v_max, omega_max, servo_rpm, servo_stall_nm;
+};
+// ROBOTIS e-manual, TurtleBot3 "Specifications" and the Dynamixel pages: XL430-W250-T 61 rev/min
+// no-load at 12.0 V, stall 1.4 N m at 11.1 V; XM430-W210-T 77 rev/min at 12.0 V, stall 3.0 N m at 12.0 V.
+constexpr PublishedDrive kPublished[] = {
+    {"turtlebot3_burger", 0.22, 2.84, 61.0, 1.4},
+    {"turtlebot3_waffle", 0.26, 1.82, 77.0, 3.0},
+    {"turtlebot3_waffle_pi", 0.26, 1.82, 77.0, 3.0},
+};
+
+const PublishedDrive* published(const RobotModel& r) {
+  for (const auto& p : kPublished)
+    if (r.name == p.name) return &p;
+  return nullptr;
+}
+
+const RobotJoint* wheel_joint(const RobotModel& r) {
+  if (!r.wheels) return nullptr;
+  for (const auto& j : r.joints)
+    if (j.name == r.wheels->left_joint) return &j;
+  return nullptr;
+}
+
+}  // namespace
+
+PhysicsOptions options_for_robot(const RobotModel& robot, PhysicsOptions o) {
+  if (const PublishedDrive* p = published(robot)) {
+    o.limits.v_max = p->v_max;
+    o.limits.omega_max = p->omega_max;
+    o.limits.wheel_speed_max = p->servo_rpm * 2 * std::numbers::pi / 60;
+    o.wheel_torque_max = p->servo_stall_nm;
+  }
+  if (const RobotJoint* j = wheel_joint(robot)) {
+    if (j->velocity_limit > 0) o.limits.wheel_speed_max = j->velocity_limit;
+    if (j->effort_limit > 0) o.wheel_torque_max = j->effort_limit;
+  }
+  return o;
+}
+
+std::string drive_limits_source(const RobotModel& robot) {
+  const RobotJoint* j = wheel_joint(robot);
+  const bool urdf = j && (j->velocity_limit > 0 || j->effort_limit > 0);
+  std::string s = published(robot) ? "published figures of " + robot.name : "the Burger's figures (no published figures for '" + robot.name + "')";
+  return urdf ? s + ", the wheel joints' <limit> from the URDF" : s;
+}
+
 std::shared_ptr<const RobotModel> load_world_robot(const World& world, const std::string& override_urdf,
                                                    const std::vector<std::string>& package_path_opt) {
   const std::string urdf = override_urdf.empty() ? world.robot : override_urdf;

@@ -44,6 +44,16 @@ struct PhysicsOptions {
   double gravity = 9.80665;  // m/s^2, standard gravity
 };
 
+// The drive limits and wheel torque of `robot` (docs/simulation.md#drive-limits), on top of `base`:
+// the published figures of the robots we know by their URDF name (ROBOTIS e-manual,
+// "Specifications": the Burger 0.22 m/s and 2.84 rad/s with XL430-W250-T servos, the Waffle and
+// Waffle Pi 0.26 m/s and 1.82 rad/s with XM430-W210-T servos), then the wheel joints' own
+// <limit velocity/effort> where the URDF gives them. Any other robot keeps `base`'s (the Burger's).
+PhysicsOptions options_for_robot(const RobotModel& robot, PhysicsOptions base = {});
+// Where options_for_robot's numbers come from, for `check` and `robot-info`.
+std::string drive_limits_source(const RobotModel& robot);
+
+
 // The robot the physics tier drives in `world`: its `robot:` URDF, or `override_urdf` when given;
 // InputError when there is neither.
 // `--seconds` of a constant-command drive (rlnav drive, render --cmd) is bounded in work, not only

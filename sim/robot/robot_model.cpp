@@ -271,6 +271,13 @@ RobotModel load_robot(const std::string& file, const RobotLoadOptions& opt) {
         const Eigen::Vector3d a(j->axis.x, j->axis.y, j->axis.z);
         if (!a.allFinite() || a.norm() < 1e-9) throw InputError(file + ": " + jw + ": axis must be a non-zero finite vector");
         J.axis = a.normalized();
+        if (j->limits) {
+          if (!(std::isfinite(j->limits->velocity) && j->limits->velocity >= 0 && std::isfinite(j->limits->effort) &&
+                j->limits->effort >= 0))
+            throw InputError(file + ": " + jw + ": <limit> velocity and effort must be finite and >= 0");
+          J.velocity_limit = j->limits->velocity;
+          J.effort_limit = j->limits->effort;
+        }
         const RobotLink* child = r.link(J.child);
         if (child && child->mass <= 0)
           throw InputError(file + ": " + jw + ": moves link '" + J.child + "', which has no <inertial> (mass)");

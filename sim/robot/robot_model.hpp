@@ -40,6 +40,8 @@ struct RobotJoint {
   std::string name, parent, child;
   Eigen::Isometry3d X_PJ = Eigen::Isometry3d::Identity();  // joint (= child) frame in the parent link
   Eigen::Vector3d axis = Eigen::Vector3d::UnitX();         // unit, in the joint frame
+  double velocity_limit = 0;  // <limit velocity> (rad/s for a wheel), 0 when the URDF gives none
+  double effort_limit = 0;    // <limit effort> (N m), 0 when none
 };
 
 struct DriveWheels {

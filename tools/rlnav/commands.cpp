@@ -110,6 +110,13 @@ int robot_info(const RobotInfoArgs& a) {
                 r.wheels->right_joint.c_str(), r.wheels->radius, r.wheels->separation);
   else
     std::printf("  drive wheels: none found\n");
+  if (r.wheels) {
+    const PhysicsOptions o = options_for_robot(r);
+    const double top = std::min(o.limits.v_max, o.limits.wheel_speed_max * r.wheels->radius);
+    const double spin = std::min(o.limits.omega_max, o.limits.wheel_speed_max * r.wheels->radius / (r.wheels->separation / 2));
+    std::printf("  drive limits: %.2f m/s, %.2f rad/s, wheels %.2f rad/s and %.1f N m (%s): top speed %.3f m/s, %.2f rad/s in place\n",
+                o.limits.v_max, o.limits.omega_max, o.limits.wheel_speed_max, o.wheel_torque_max, drive_limits_source(r).c_str(), top, spin);
+  }
   for (const auto& f : r.sensor_frames()) {
     const auto& p = r.X_RL.at(f).translation();
     std::printf("  sensor frame %s at (%.3f, %.3f, %.3f) m\n", f.c_str(), p.x(), p.y(), p.z());
@@ -160,10 +167,10 @@ int check(const std::vector<std::string>& files, const std::vector<std::string>&
         // Every validation `sense`, `drive` and the physics tier run: the robot, then the sensors
         // on it (frames the robot must have, the IMU rate against the physics rate).
         const auto r = load_world_robot(*w, "", package_path);
-        const PhysicsSim sim(w, r);
+        const PhysicsSim sim(w, r, options_for_robot(*r));
         const SensorSuite sensors(sim, sc, 0);
         std::printf("  robot %s (%s)\n", r->name.c_str(), w->robot.c_str());
-        const Feasibility fe = physics_feasibility(*w, *r, PhysicsOptions{}.limits);
+        const Feasibility fe = physics_feasibility(*w, *r, sim.options().limits);
         std::printf("  physics time limit %.1f s%s\n", fe.time_limit_s,
                     w->time_limit_s > 0 ? "" : " (no time_limit_s: max_steps x control step)");
         if (fe.body_passes)
@@ -262,7 +269,7 @@ int sense(const SenseArgs& a) {
   SensorConfig sc = load_sensor_config(a.world);
   if (a.noise != "on" && a.noise != "off") throw InputError("--noise '" + a.noise + "': expected on or off");
   if (a.noise == "off") sc.noise = false;
-  PhysicsSim sim(world, robot);
+  PhysicsSim sim(world, robot, options_for_robot(*robot));
   if (!a.pose.empty()) {
     const auto xyz = parse_doubles(a.pose, "--pose", 3);
     const CellXY c = world->map.cell_at(xyz[0], xyz[1]);
@@ -309,7 +316,7 @@ int drive(const DriveArgs& a) {
   auto robot = load_world_robot(*world, a.robot, a.package_path);
   const auto [v, omega] = parse_double_pair(a.cmd, "--cmd");
   if (a.seconds != 0) check_drive_seconds(*world, a.seconds);  // 0: place the robot, print its pose
-  PhysicsSim sim(world, robot);
+  PhysicsSim sim(world, robot, options_for_robot(*robot));
   const long long n = std::llround(a.seconds / world->control_dt);
   Contacts seen;
   for (long long i = 0; i < n; ++i) {

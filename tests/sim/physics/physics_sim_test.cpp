@@ -12,6 +12,8 @@
 
 namespace rlnav {
 
+namespace fs = std::filesystem;
+
 namespace {
 
 using test::burger;
@@ -100,6 +102,46 @@ TEST(PhysicsSim, CommandsAboveTheLimitsAreClamped) {
   const double t0 = unwrap_add(total, prev, sim.pose().yaw);
   for (int i = 0; i < 5; ++i) sim.step(0.0, -10.0);
   EXPECT_NEAR(unwrap_add(total, prev, sim.pose().yaw) - t0, -spin * 0.5, spin * 0.5 * 0.03);
+}
+
+// Each robot drives at its own published limits (every robot drove at the Burger's: a Waffle at
+// 0.21 m/s and 1.46 rad/s against its published 0.26 m/s and 1.82 rad/s).
+TEST(PhysicsSim, EachRobotHasItsOwnDriveLimits) {
+  const PhysicsOptions b = options_for_robot(*burger());
+  EXPECT_EQ(b.limits.v_max, PhysicsOptions{}.limits.v_max);  // the Burger's are the defaults, bit for bit
+  EXPECT_EQ(b.limits.wheel_speed_max, PhysicsOptions{}.limits.wheel_speed_max);
+  EXPECT_EQ(b.wheel_torque_max, PhysicsOptions{}.wheel_torque_max);
+  // A URDF's own wheel <limit> wins over the table, and an unknown robot keeps the Burger's.
+  const auto d = test::temp_dir();
+  std::string urdf = test::read(test::burger_urdf());
+  const std::string joint = "<joint name=\"wheel_left_joint\" type=\"continuous\">";
+  ASSERT_NE(urdf.find(joint), std::string::npos);
+  urdf.replace(urdf.find(joint), joint.size(), joint + "<limit velocity=\"5.0\" effort=\"0.9\"/>");
+  urdf.replace(urdf.find("turtlebot3_burger"), std::strlen("turtlebot3_burger"), "my_robot");
+  const std::string f = test::write(d / "robots" / "my.urdf", urdf);
+  RobotLoadOptions lo;
+  lo.package_path = {fs::path(test::burger_urdf()).parent_path().parent_path().string()};
+  const RobotModel mine = load_robot(f, lo);
+  const PhysicsOptions m = options_for_robot(mine);
+  EXPECT_EQ(m.limits.v_max, 0.22);
+  EXPECT_EQ(m.limits.wheel_speed_max, 5.0);
+  EXPECT_EQ(m.wheel_torque_max, 0.9);
+  EXPECT_NE(drive_limits_source(mine).find("<limit> from the URDF"), std::string::npos);
+  const std::string root = test::testdata_dir() + "/turtlebot3";
+  const std::string wf = root + "/turtlebot3_description/urdf/turtlebot3_waffle.urdf";
+  if (!fs::exists(wf)) GTEST_SKIP() << "shared testdata absent";
+  RobotLoadOptions o;
+  o.package_path = {root};
+  const auto waffle = std::make_shared<const RobotModel>(load_robot(wf, o));
+  PhysicsSim sim(room(), waffle, options_for_robot(*waffle));
+  for (int i = 0; i < 10; ++i) sim.step(1.0, 0.0);
+  EXPECT_NEAR(sim.drive().v(), 0.26, 1e-12);
+  const double x0 = sim.pose().x;
+  for (int i = 0; i < 10; ++i) sim.step(1.0, 0.0);  // 1 s at top speed, in the physics
+  EXPECT_NEAR(sim.pose().x - x0, 0.26, 0.26 * 0.03);
+  sim.reset();
+  for (int i = 0; i < 10; ++i) sim.step(0.0, 10.0);
+  EXPECT_NEAR(sim.drive().omega(), 1.82, 1e-12);
 }
 
 TEST(PhysicsSim, DrivingIntoAWallReportsItAndStops) {
