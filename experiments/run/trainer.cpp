@@ -368,6 +368,7 @@ class Trainer {
       L_.phase = LoopState::Start;
       ++L_.episode;
       progress.update(ep, progress_status());
+      if (opt_.on_episode) opt_.on_episode(ep, cfg_.train.episodes, progress_status());
       const bool last = ep == cfg_.train.episodes;
       // train.keep_best: the run ends with the best tested policy (its replay, optimiser state and
       // schedules as they ended), so the final checkpoint is the policy the record chose.

@@ -3,11 +3,13 @@
 // run resumes bit-exactly after any kill.
 #include <csignal>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "experiments/run/config.hpp"
 #include "experiments/run/metrics.hpp"
+#include "experiments/run/progress.hpp"
 
 namespace rlnav::exp {
 
@@ -18,6 +20,9 @@ struct RunOptions {
   // Polled after every env step: non-zero (the signal's number) makes the run finish the step,
   // write a checkpoint and return with `interrupted` set.
   const volatile std::sig_atomic_t* stop = nullptr;
+  // Called after every training episode (Python's progress callback): the episode done, the
+  // budget and what the progress line says.
+  std::function<void(int episode, int episodes, const ProgressStatus&)> on_episode;
 };
 
 // `rlnav run --resume`: the run folder's own config, plus overrides only when allowed (and then

@@ -380,3 +380,87 @@ def test_a_config_keeps_its_own_tier_unless_one_is_given():
     assert rlnav.make(config=cfg).tier == "physics"
     assert rlnav.VectorEnv(None, 2, config=cfg, threads=1).tier == "physics"
     assert rlnav.make(PAPER).tier == "grid"  # a world alone is the grid tier
+
+
+def test_envs_have_what_gymnasium_envs_have_without_gymnasium():
+    # Debian 12 has no gymnasium: the fallback classes give unwrapped, spec, np_random, a context
+    # manager and a repr, and the vector env batched spaces (it had none of these).
+    with rlnav.make(PAPER, tier="grid") as env:
+        assert env.unwrapped is env
+        assert env.spec is None or env.spec.id.startswith("rlnav/")
+        env.reset(seed=3)
+        a = env.np_random.integers(1000)
+        env.reset(seed=3)
+        assert env.np_random.integers(1000) == a  # seeded by reset(seed)
+        assert "grid tier" in repr(env) and "paper30.yaml" in repr(env)
+        # A grid action that is not an integer is named for what it should be (it was "shape (2,)").
+        with pytest.raises(rlnav.InputError, match=r"an integer in 0\.\.7"):
+            env.step(2.7)
+    assert "closed" in repr(env)
+    with pytest.raises(RuntimeError, match="closed"):
+        env.step(0)
+    with rlnav.VectorEnv(PAPER, num_envs=3, tier="grid", threads=1) as vec:
+        assert vec.action_space.shape == (3,)
+        assert vec.action_space.contains(vec.action_space.sample())
+        assert vec.observation_space.shape == (3,) + vec.single_observation_space.shape
+        obs, _ = vec.reset(seed=0)
+        assert vec.observation_space.contains(obs)
+        with pytest.raises(rlnav.InputError, match="integers in 0..7"):
+            vec.step(np.array([0.5, 1.0, 2.0]))
+        assert "3 x grid tier" in repr(vec)
+    phys = rlnav.VectorEnv(PAPER, num_envs=2, tier="physics", threads=1)
+    assert phys.action_space.shape == (2, 2)
+    phys.close()
+
+
+def test_run_reports_progress_and_a_callbacks_exception_stops_it(tmp_path):
+    cfg = os.path.join(SRC, "experiments", "paper", "grid_q_learning.yaml")
+    seen = []
+    s = rlnav.run(cfg, seed=2, overrides={"train.episodes": 12}, out=tmp_path / "a", progress=seen.append)
+    assert [d["episode"] for d in seen] == list(range(1, 13))
+    assert all(d["episodes"] == 12 and 0 <= d["success"] <= 1 for d in seen)
+    assert seen[-1]["evaluations"] == 12 and seen[-1]["kept_episode"] is None
+    assert s["episodes"] == 12
+
+    class Stop(Exception):
+        pass
+
+    def stop_at_5(d):
+        if d["episode"] == 5:
+            raise Stop()
+
+    with pytest.raises(Stop):
+        rlnav.run(cfg, seed=2, overrides={"train.episodes": 12}, out=tmp_path / "b", progress=stop_at_5)
+    # The run stopped with a checkpoint and continues from it to the same end as the whole run.
+    r = rlnav.resume(tmp_path / "b")
+    assert r["episodes"] == 12
+    a_ep, b_ep = rlnav.load_run(tmp_path / "a")["episodes"], rlnav.load_run(tmp_path / "b")["episodes"]
+    for col in ("episode", "steps", "return", "success", "eval_success"):
+        assert list(a_ep[col]) == list(b_ep[col]), col
+    with pytest.raises(rlnav.InputError, match="progress"):
+        rlnav.run(cfg, progress="yes")
+
+
+def test_ctrl_c_stops_a_python_run_with_a_checkpoint(tmp_path):
+    # A child Python trains; its progress callback says when it is under way; SIGINT then stops it
+    # as the CLI is stopped (it ran to the end before): KeyboardInterrupt naming the resume.
+    import signal
+    import sys
+    cfg = os.path.join(SRC, "experiments", "paper", "grid_q_learning.yaml")
+    code = (
+        "import sys, rlnav\n"
+        "def cb(d):\n"
+        "    if d['episode'] == 3: print('started', flush=True)\n"
+        "try:\n"
+        f"    rlnav.run({cfg!r}, seed=4, overrides={{'train.episodes': 100000000, 'train.checkpoint_interval_s': 0}},\n"
+        f"              out={str(tmp_path / 'r')!r}, progress=cb)\n"
+        "except KeyboardInterrupt as e:\n"
+        "    print('interrupted:', e, flush=True)\n"
+        "    sys.exit(130)\n")
+    p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True, env=os.environ.copy())
+    assert p.stdout.readline().strip() == "started"
+    p.send_signal(signal.SIGINT)
+    out, _ = p.communicate(timeout=300)
+    assert p.returncode == 130, out
+    assert "checkpoint written" in out and "rlnav.resume(" in out
+    assert os.path.isfile(tmp_path / "r" / "checkpoint.bin")

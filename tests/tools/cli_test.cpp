@@ -379,7 +379,7 @@ TEST(Cli, RenderARecordedEpisodeAndACheckpoint) {
   const auto c = rlnav("render --checkpoint " + run + "/checkpoint.bin --out " + (d / "g.mp4").string() +
                        " --width 160 --height 120 --fps 12");
   EXPECT_EQ(c.status, 0) << c.out;
-  EXPECT_NE(c.out.find("at 12 fps (grid greedy"), std::string::npos) << c.out;
+  EXPECT_NE(c.out.find("at 12 fps (grid policy of episode "), std::string::npos) << c.out;
   // An episode that was not recorded names those that were.
   // Stray files in recordings/ (a user's notes, a copy) are not recordings and break nothing.
   rlnav::test::write(std::filesystem::path(run) / "recordings" / "train_abc.json", "{}");

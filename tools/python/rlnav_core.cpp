@@ -5,6 +5,7 @@
 #include <pybind11/stl.h>
 
 #include <atomic>
+#include <csignal>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
@@ -35,6 +36,32 @@
 #include "sim/world/world.hpp"
 
 namespace py = pybind11;
+
+namespace {
+
+// SIGINT and SIGTERM during a training in Python: the run's stop flag, as the CLI's handler sets
+// it; Python's own handlers are put back afterwards (then a KeyboardInterrupt is raised from the
+// result, not by Python's handler, which never ran).
+struct TrainingSignals {
+  static inline volatile std::sig_atomic_t stop = 0;
+  struct sigaction old_int {}, old_term {};
+  TrainingSignals() {
+    stop = 0;
+    struct sigaction sa {};
+    sa.sa_handler = [](int sig) { stop = sig; };
+    sigemptyset(&sa.sa_mask);
+    ::sigaction(SIGINT, &sa, &old_int);
+    ::sigaction(SIGTERM, &sa, &old_term);
+  }
+  ~TrainingSignals() {
+    ::sigaction(SIGINT, &old_int, nullptr);
+    ::sigaction(SIGTERM, &old_term, nullptr);
+  }
+  TrainingSignals(const TrainingSignals&) = delete;
+  TrainingSignals& operator=(const TrainingSignals&) = delete;
+};
+
+}  // namespace
 namespace fs = std::filesystem;
 using namespace rlnav;
 
@@ -543,21 +570,60 @@ PYBIND11_MODULE(_core, m) {
       },
       py::arg("dir"));
 
+  // rlnav.run and rlnav.resume: training with the GIL released, stopped like the CLI by SIGINT or
+  // SIGTERM (a checkpoint is written and the result says so: rlnav.run raises KeyboardInterrupt),
+  // with a Python progress callback after each episode.
   m.def(
       "run",
-      [](const std::string& config, const std::vector<std::string>& overrides, const std::string& out, bool quiet) {
-        const exp::RunConfig cfg = exp::load_run_config(config, overrides);
+      [](const std::string& config, const std::vector<std::string>& overrides, const std::string& out, bool quiet,
+         const std::string& resume, bool allow_config_change, py::object progress) {
         exp::RunOptions o;
         o.out_dir = out;
         o.quiet = quiet;
+        TrainingSignals signals;
+        o.stop = &TrainingSignals::stop;
+        std::exception_ptr callback_error;
+        if (!progress.is_none())
+          o.on_episode = [&](int ep, int total, const exp::ProgressStatus& st) {
+            py::gil_scoped_acquire gil;
+            try {
+              py::dict d;
+              d["episode"] = ep;
+              d["episodes"] = total;
+              d["success"] = st.success;
+              d["evaluations"] = st.evaluations;
+              d["kept_episode"] = st.kept_episode > 0 ? py::object(py::int_(st.kept_episode)) : py::object(py::none());
+              d["kept_success"] = st.kept_episode > 0 ? py::object(py::float_(st.kept_success)) : py::object(py::none());
+              progress(d);
+            } catch (py::error_already_set&) {
+              // The callback's exception stops the run (checkpoint written) and is raised after it.
+              callback_error = std::current_exception();
+              TrainingSignals::stop = SIGINT;
+            }
+          };
         exp::RunResult r;
-        {
+        if (resume.empty()) {
+          const exp::RunConfig cfg = exp::load_run_config(config, overrides);
           py::gil_scoped_release nogil;
           r = exp::run_training(cfg, o);
+        } else {
+          exp::ResumeOptions ro;
+          ro.overrides = overrides;
+          ro.allow_config_change = allow_config_change;
+          py::gil_scoped_release nogil;
+          r = exp::resume_training(resume, ro, o);
         }
-        return py::make_tuple(r.dir, exp::RunDir(r.dir).summary().string());
+        if (callback_error) std::rethrow_exception(callback_error);
+        py::dict res;
+        res["run_dir"] = r.dir;
+        res["summary"] = r.interrupted ? py::object(py::none()) : py::object(py::str(exp::RunDir(r.dir).summary().string()));
+        res["interrupted"] = r.interrupted;
+        res["stopped_at"] = r.stopped_at;
+        res["already_finished"] = r.already_finished;
+        return res;
       },
-      py::arg("config"), py::arg("overrides"), py::arg("out"), py::arg("quiet"));
+      py::arg("config"), py::arg("overrides"), py::arg("out"), py::arg("quiet"), py::arg("resume") = "",
+      py::arg("allow_config_change") = false, py::arg("progress") = py::none());
 
   m.def(
       "eval",

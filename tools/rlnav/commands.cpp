@@ -584,9 +584,10 @@ int render(const RenderArgs& a) {
   fo.overlay = !a.no_overlay;
   fo.package_path = a.package_path;
   const auto r = exp::film(rec, fo);
-  std::printf("%s%s%s: %d frames %dx%d at %g fps (%s %s %d, %d steps, outcome %s) in %.2f s; %s\n", a.out.c_str(),
+  const bool policy = rec.kind == "policy" || rec.kind == "kept policy";
+  std::printf("%s%s%s: %d frames %dx%d at %g fps (%s %s %s%d, %d steps, outcome %s) in %.2f s; %s\n", a.out.c_str(),
               !a.out.empty() && !a.frames.empty() ? " and " : "", a.frames.c_str(), r.frames, a.width, a.height,
-              a.fps > 0 ? a.fps : rec.fps, to_string(rec.tier), rec.kind.c_str(), rec.episode, rec.steps(),
+              a.fps > 0 ? a.fps : rec.fps, to_string(rec.tier), rec.kind.c_str(), policy ? "of episode " : "", rec.episode, rec.steps(),
               rec.outcome.empty() ? "-" : rec.outcome.c_str(), r.seconds, r.gl.c_str());
   return 0;
 }

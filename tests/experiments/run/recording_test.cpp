@@ -275,7 +275,8 @@ TEST_F(RecordingTest, GreedyEpisodeOfACheckpointReplaysTheLastEvaluation) {
   run_training(load_run_config(config(30, "")), o);
   const EpisodeRecord g = greedy_episode((d / "run" / "checkpoint.bin").string());
   const EpisodeRecord e = load_record((d / "run" / "recordings" / "eval_000030.json").string());
-  EXPECT_EQ(g.kind, "greedy");
+  EXPECT_EQ(g.kind, "policy");  // named by the episode whose policy it drives
+  EXPECT_EQ(g.episode, 30);
   ASSERT_EQ(g.robot_poses.size(), e.robot_poses.size());
   for (std::size_t i = 0; i < g.robot_poses.size(); ++i) EXPECT_NEAR(g.robot_poses[i].x, e.robot_poses[i].x, 1e-4);
   EXPECT_EQ(g.outcome, e.outcome);

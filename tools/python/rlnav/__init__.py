@@ -16,7 +16,7 @@ import numpy as np
 from . import _core, _paths
 from ._core import InputError, NoAnswer
 
-__all__ = ["make", "Env", "VectorEnv", "run", "load_run", "eval", "InputError", "NoAnswer", "spaces"]
+__all__ = ["make", "Env", "VectorEnv", "run", "resume", "load_run", "eval", "InputError", "NoAnswer", "spaces"]
 
 try:  # real Gymnasium spaces and registration when it is installed; our own small ones otherwise
     import gymnasium as _gym
@@ -83,6 +83,44 @@ class _Discrete:
 
     def __repr__(self):
         return f"Discrete({self.n})"
+
+
+class _MultiDiscrete:
+    """One Discrete(n) per env of a vector env (the subset of gymnasium.spaces.MultiDiscrete rlnav needs)."""
+
+    def __init__(self, nvec):
+        self.nvec = np.asarray(nvec, dtype=np.int64)
+        self.shape = self.nvec.shape
+        self.dtype = np.dtype(np.int64)
+        self._rng = np.random.default_rng()
+
+    def seed(self, seed=None):
+        self._rng = np.random.default_rng(seed)
+
+    def sample(self, seed=None):
+        rng = np.random.default_rng(seed) if seed is not None else self._rng
+        return rng.integers(self.nvec).astype(np.int64)
+
+    def contains(self, x):
+        x = np.asarray(x)
+        return x.shape == self.shape and x.dtype.kind in "iu" and bool(np.all(x >= 0) and np.all(x < self.nvec))
+
+    def __contains__(self, x):
+        return self.contains(x)
+
+    def __repr__(self):
+        return f"MultiDiscrete({self.nvec})"
+
+
+def _batch(space, n):
+    """num_envs copies of a single env's space, as gymnasium.vector.utils.batch_space makes them."""
+    if _gym is not None:
+        from gymnasium.vector.utils import batch_space
+        return batch_space(space, n)
+    if isinstance(space, _Discrete):
+        return _MultiDiscrete([space.n] * n)
+    return _Box(np.broadcast_to(space.low, (n,) + space.shape), np.broadcast_to(space.high, (n,) + space.shape),
+                dtype=space.dtype)
 
 
 class spaces:  # noqa: N801 - a namespace like gymnasium.spaces
@@ -174,6 +212,33 @@ class Env(_EnvBase):
         self._size = (width, height, camera)
         self.metadata = dict(self.metadata, render_fps=round(1.0 / self._spec["control_dt"]))
 
+    if _gym is None:
+        # What gymnasium.Env gives, for machines without Gymnasium (Debian 12 has none).
+        spec = None
+
+        @property
+        def unwrapped(self):
+            return self
+
+        @property
+        def np_random(self):
+            if self._np_random is None:
+                self._np_random = np.random.default_rng()
+            return self._np_random
+
+    _np_random = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+        return False
+
+    def __repr__(self):
+        state = "closed" if isinstance(self._core, _Closed) else os.path.basename(self._core.world)
+        return f"<rlnav.Env {self.tier} tier, {state}>"
+
     @property
     def world(self):
         return self._core.world
@@ -189,6 +254,8 @@ class Env(_EnvBase):
             seed = _uint64(seed, "reset: seed")
         if _gym:
             super().reset(seed=seed)
+        elif seed is not None:
+            self._np_random = np.random.default_rng(seed)
         return self._core.reset(seed)
 
     def step(self, action):
@@ -198,6 +265,9 @@ class Env(_EnvBase):
         a = np.asarray(action)
         if a.dtype.kind in "iu" and a.ndim == 0:
             return self._core.step(_index(a, "action", n))
+        if n > 0:
+            # Not "shape (2,)": the grid tier takes one of its moves.
+            raise InputError(f"action {action!r}: the grid tier takes an integer in 0..{n - 1} (one of its {n} moves)")
         return self._core.step(np.asarray(a, dtype=np.float32))
 
     def render(self):
@@ -254,8 +324,22 @@ class VectorEnv:
         self.num_envs = self._core.num_envs
         self.threads = self._core.threads
         self.single_observation_space, self.single_action_space = _spaces_of(spec)
+        self.observation_space = _batch(self.single_observation_space, self.num_envs)
+        self.action_space = _batch(self.single_action_space, self.num_envs)
         self.observation_names = list(spec["observation_names"])
         self.tier = spec["tier"]
+        self._num_actions = spec["num_actions"]
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+        return False
+
+    def __repr__(self):
+        state = "closed" if isinstance(self._core, _Closed) else f"{self.threads} threads"
+        return f"<rlnav.VectorEnv {self.num_envs} x {self.tier} tier, {state}>"
 
     def reset(self, seed=None, options=None):
         if options:
@@ -271,6 +355,8 @@ class VectorEnv:
 
     def step(self, actions):
         a = np.asarray(actions)
+        if self._num_actions > 0 and a.dtype.kind not in "iu":
+            raise InputError(f"actions {actions!r}: the grid tier takes integers in 0..{self._num_actions - 1}, one per env")
         if a.dtype.kind not in "iu":
             a = np.asarray(a, dtype=np.float32)
         return self._core.step(a)
@@ -282,17 +368,42 @@ class VectorEnv:
         self._core = _Closed("vector env")
 
 
-def run(config, seed=None, overrides=None, out=None, quiet=True):
+def _train(config, sets, out, quiet, progress, resume="", allow_config_change=False):
+    if progress is not None and progress is not True and not callable(progress):
+        raise InputError("progress: expected None, True (the progress line on stderr) or a callable(dict)")
+    cb = progress if callable(progress) else None
+    r = _core.run(_path(config), sets, _path(out), bool(quiet) and progress is not True, resume,
+                  bool(allow_config_change), cb)
+    if r["interrupted"]:
+        # Stopped like the CLI: a checkpoint is written, the run continues from it.
+        raise KeyboardInterrupt(f"interrupted at {r['stopped_at']}: checkpoint written in {r['run_dir']}; "
+                                f"continue with rlnav.resume({r['run_dir']!r}) or rlnav run --resume {r['run_dir']}")
+    if r["already_finished"]:
+        s = json.load(open(_core.run_dir(r["run_dir"])["summary"]))
+    else:
+        with open(r["summary"]) as f:
+            s = json.load(f)
+    s["run_dir"] = r["run_dir"]
+    return s
+
+
+def run(config, seed=None, overrides=None, out=None, quiet=True, progress=None):
     """Trains in C++ (as `rlnav run`) and returns the run's summary.json as a dict, with the
-    run folder under "run_dir"."""
+    run folder under "run_dir". progress: True prints the CLI's progress line on stderr; a
+    callable gets {"episode", "episodes", "success", "evaluations", "kept_episode",
+    "kept_success"} after every episode (an exception it raises stops the run, checkpoint
+    written, and is raised). Ctrl-C (SIGINT) or SIGTERM stops the run as the CLI does: a
+    checkpoint is written and KeyboardInterrupt is raised, naming how to resume."""
     sets = _overrides(overrides)
     if seed is not None:
-        sets.append(f"seed={int(seed)}")
-    d, summary = _core.run(_path(config), sets, _path(out), bool(quiet))
-    with open(summary) as f:
-        s = json.load(f)
-    s["run_dir"] = d
-    return s
+        sets.append(f"seed={_uint64(seed, 'seed')}")
+    return _train(config, sets, out, quiet, progress)
+
+
+def resume(run_dir, overrides=None, allow_config_change=False, quiet=True, progress=None):
+    """Continues a run folder from its checkpoint (as `rlnav run --resume`); returns its summary."""
+    return _train(None, _overrides(overrides), None, quiet, progress, resume=_path(run_dir),
+                  allow_config_change=allow_config_change)
 
 
 def _column(values):
