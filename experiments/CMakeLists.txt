@@ -19,7 +19,7 @@ target_include_directories(rlnav_run PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(rlnav_run PUBLIC rlnav::sim rlnav::agent nlohmann_json::nlohmann_json)
 
 add_library(rlnav_study STATIC
-  study/jobs.cpp study/spec.cpp study/manifest.cpp study/sweep.cpp study/slurm.cpp study/summary.cpp)
+  study/jobs.cpp study/spec.cpp study/manifest.cpp study/sweep.cpp study/slurm.cpp study/summary.cpp study/plot_runs.cpp)
 add_library(rlnav::study ALIAS rlnav_study)
 target_link_libraries(rlnav_study PUBLIC rlnav::run)
 

@@ -77,6 +77,7 @@ rlnav_test(experiments/study/manifest_test rlnav::study)
 rlnav_test(experiments/study/slurm_test rlnav::study)
 rlnav_test(experiments/study/summary_test rlnav::study)
 rlnav_test(experiments/study/sweep_test rlnav::study)
+rlnav_test(experiments/study/plot_runs_test rlnav::study)
 add_dependencies(experiments_study_sweep_test rlnav)
 # The layering of the tree and the docs anchors the code names (no library: files only).
 rlnav_test(tools/layering_test)

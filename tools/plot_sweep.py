@@ -22,12 +22,16 @@ def num(text):
 
 def figure(curves_csv):
     """The figure of a curves.csv: one row of three plots per panel."""
-    panels = {}  # panel -> group -> rows, in the order of the file
     with open(curves_csv, newline="") as f:
-        for row in csv.DictReader(f):
-            # A variant in several panels (the full method beside its ablations) is drawn in each.
-            for panel in (row.get("panel", "") or "").split("; "):
-                panels.setdefault(panel, {}).setdefault(row["group"], []).append(row)
+        rows_in = list(csv.DictReader(f))
+    # Panels in the order of the groups' first panels, then those that are only a second one; a
+    # variant in several panels (the full method beside its ablations) is drawn in each.
+    names = [(row.get("panel", "") or "").split("; ") for row in rows_in]
+    order = [p[0] for p in names] + [q for p in names for q in p[1:]]
+    panels = {p: {} for p in dict.fromkeys(order)}  # panel -> group -> rows, in the order of the file
+    for row, ps in zip(rows_in, names):
+        for panel in ps:
+            panels[panel].setdefault(row["group"], []).append(row)
     if not panels:
         panels[""] = {}
     last = [num(rows[-1]["episode"]) for groups in panels.values() for rows in groups.values()]

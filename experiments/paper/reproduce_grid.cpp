@@ -205,9 +205,13 @@ int reproduce_paper(const ReproduceOptions& o) {
   md << "## Results\n\nEpisodes, environment steps and CPU seconds until convergence; a seed that never converged "
         "counts as its whole budget (see `converged`). Intervals: 95% stratified bootstrap over seeds (2000 resamples).\n";
   std::vector<std::string> panels;
-  for (const auto& a : res)
-    for (const auto& p : split_panels(a.v.panel))
-      if (std::find(panels.begin(), panels.end(), p) == panels.end()) panels.push_back(p);
+  // In the order of the variants' first panels; a panel that is only some variant's second comes after.
+  for (std::size_t k : {0u, 1u})
+    for (const auto& a : res) {
+      const auto ps = split_panels(a.v.panel);
+      for (std::size_t i = k == 0 ? 0 : 1; i < (k == 0 ? 1 : ps.size()); ++i)
+        if (std::find(panels.begin(), panels.end(), ps[i]) == panels.end()) panels.push_back(ps[i]);
+    }
   for (const auto& p : panels) {
     md << "\n### " << (p.empty() ? "algorithms" : p) << "\n\n"
        << "| algorithm | budget | converged | episodes to converge, IQM | mean | env steps to converge | CPU s to "

@@ -1,5 +1,6 @@
 #include "experiments/run/metrics.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -62,6 +63,26 @@ RunMetrics compute_metrics(const std::vector<EpisodeRow>& rows, double reference
   }
   m.illegal_action_rate = steps ? static_cast<double>(illegal) / static_cast<double>(steps) : 0.0;
   return m;
+}
+
+std::vector<CurvePoint> learning_curve(const std::vector<EpisodeRow>& rows) {
+  std::vector<CurvePoint> out;
+  out.reserve(rows.size());
+  std::vector<int> evals;
+  double rsum = 0, ssum = 0;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const EpisodeRow& row = rows[i];
+    if (row.evaluated) evals.push_back(row.eval_success);
+    const std::size_t from = evals.size() > kCurveWindow ? evals.size() - kCurveWindow : 0;
+    double es = 0;
+    for (std::size_t q = from; q < evals.size(); ++q) es += evals[q];
+    rsum += row.ret - (i >= kCurveWindow ? rows[i - kCurveWindow].ret : 0.0);
+    ssum += row.steps - (i >= kCurveWindow ? rows[i - kCurveWindow].steps : 0);
+    const double n = static_cast<double>(std::min<std::size_t>(i + 1, kCurveWindow));
+    out.push_back({row.episode, evals.empty() ? 0.0 : es / static_cast<double>(evals.size() - from), rsum / n, ssum / n,
+                   row.wall_time_s});
+  }
+  return out;
 }
 
 }  // namespace rlnav::exp

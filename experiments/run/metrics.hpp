@@ -26,4 +26,13 @@ inline constexpr int kFinalWindow = 50;
 // reference_m: the static map's shortest route, metres.
 RunMetrics compute_metrics(const std::vector<EpisodeRow>& rows, double reference_m);
 
+// A run's learning curve, one point per episode: greedy success over the last 10 evaluations
+// (0 before the first), training return and steps over the last 10 episodes, wall time.
+inline constexpr int kCurveWindow = 10;
+struct CurvePoint {
+  int episode = 0;
+  double success = 0, ret = 0, steps = 0, wall_time_s = 0;
+};
+std::vector<CurvePoint> learning_curve(const std::vector<EpisodeRow>& rows);
+
 }  // namespace rlnav::exp

@@ -184,20 +184,11 @@ void summarize_sweep(const std::string& dir) {
     std::size_t n = SIZE_MAX;
     for (const Run* r : rs) n = std::min(n, r->rows.size());
     std::vector<std::vector<double>> succ(rs.size()), ret(rs.size());
-    for (std::size_t k = 0; k < rs.size(); ++k) {
-      std::vector<int> evals;
-      double rsum = 0;
-      for (std::size_t i = 0; i < n; ++i) {
-        const EpisodeRow& row = rs[k]->rows[i];
-        if (row.evaluated) evals.push_back(row.eval_success);
-        const std::size_t from = evals.size() > 10 ? evals.size() - 10 : 0;
-        double es = 0;
-        for (std::size_t q = from; q < evals.size(); ++q) es += evals[q];
-        succ[k].push_back(evals.empty() ? 0.0 : es / static_cast<double>(evals.size() - from));
-        rsum += row.ret - (i >= 10 ? rs[k]->rows[i - 10].ret : 0.0);
-        ret[k].push_back(rsum / static_cast<double>(std::min<std::size_t>(i + 1, 10)));
+    for (std::size_t k = 0; k < rs.size(); ++k)
+      for (const CurvePoint& c : learning_curve(std::vector<EpisodeRow>(rs[k]->rows.begin(), rs[k]->rows.begin() + static_cast<std::ptrdiff_t>(n)))) {
+        succ[k].push_back(c.success);
+        ret[k].push_back(c.ret);
       }
-    }
     bool shaped = false;
     for (const Run* r : rs) shaped |= r->shaped;
     // At most about 200 points per curve, the first episode always among them (a 20,000-episode

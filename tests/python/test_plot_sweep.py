@@ -29,15 +29,17 @@ def test_the_full_method_is_drawn_beside_its_ablations_and_shaped_returns_are_ma
     for ep in (1, 100, 200):
         text += row("improved_ddpg", "the paper's algorithms; ablations", ep, 1)
         text += row("q_learning", "the paper's algorithms", ep, 0)
+        text += row("q_tuned", "tuned", ep, 0)
         text += row("no_per", "ablations", ep, 1)
     curves.write_text(text)
     fig = load().figure(str(curves))
     axes = fig.axes
-    assert len(axes) == 6  # two panels of three plots
-    # The ablation panel (second row) has the full method's line as well as its ablation.
-    labels = [line.get_label() for line in axes[3].get_lines()]
+    assert len(axes) == 9  # three panels of three plots, in the order of the groups' first panels
+    # The ablation panel (last row) has the full method's line as well as its ablation.
+    labels = [line.get_label() for line in axes[6].get_lines()]
     assert labels == ["improved_ddpg", "no_per"]
-    assert axes[3].get_title(loc="left") == "ablations"
+    assert axes[3].get_title(loc="left") == "tuned"
+    assert axes[6].get_title(loc="left") == "ablations"
     # The return column marks the shaped configurations.
     ret = [line.get_label() for line in axes[1].get_lines() if not line.get_label().startswith("_")]
     assert ret == ["improved_ddpg *"]

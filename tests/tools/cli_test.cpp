@@ -44,7 +44,7 @@ TEST(Cli, HelpForEveryCommand) {
   EXPECT_EQ(rlnav("--help").status, 0);
   const auto v = rlnav("--version");
   EXPECT_NE(v.out.find("rlnav 0.1.0 (git "), std::string::npos) << v.out;  // the revision it was built from
-  for (const char* c : {"check", "plan", "run", "eval", "reproduce", "drive", "sense", "robot-info", "render"}) {
+  for (const char* c : {"check", "plan", "run", "eval", "reproduce", "drive", "sense", "robot-info", "render", "plot"}) {
     const auto r = rlnav(std::string(c) + " --help");
     EXPECT_EQ(r.status, 0) << c;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << c;

@@ -19,6 +19,7 @@
 #include "experiments/run/run.hpp"
 #include "experiments/run/soak.hpp"
 #include "experiments/study/slurm.hpp"
+#include "experiments/study/plot_runs.hpp"
 #include "experiments/study/summary.hpp"
 #include "experiments/study/sweep.hpp"
 #if RLNAV_HAVE_RENDER
@@ -627,6 +628,13 @@ int sweep_status(const SweepArgs& a) { return exp::sweep_status(a.dir); }
 int sweep_run_task(const SweepArgs& a) {
   const StopSignals signals(true);
   return exp::run_sweep_task(a.dir, a.tasks, a.index, &g_stop);
+}
+
+int plot(const std::vector<std::string>& runs, const std::string& out) {
+  const std::string csv = exp::plot_runs(runs, out);
+  std::printf("%s: learning curves of %zu run%s (the numbers in %s)\n", out.c_str(), runs.size(), runs.size() == 1 ? "" : "s",
+              csv.c_str());
+  return 0;
 }
 
 int sweep_summarize(const SweepArgs& a) {

@@ -55,6 +55,8 @@ struct SweepArgs {
   int cpus_per_task = 0, pack = 0;
 };
 int sweep(const SweepArgs& a, const std::string& self_exe);
+// rlnav plot RUN... --out FILE.png
+int plot(const std::vector<std::string>& runs, const std::string& out);
 int sweep_status(const SweepArgs& a);
 int sweep_summarize(const SweepArgs& a);
 int sweep_run_task(const SweepArgs& a);

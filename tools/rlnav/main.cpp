@@ -125,6 +125,12 @@ int main(int argc, char** argv) {
   repro->add_option("--eval-episodes", rp.eval_episodes, "physics: test episodes per run, paper start and random pairs (default 100)")
       ->check(CLI::Range(1, 100000));
 
+  std::vector<std::string> plot_runs;
+  std::string plot_out = "curves.png";
+  auto* plt = app.add_subcommand("plot", "Learning curves of run folders side by side (greedy success, return, steps)");
+  plt->add_option("runs", plot_runs, "Run folders (any: copied or unfinished ones too)")->required();
+  plt->add_option("--out", plot_out, "The figure (.png; its numbers beside it in .csv), default curves.png");
+
   cli::SweepArgs sw;
   auto* swp = app.add_subcommand("sweep", "Run a parameter sweep (grid, variants, random search, seeds) of run configs");
   swp->add_option("spec", sw.spec, "Sweep spec (YAML; docs/sweeps.md)");
@@ -179,6 +185,7 @@ int main(int argc, char** argv) {
     else if (*sw_sum) status = cli::sweep_summarize(sw);
     else if (*sw_task) status = cli::sweep_run_task(sw);
     else if (*swp) status = cli::sweep(sw, argv[0]);
+    else if (*plt) status = cli::plot(plot_runs, plot_out);
   } catch (const InputError& e) {
     std::fprintf(stderr, "rlnav: error: %s\n", e.what());
     return 2;
