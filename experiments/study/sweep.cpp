@@ -90,6 +90,9 @@ int run_sweep(const SweepSpec& spec, const SweepOptions& o) {
           a.dir != b.dir)
         throw InputError(out + "/manifest.json: trial " + std::to_string(k) + " (" + a.dir + ") is not the spec's (" + b.dir +
                          "); the manifest was edited");
+      // What only reports read (a variant's panels and description) follows the spec as it is now.
+      m.entries[k].t.panel = b.panel;
+      m.entries[k].t.what = b.what;
     }
   } else {
     if (fs::exists(out, ec) && !fs::is_empty(out, ec))

@@ -144,3 +144,25 @@ TEST(Sweep, AKilledSweepResumesToTheSameResults) {
 }
 
 }  // namespace rlnav::exp
+
+namespace rlnav::exp {
+
+// A finished sweep run again with a spec whose panels changed (and nothing else) reports with the
+// new panels: the manifest kept the old ones and curves.csv drew them.
+TEST(Sweep, APanelChangedInTheSpecReachesTheReports) {
+  const auto d = test::temp_dir();
+  test::write(d / "maze.txt", "S.#....\n..#.##.\n..#..#.\n.....#G\n");
+  test::write(d / "maze.yaml", "map: maze.txt\ncell_size: 0.25\nmax_steps: 60\n");
+  test::write(d / "q.yaml", "world: maze.yaml\nagent: {type: q_learning, epsilon: {schedule: fixed, value: 0.1}}\ntrain: {episodes: 3}\n");
+  const auto spec = [&](const char* panel) {
+    return test::write(d / "s.yaml", std::string("seeds: [0]\nvariants:\n  a: {config: q.yaml, set: {agent.alpha: 0.5}, panel: ") + panel +
+                                         "}\n");
+  };
+  ASSERT_EQ(run_sweep(spec("one"), opts(d / "sw")), 0);
+  EXPECT_EQ(manifest(d / "sw")["trials"][0]["panel"], "one");
+  ASSERT_EQ(run_sweep(spec("[one, two]"), opts(d / "sw")), 0);
+  EXPECT_EQ(manifest(d / "sw")["trials"][0]["panel"], "one; two");
+  EXPECT_NE(read_text_file(d / "sw" / "curves.csv").find(",one; two,"), std::string::npos);
+}
+
+}  // namespace rlnav::exp
