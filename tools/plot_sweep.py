@@ -38,10 +38,9 @@ def figure(curves_csv):
     log_x = bool(last) and max(last) > 20 * min(last)
     fig, axes = plt.subplots(len(panels), 3, figsize=(18, 5.2 * len(panels)), squeeze=False)
     cmap = plt.get_cmap("tab10")
-    columns = (("success", "episode", "greedy success (last 10 evaluations)", "training episode"),
-               ("return", "episode", "training return (last 10 episodes; * = with the shaping term)",
-                "training episode"),
-               ("success", "wall_time_s", "greedy success (last 10 evaluations)", "wall time (s, mean over seeds)"))
+    columns = (("success", "episode", "greedy success, last 10 evaluations", "training episode"),
+               ("return", "episode", "return, last 10 episodes (* shaped)", "training episode"),
+               ("success", "wall_time_s", "greedy success, last 10 evaluations", "wall time (s, mean over seeds)"))
     for r, (panel, groups) in enumerate(panels.items()):
         for i, (name, rows) in enumerate(groups.items()):
             color = cmap(i % 10)
