@@ -143,13 +143,7 @@ struct Renderer::Gl {
   GLint u_vp = -1, u_model = -1, u_nmat = -1, u_color = -1, u_lit = -1, u_light = -1, u_ambient = -1;
   Batch scene, robot, obstacle, dynamic;
   int robot_triangles = 0;
-  // An episode's trail, built and uploaded once (a frame draws its prefix): redrawn whole every
-  // frame, a 12,000-frame film took 45 s and grew quadratically. Holding the pointer keeps it from
-  // being reused by another trail.
-  Batch trail;
-  std::shared_ptr<const std::vector<Eigen::Vector2d>> trail_of;
-  std::vector<int> trail_prefix;
-  int trail_builds = 0;
+  std::size_t trail_points = 0;  // drawn by the last frame
 
   void set_model(const Eigen::Matrix4f& M) {
     glUniformMatrix4fv(u_model, 1, GL_FALSE, M.data());
@@ -307,13 +301,13 @@ Renderer::Renderer(std::shared_ptr<const World> world, std::shared_ptr<const Rob
 Renderer::~Renderer() {
   if (ctx_ && gl_) {
     ctx_->make_current();
-    for (Batch* b : {&gl_->scene, &gl_->robot, &gl_->obstacle, &gl_->dynamic, &gl_->trail}) b->release();
+    for (Batch* b : {&gl_->scene, &gl_->robot, &gl_->obstacle, &gl_->dynamic}) b->release();
     if (gl_->program) glDeleteProgram(gl_->program);
   }
 }
 
 int Renderer::robot_triangles() const { return gl_->robot_triangles; }
-int Renderer::trail_builds() const { return gl_->trail_builds; }
+std::size_t Renderer::trail_points() const { return gl_->trail_points; }
 
 double Renderer::chase_room(const PlanarPose& p) const {
   const double d = walls_.cast_walls(p.x, p.y, -std::cos(p.yaw), -std::sin(p.yaw), 10.0 * chase_scale_);
@@ -349,22 +343,14 @@ const Image& Renderer::render(const Frame& f) {
   Batch& d = g.dynamic;
   d.clear();
   const float res = static_cast<float>(world_->map.resolution), trail_w = std::max(0.02f, 0.12f * res);
-  if (f.trail_size() > 1 && f.shared_trail) {
-    if (g.trail_of != f.shared_trail) {
-      g.trail.clear();
-      g.trail.begin_part(palette::trail, false);
-      add_ribbon(g.trail.data, *f.shared_trail, trail_w, 0.008f, &g.trail_prefix);
-      g.trail.end_part();
-      g.trail.upload(false);
-      g.trail_of = f.shared_trail;
-      ++g.trail_builds;
-    }
-    g.trail.parts.front().count = g.trail_prefix[f.trail_size() - 1];
-    g.set_model(Eigen::Matrix4f::Identity());
-    g.draw(g.trail);
-  } else if (f.trail_size() > 1) {
+  g.trail_points = 0;
+  if (f.trail_size() > 1) {
+    // At most about kTrailBudget points a frame, however long the episode (visible_trail).
+    const std::vector<Eigen::Vector2d> t =
+        visible_trail(f.shared_trail ? f.shared_trail->data() : f.trail.data(), f.trail_size());
+    g.trail_points = t.size();
     d.begin_part(palette::trail, false);
-    add_ribbon(d.data, f.trail, trail_w, 0.008f);
+    add_ribbon(d.data, t, trail_w, 0.008f);
     d.end_part();
   }
   if (f.has_lidar && !f.lidar.ranges.empty()) {

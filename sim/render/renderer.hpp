@@ -40,8 +40,8 @@ class Renderer {
   std::string gl_description() const { return ctx_->description(); }
   // Robot triangles and draw calls per frame, for the benchmark's context.
   int robot_triangles() const;
-  // How often an episode's shared trail was built and uploaded (once per episode, not per frame).
-  int trail_builds() const;
+  // The trail points the last frame drew (at most about kTrailBudget).
+  std::size_t trail_points() const;
 
  private:
   struct Gl;

@@ -107,8 +107,7 @@ void add_trimesh(MeshData& m, const Eigen::Isometry3f& X, const TriMesh& mesh) {
   }
 }
 
-void add_ribbon(MeshData& m, const std::vector<Eigen::Vector2d>& points, float width, float z, std::vector<int>* prefix) {
-  if (prefix) prefix->clear();
+void add_ribbon(MeshData& m, const std::vector<Eigen::Vector2d>& points, float width, float z) {
   const Eigen::Vector3f up = Eigen::Vector3f::UnitZ();
   const float h = width / 2;
   for (std::size_t i = 0; i < points.size(); ++i) {
@@ -126,8 +125,20 @@ void add_ribbon(MeshData& m, const std::vector<Eigen::Vector2d>& points, float w
         m.add_triangle(q - s, p + s, q + s, up);
       }
     }
-    if (prefix) prefix->push_back(m.vertices());
   }
+}
+
+std::vector<Eigen::Vector2d> visible_trail(const Eigen::Vector2d* points, std::size_t k, std::size_t budget) {
+  RLNAV_CHECK(budget >= 2);
+  if (k <= budget) return std::vector<Eigen::Vector2d>(points, points + k);
+  const std::size_t recent = budget / 2, old = k - recent;
+  std::size_t stride = 1;
+  while ((old + stride - 1) / stride > budget - recent) stride *= 2;
+  std::vector<Eigen::Vector2d> out;
+  out.reserve(budget + 1);
+  for (std::size_t i = 0; i < old; i += stride) out.push_back(points[i]);
+  out.insert(out.end(), points + old, points + k);
+  return out;
 }
 
 Eigen::Matrix4f top_camera(const GridMap& map, int width, int height, double max_z) {

@@ -74,10 +74,15 @@ void add_cylinder(MeshData& m, const Eigen::Isometry3f& X, float radius, float l
 void add_sphere(MeshData& m, const Eigen::Isometry3f& X, float radius, int segments = 16);
 void add_trimesh(MeshData& m, const Eigen::Isometry3f& X, const TriMesh& mesh);
 // A flat quad strip on the ground plane along a polyline, `width` wide, at height z.
-// The vertices of the first k points are a prefix of the whole strip's: `prefix` (optional) gets
-// m.vertices() after each point, so one upload of an episode's trail draws every frame's part.
-void add_ribbon(MeshData& m, const std::vector<Eigen::Vector2d>& points, float width, float z,
-                std::vector<int>* prefix = nullptr);
+void add_ribbon(MeshData& m, const std::vector<Eigen::Vector2d>& points, float width, float z);
+
+// The points of a trail's first k that a frame draws: all of them up to `budget`, else the last
+// budget/2 and, before them, every s-th with s the least power of two that keeps those within
+// budget/2 as well (indices multiple of s, so the old part stays still between doublings). A
+// frame's trail costs at most about `budget` points however long the episode: drawn whole, a
+// 12,000-frame film took 45 s, quadratic in its length.
+inline constexpr std::size_t kTrailBudget = 2048;
+std::vector<Eigen::Vector2d> visible_trail(const Eigen::Vector2d* points, std::size_t k, std::size_t budget = kTrailBudget);
 
 // Cameras: column-vector view-projection matrices to OpenGL clip space.
 // Top: orthographic, straight down, the map's known part (the bounding box of its free and

@@ -183,10 +183,10 @@ TEST(Renderer, ChaseCameraStaysOnThisSideOfTheWallBehind) {
   EXPECT_NEAR(w_near / w_far, 1.1 / 0.3, 0.05 * 1.1 / 0.3);
 }
 
-// A film's frames share one trail (to_frames): it is built and uploaded once per episode and each
-// frame draws its prefix (redrawn whole every frame, render time grew with the square of the
-// length), with the same pixels as the trail given whole.
-TEST(Renderer, ASharedTrailIsBuiltOncePerEpisodeAndDrawsAsItsPrefix) {
+// A film's frames share one trail (to_frames); each frame draws at most about kTrailBudget of its
+// points however long the episode (drawn whole, render time grew with the square of the length),
+// and up to the budget exactly the pixels of the trail given whole.
+TEST(Renderer, AFramesTrailIsBoundedAndExactUpToItsBudget) {
   const auto world = test::render_room();
   Renderer shared(world, nullptr, opts()), whole(world, nullptr, opts());
   auto trail = std::make_shared<std::vector<Eigen::Vector2d>>();
@@ -197,16 +197,16 @@ TEST(Renderer, ASharedTrailIsBuiltOncePerEpisodeAndDrawsAsItsPrefix) {
     a.trail_count = k;
     b.trail.assign(trail->begin(), trail->begin() + static_cast<std::ptrdiff_t>(k));
     EXPECT_EQ(shared.render(a), whole.render(b)) << k;
+    EXPECT_EQ(shared.trail_points(), k > 1 ? k : 0u);
   }
-  EXPECT_EQ(shared.trail_builds(), 1);
-  EXPECT_EQ(whole.trail_builds(), 0);
-  // Another episode's trail is another build.
-  auto other = std::make_shared<std::vector<Eigen::Vector2d>>(*trail);
+  auto longer = std::make_shared<std::vector<Eigen::Vector2d>>();
+  for (int i = 0; i < 100000; ++i) longer->emplace_back(1.0 + 1e-5 * i, 1.0);
   Frame c = frame_at(1.25, 1.25);
-  c.shared_trail = other;
-  c.trail_count = 5;
+  c.shared_trail = longer;
+  c.trail_count = longer->size();
   shared.render(c);
-  EXPECT_EQ(shared.trail_builds(), 2);
+  EXPECT_LE(shared.trail_points(), kTrailBudget + 1);
+  EXPECT_GE(shared.trail_points(), kTrailBudget / 2);
 }
 
 TEST(Renderer, SameFramesGiveIdenticalImages) {

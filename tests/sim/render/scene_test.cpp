@@ -100,4 +100,21 @@ TEST(Scene, RibbonCoversItsPolyline) {
 }
 
 }  // namespace
+// What a frame of a long trail draws: everything up to the budget, then the recent half in full
+// and the old part at a power-of-two stride on fixed indices (it does not shimmer frame to frame).
+TEST(Scene, VisibleTrailKeepsTheRecentPartAndThinsTheOld) {
+  std::vector<Eigen::Vector2d> p;
+  for (int i = 0; i < 10000; ++i) p.emplace_back(i, 0);
+  EXPECT_EQ(visible_trail(p.data(), 100, 128).size(), 100u);
+  const auto a = visible_trail(p.data(), 10000, 128);
+  EXPECT_LE(a.size(), 129u);
+  EXPECT_EQ(a.front().x(), 0);
+  EXPECT_EQ(a.back().x(), 9999);
+  for (std::size_t i = a.size() - 64; i < a.size(); ++i) EXPECT_EQ(a[i].x(), 10000 - 64 + static_cast<double>(i - (a.size() - 64)));
+  const double stride = a[1].x() - a[0].x();
+  EXPECT_EQ(std::exp2(std::round(std::log2(stride))), stride);  // a power of two
+  const auto b = visible_trail(p.data(), 10001, 128);
+  EXPECT_EQ(b[1].x(), a[1].x());  // the old part stays where it was
+}
+
 }  // namespace rlnav
