@@ -85,11 +85,7 @@ static double positive(const YamlReader& r, const std::string& k, double fallbac
   if (v <= 0) r.fail(k, "must be positive");
   return v;
 }
-static double unit(const YamlReader& r, const std::string& k, double fallback) {
-  const double v = r.get_double(k, fallback);
-  if (v < 0 || v > 1) r.fail(k, "must be in [0, 1]");
-  return v;
-}
+static double unit(const YamlReader& r, const std::string& k, double fallback) { return r.get_double_in(k, fallback, 0, 1); }
 static int count(const YamlReader& r, const std::string& k, long long fallback, long long lo, long long hi) {
   const long long v = r.get_int(k, fallback);
   if (v < lo || v > hi) r.fail(k, "must be in " + std::to_string(lo) + ".." + std::to_string(hi));

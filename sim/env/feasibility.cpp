@@ -29,14 +29,18 @@ GridMap split(const GridMap& m, int s) {
   return out;
 }
 
-// The route length (m) from the world's start to its goal for a body of half-width r; inf when
-// the goal cannot be reached. Positions are sampled at the centres of cells split 4 x 4 (2 x 2 or
-// none on large maps), and each sample stands for positions up to half a sub-cell from it, so
-// the test is never stricter than the geometry and at most a quarter cell more generous.
-double route_for(const World& w, double r) {
-  const double cells = static_cast<double>(w.map.width) * w.map.height;
-  const int s = cells * 16 <= 4e6 ? 4 : cells * 4 <= 4e6 ? 2 : 1;
-  const GridMap fine = split(w.map, s);
+// The map its routes are tested on: each cell split 4 x 4 (2 x 2 or none on large maps), so that
+// positions are sampled every quarter cell.
+GridMap fine_map(const GridMap& m) {
+  const double cells = static_cast<double>(m.width) * m.height;
+  return split(m, cells * 16 <= 4e6 ? 4 : cells * 4 <= 4e6 ? 2 : 1);
+}
+
+// The route length (m) from the world's start to its goal for a body of half-width r on `fine`;
+// inf when the goal cannot be reached. Each sample stands for positions up to half a sub-cell from
+// it, so the test is never stricter than the geometry and at most a quarter cell more generous.
+double route_for(const World& w, const GridMap& fine, double r) {
+  const int s = static_cast<int>(std::lround(w.map.resolution / fine.resolution));
   const GridMap plan = inflate(fine, std::max(0.0, r - 0.5 * fine.resolution));
   const CellXY start{w.start.x * s + s / 2, w.start.y * s + s / 2}, goal{w.goal.x * s + s / 2, w.goal.y * s + s / 2};
   // A start or goal that close to a wall is not judged (the robot may still get out): the route on the raw map.
@@ -52,9 +56,10 @@ Feasibility physics_feasibility(const World& w, const RobotModel& robot, const D
   footprint_box(robot, x0, x1, y0, y1);
   f.half_width_m = 0.5 * (y1 - y0);
   f.radius_m = footprint_radius(robot);
-  f.route_m = route_for(w, f.half_width_m);
+  const GridMap fine = fine_map(w.map);
+  f.route_m = route_for(w, fine, f.half_width_m);
   f.body_passes = std::isfinite(f.route_m);
-  f.circle_passes = std::isfinite(route_for(w, f.radius_m));
+  f.circle_passes = std::isfinite(route_for(w, fine, f.radius_m));
   f.top_speed = limits.v_max;
   if (robot.wheels) f.top_speed = std::min(f.top_speed, limits.wheel_speed_max * robot.wheels->radius);
   f.time_limit_s = w.time_limit();
