@@ -105,12 +105,11 @@ void summarize_sweep(const std::string& dir) {
         "[95% CI] | path ratio IQM | return IQM |\n|---|---|---|---|---|---|---|---|\n";
   std::uint64_t bseed = 1;
   auto mdn = [](double v) { return md_number(v, "%.6g"); };
+  auto fmt = [&](const Interval& i) { return mdn(i.point) + " [" + mdn(i.lo) + ", " + mdn(i.hi) + "]"; };
   // An interval over fewer seeds than kMinSeedsForInterval says nothing (2 equal seeds gave "1 [1, 1]"): none is given.
   auto fmt_n = [&](const Interval& i, std::size_t n) {
-    return n >= kMinSeedsForInterval ? mdn(i.point) + " [" + mdn(i.lo) + ", " + mdn(i.hi) + "]"
-                                     : mdn(i.point) + " (" + std::to_string(n) + (n == 1 ? " seed" : " seeds") + ": no interval)";
+    return n >= kMinSeedsForInterval ? fmt(i) : mdn(i.point) + " (" + std::to_string(n) + (n == 1 ? " seed" : " seeds") + ": no interval)";
   };
-  auto fmt = [&](const Interval& i) { return mdn(i.point) + " [" + mdn(i.lo) + ", " + mdn(i.hi) + "]"; };
   std::map<std::string, std::vector<double>> success;
   std::vector<std::string> short_budgets;
   for (const auto& g : order) {
