@@ -437,6 +437,7 @@ def test_run_reports_progress_and_a_callbacks_exception_stops_it(tmp_path):
     a_ep, b_ep = rlnav.load_run(tmp_path / "a")["episodes"], rlnav.load_run(tmp_path / "b")["episodes"]
     for col in ("episode", "steps", "return", "success", "eval_success"):
         assert list(a_ep[col]) == list(b_ep[col]), col
+    assert rlnav.resume(tmp_path / "a")["episodes"] == 12  # a finished run: its summary, nothing run
     with pytest.raises(rlnav.InputError, match="progress"):
         rlnav.run(cfg, progress="yes")
 

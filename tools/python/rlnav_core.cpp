@@ -616,7 +616,6 @@ PYBIND11_MODULE(_core, m) {
         if (callback_error) std::rethrow_exception(callback_error);
         py::dict res;
         res["run_dir"] = r.dir;
-        res["summary"] = r.interrupted ? py::object(py::none()) : py::object(py::str(exp::RunDir(r.dir).summary().string()));
         res["interrupted"] = r.interrupted;
         res["stopped_at"] = r.stopped_at;
         res["already_finished"] = r.already_finished;

@@ -378,11 +378,8 @@ def _train(config, sets, out, quiet, progress, resume="", allow_config_change=Fa
         # Stopped like the CLI: a checkpoint is written, the run continues from it.
         raise KeyboardInterrupt(f"interrupted at {r['stopped_at']}: checkpoint written in {r['run_dir']}; "
                                 f"continue with rlnav.resume({r['run_dir']!r}) or rlnav run --resume {r['run_dir']}")
-    if r["already_finished"]:
-        s = json.load(open(_core.run_dir(r["run_dir"])["summary"]))
-    else:
-        with open(r["summary"]) as f:
-            s = json.load(f)
+    with open(_core.run_dir(r["run_dir"])["summary"]) as f:  # a resume of a finished run has it too
+        s = json.load(f)
     s["run_dir"] = r["run_dir"]
     return s
 
