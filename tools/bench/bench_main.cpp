@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 
 #include "agent/ddpg_learner.hpp"
 #include "agent/replay.hpp"
@@ -224,9 +225,13 @@ void BM_SenseAll(benchmark::State& st) {
 }
 BENCHMARK(BM_SenseAll)->Unit(benchmark::kMicrosecond);
 
-// The shipped improved-DDPG physics config's env and learner, stepping with resets between episodes.
+// The shipped improved-DDPG physics config's env and learner, stepping with resets between episodes
+// (on another world when one is given).
 struct PhysicsAgent {
-  exp::RunConfig cfg = exp::load_run_config(src("experiments/paper/physics_improved_ddpg.yaml"));
+  explicit PhysicsAgent(const std::string& world = "")
+      : cfg(exp::load_run_config(src("experiments/paper/physics_improved_ddpg.yaml"),
+                                 world.empty() ? std::vector<std::string>{} : std::vector<std::string>{"world=" + world})) {}
+  exp::RunConfig cfg;
   std::unique_ptr<Env> env = exp::make_env(cfg);
   std::unique_ptr<agent::Learner> learner = exp::make_learner(cfg, env->spec());
   std::vector<float> obs = *env->reset(1).obs;
@@ -263,6 +268,48 @@ void BM_EnvStep(benchmark::State& st) {
   st.counters["steps/s"] = benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_EnvStep)->Unit(benchmark::kMicrosecond);
+
+// How the agent step's cost grows with the world (issue 24): Arg 0 paper30 (30 x 30 cells, its
+// walls and one moving obstacle), 1 a dense 30 x 30 world of pillars two cells apart (BARN-like
+// clutter), 2 an open 100 x 100 world with rows of walls. The worlds are written to a temp folder.
+std::string scaling_world(int which) {
+  if (which == 0) return src("worlds/paper30.yaml");
+  const int n = which == 1 ? 30 : 100;
+  std::string map;
+  for (int y = n - 1; y >= 0; --y) {
+    for (int x = 0; x < n; ++x) {
+      const bool border = x == 0 || y == 0 || x == n - 1 || y == n - 1;
+      const bool pillar = which == 1 && x % 3 == 0 && y % 3 == 0 && x > 2 && y > 2 && x < n - 3 && y < n - 3;
+      const bool row = which == 2 && y % 10 == 5 && x % 25 != 12 && x > 0 && x < n - 1;
+      map += border || pillar || row ? '#' : '.';
+    }
+    map += '\n';
+  }
+  const auto dir = std::filesystem::temp_directory_path() / ("rlnav_bench_world" + std::to_string(which));
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "m.txt") << map;
+  std::ofstream(dir / "w.yaml") << "map: m.txt\ncell_size: 0.25\nstart: {cell: [1, 1]}\ngoal: {cell: [" << n - 2 << ", " << n - 2
+                                << "]}\ntime_limit_s: 2000\nrobot: " << src("robots/turtlebot3_burger/turtlebot3_burger.urdf") << "\n";
+  return (dir / "w.yaml").string();
+}
+
+void BM_EnvStepScaling(benchmark::State& st) {
+  PhysicsAgent p(scaling_world(static_cast<int>(st.range(0))));
+  for (auto _ : st) {
+    p.step(false);
+    if (p.env->done()) {
+      st.PauseTiming();
+      p.reset_if_done();
+      st.ResumeTiming();
+    }
+  }
+  st.counters["steps/s"] = benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
+  const auto& w = *p.env->scene_info().world;
+  st.counters["cells"] = static_cast<double>(w.map.width) * w.map.height;
+  st.counters["blocked"] = static_cast<double>(w.map.count(Cell::Occupied));
+  st.counters["wall_boxes"] = PhysicsSim(p.env->scene_info().world, p.env->scene_info().robot).num_wall_boxes();
+}
+BENCHMARK(BM_EnvStepScaling)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 
 // BM_EnvStep plus what training adds: exploration noise, storing the transition and one DDPG
 // update (prioritized replay) at the shipped config's sizes, past the warm-up.
