@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/text.hpp"
 #include "sim/plan/geodesic.hpp"
 #include "sim/robot/footprint.hpp"
 
@@ -11,11 +12,7 @@ namespace rlnav {
 
 namespace {
 
-std::string metres(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.3f m", v);
-  return b;
-}
+std::string metres(double v) { return csv_number(v, "%.3f") + " m"; }
 
 // The map with each cell split into s x s, so that cell centres sample positions every 1/s cell.
 GridMap split(const GridMap& m, int s) {

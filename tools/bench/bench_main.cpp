@@ -255,8 +255,8 @@ struct PhysicsAgent {
 // One full physics-tier agent step in paper30: the actor's forward pass on the observation, the
 // a priori filter's check, physics substeps with IMU sampling, every sensor, odometry, the EKF,
 // the state vector and the task's reward. The shipped improved-DDPG config's env and sizes.
-void BM_EnvStep(benchmark::State& st) {
-  PhysicsAgent p;
+// Greedy agent steps, resets between episodes untimed.
+void greedy_steps(benchmark::State& st, PhysicsAgent& p) {
   for (auto _ : st) {
     p.step(false);
     if (p.env->done()) {
@@ -266,6 +266,11 @@ void BM_EnvStep(benchmark::State& st) {
     }
   }
   st.counters["steps/s"] = benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
+}
+
+void BM_EnvStep(benchmark::State& st) {
+  PhysicsAgent p;
+  greedy_steps(st, p);
 }
 BENCHMARK(BM_EnvStep)->Unit(benchmark::kMicrosecond);
 
@@ -295,15 +300,7 @@ std::string scaling_world(int which) {
 
 void BM_EnvStepScaling(benchmark::State& st) {
   PhysicsAgent p(scaling_world(static_cast<int>(st.range(0))));
-  for (auto _ : st) {
-    p.step(false);
-    if (p.env->done()) {
-      st.PauseTiming();
-      p.reset_if_done();
-      st.ResumeTiming();
-    }
-  }
-  st.counters["steps/s"] = benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
+  greedy_steps(st, p);
   const auto& w = *p.env->scene_info().world;
   st.counters["cells"] = static_cast<double>(w.map.width) * w.map.height;
   st.counters["blocked"] = static_cast<double>(w.map.count(Cell::Occupied));

@@ -26,7 +26,26 @@ except ImportError:  # pragma: no cover - depends on the machine
     _gym_spaces = None
 
 
-class _Box:
+class _Space:
+    """What the small spaces below share: a seedable generator and `x in space`."""
+
+    _rng = None
+
+    def seed(self, seed=None):
+        self._rng = np.random.default_rng(seed)
+
+    def _rng_for(self, seed):
+        if seed is not None:
+            return np.random.default_rng(seed)
+        if self._rng is None:
+            self._rng = np.random.default_rng()
+        return self._rng
+
+    def __contains__(self, x):
+        return self.contains(x)
+
+
+class _Box(_Space):
     """A box of float32 values (the subset of gymnasium.spaces.Box rlnav needs)."""
 
     def __init__(self, low, high, dtype=np.float32):
@@ -34,13 +53,9 @@ class _Box:
         self.high = np.asarray(high, dtype=dtype)
         self.shape = self.low.shape
         self.dtype = np.dtype(dtype)
-        self._rng = np.random.default_rng()
-
-    def seed(self, seed=None):
-        self._rng = np.random.default_rng(seed)
 
     def sample(self, seed=None):
-        rng = np.random.default_rng(seed) if seed is not None else self._rng
+        rng = self._rng_for(seed)
         lo = np.where(np.isfinite(self.low), self.low, -1e6)
         hi = np.where(np.isfinite(self.high), self.high, 1e6)
         return rng.uniform(lo, hi).astype(self.dtype)
@@ -49,27 +64,20 @@ class _Box:
         x = np.asarray(x)
         return x.shape == self.shape and bool(np.all(x >= self.low) and np.all(x <= self.high))
 
-    def __contains__(self, x):
-        return self.contains(x)
-
     def __repr__(self):
         return f"Box({self.low.min()}, {self.high.max()}, {self.shape}, {self.dtype})"
 
 
-class _Discrete:
+class _Discrete(_Space):
     """n actions 0..n-1 (the subset of gymnasium.spaces.Discrete rlnav needs)."""
 
     def __init__(self, n):
         self.n = int(n)
         self.shape = ()
         self.dtype = np.dtype(np.int64)
-        self._rng = np.random.default_rng()
-
-    def seed(self, seed=None):
-        self._rng = np.random.default_rng(seed)
 
     def sample(self, seed=None):
-        rng = np.random.default_rng(seed) if seed is not None else self._rng
+        rng = self._rng_for(seed)
         return int(rng.integers(self.n))
 
     def contains(self, x):
@@ -78,35 +86,25 @@ class _Discrete:
         except (TypeError, ValueError):
             return False
 
-    def __contains__(self, x):
-        return self.contains(x)
-
     def __repr__(self):
         return f"Discrete({self.n})"
 
 
-class _MultiDiscrete:
+class _MultiDiscrete(_Space):
     """One Discrete(n) per env of a vector env (the subset of gymnasium.spaces.MultiDiscrete rlnav needs)."""
 
     def __init__(self, nvec):
         self.nvec = np.asarray(nvec, dtype=np.int64)
         self.shape = self.nvec.shape
         self.dtype = np.dtype(np.int64)
-        self._rng = np.random.default_rng()
-
-    def seed(self, seed=None):
-        self._rng = np.random.default_rng(seed)
 
     def sample(self, seed=None):
-        rng = np.random.default_rng(seed) if seed is not None else self._rng
+        rng = self._rng_for(seed)
         return rng.integers(self.nvec).astype(np.int64)
 
     def contains(self, x):
         x = np.asarray(x)
         return x.shape == self.shape and x.dtype.kind in "iu" and bool(np.all(x >= 0) and np.all(x < self.nvec))
-
-    def __contains__(self, x):
-        return self.contains(x)
 
     def __repr__(self):
         return f"MultiDiscrete({self.nvec})"
