@@ -55,7 +55,8 @@ EvalSummary pool(const std::vector<EvalSummary>& parts) {
 }
 
 double spl(bool success, double reference_m, double path_m) {
-  return success ? reference_m / std::max(reference_m, path_m) : 0.0;
+  if (!success) return 0.0;
+  return path_m <= reference_m ? 1.0 : reference_m / path_m;
 }
 
 namespace {

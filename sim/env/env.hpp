@@ -98,7 +98,9 @@ class Env {
   // An expert's action for the current state (demonstrations); false when it has none.
   virtual bool expert_action(EnvAction& out) = 0;
   virtual void scene(SceneState& out) const = 0;
-  // The static map's shortest route from this episode's start to its goal, metres.
+  // The shortest path a perfect driver could take from this episode's start to its goal, metres:
+  // the reference of SPL and the path ratio (docs/metrics.md#spl). The grid: the 8-connected optimum
+  // it moves on; the physics tier: a point's shortest path through the free cells to the goal disk.
   virtual double reference_length_m() const = 0;
   virtual bool done() const = 0;
   // The current episode's world (before the first reset: the first world's).

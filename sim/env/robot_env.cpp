@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "core/error.hpp"
+#include "sim/plan/any_angle.hpp"
 #include "sim/plan/astar.hpp"
 #include "sim/robot/footprint.hpp"
 
@@ -58,9 +59,16 @@ struct RobotEnv::Rig {
   std::unique_ptr<SafetyFilter> safety;
   GeodesicField field;             // to this episode's goal
   GeodesicField world_field;       // to the world's goal (kept: most episodes use it)
+  AnyAngle free_space;             // of the raw map, for the lower bound
   Eigen::Isometry3d X_RS = Eigen::Isometry3d::Identity();  // lidar in the robot frame
   SceneInfo info;
 };
+
+// No driver can reach the goal disk on a shorter path than a point through the free cells.
+// +inf where the goal cannot be reached (a pose put by place()).
+static double lower_bound(const AnyAngle& free_space, const World& w, double sx, double sy, double gx, double gy) {
+  return std::max(0.0, free_space.shortest_m(sx, sy, gx, gy) - w.goal_radius);
+}
 
 RobotEnv::RobotEnv(std::vector<Scenario> scenarios, RobotEnvConfig cfg) : cfg_(std::move(cfg)), task_(cfg_.task) {
   RLNAV_CHECK(!scenarios.empty());
@@ -84,6 +92,7 @@ RobotEnv::RobotEnv(std::vector<Scenario> scenarios, RobotEnvConfig cfg) : cfg_(s
     footprint_box(*rig->sc.robot, sc.x_min, sc.x_max, sc.y_min, sc.y_max);
     rig->safety = std::make_unique<SafetyFilter>(w.map, sc, rig->sim->options().limits);
     rig->world_field = GeodesicField(rig->plan, w.goal);
+    rig->free_space = AnyAngle(w.map);
     rig->X_RS = rig->sc.robot->X_RL.at(rig->sc.sensors.lidar.frame);
     rig->info.world = rig->sc.world;
     rig->info.robot = rig->sc.robot;
@@ -102,7 +111,9 @@ RobotEnv::RobotEnv(std::vector<Scenario> scenarios, RobotEnvConfig cfg) : cfg_(s
   goal_cell_ = rigs_.front()->sc.world->goal;
   {
     const World& w0 = *rigs_.front()->sc.world;
-    reference_m_ = rigs_.front()->world_field.at(w0.map.center_x(w0.start.x), w0.map.center_y(w0.start.y));
+    const double sx = w0.map.center_x(w0.start.x), sy = w0.map.center_y(w0.start.y);
+    route_m_ = rigs_.front()->world_field.at(sx, sy);
+    bound_m_ = lower_bound(rigs_.front()->free_space, w0, sx, sy, w0.map.center_x(w0.goal.x), w0.map.center_y(w0.goal.y));
   }
   spec_.tier = Tier::Physics;
   spec_.observation.names = names0;
@@ -155,7 +166,8 @@ void RobotEnv::begin_episode(const PlanarPose& start, CellXY goal_cell, std::uin
   R.sensors->reset(sensor_seed);
   R.perception->set_goal(goal_x_, goal_y_);
   R.perception->reset(start);
-  reference_m_ = R.field.at(start.x, start.y);
+  route_m_ = R.field.at(start.x, start.y);
+  bound_m_ = lower_bound(R.free_space, w, start.x, start.y, goal_x_, goal_y_);
   route_.clear();
   for (CellXY c : R.field.route(w.map.cell_at(start.x, start.y))) route_.push_back({w.map.center_x(c.x), w.map.center_y(c.y), 0});
   if (!route_.empty()) route_.front() = start;
@@ -300,7 +312,7 @@ TimeStep RobotEnv::step(const EnvAction& a) {
   double rx, ry;
   R.field.lookahead(to.x, to.y, cfg_.route_ahead_m, rx, ry);
   terms_ = task_.reward(R.field, from, to, outcome, w.control_dt, nearest, std::atan2(ry - to.y, rx - to.x),
-                        reference_m_);
+                        route_m_);
   done_ = terminated || truncated;
   TimeStep ts = observe();
   ts.reward = terms_.total();

@@ -63,7 +63,9 @@ class RobotEnv final : public Env {
   // Pure pursuit along the episode's A* route from the ground-truth pose (a privileged teacher).
   bool expert_action(EnvAction& out) override;
   void scene(SceneState& out) const override;
-  double reference_length_m() const override { return reference_m_; }
+  // The free space's shortest path to the goal disk (AnyAngle), not the route: SPL's reference.
+  double reference_length_m() const override { return bound_m_; }
+  double route_length_m() const { return route_m_; }  // the planning map's route to the goal cell
   bool done() const override { return done_; }
   const World& world() const;
   const SceneInfo& scene_info() const override;
@@ -102,7 +104,9 @@ class RobotEnv final : public Env {
   std::vector<std::vector<float>> sector_history_;  // ring of the last lidar_motion_steps sector vectors
   std::size_t history_i_ = 0;
   CellXY goal_cell_;
-  double goal_x_ = 0, goal_y_ = 0, reference_m_ = 0;
+  double goal_x_ = 0, goal_y_ = 0;
+  double route_m_ = 0;  // the shaping potential's origin
+  double bound_m_ = 0;
   std::vector<PlanarPose> route_;
   std::size_t route_i_ = 0;
   int steps_ = 0;

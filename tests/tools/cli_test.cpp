@@ -246,6 +246,10 @@ TEST(Cli, CheckAndRunRefuseAWorldNoEpisodeCanSolve) {
   EXPECT_EQ(c.status, 3) << c.out;
   EXPECT_NE(c.out.find("physics time limit 40.0 s (no time_limit_s: max_steps x control step)"), std::string::npos) << c.out;
   EXPECT_NE(c.out.find("more than the time limit of 40.0 s (set time_limit_s)"), std::string::npos) << c.out;
+  // SPL's reference is printed beside the 8-connected length: shorter, the barrier still in the way.
+  EXPECT_NE(c.out.find("shortest path 47.6985 cells (11.925 m)"), std::string::npos) << c.out;
+  EXPECT_NE(c.out.find("physics SPL reference 10.799 m (a point's shortest path, 10.999 m, less the goal radius)"),
+            std::string::npos) << c.out;
   const auto r = rlnav("run " + src + "/experiments/paper/physics_improved_ddpg.yaml --quiet --set world=" + w +
                        " --set train.episodes=2 --out " + (d / "r").string());
   EXPECT_EQ(r.status, 3) << r.out;

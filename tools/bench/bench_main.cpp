@@ -15,6 +15,7 @@
 #include "sim/env/grid_env.hpp"
 #include "sim/fusion/pipeline.hpp"
 #include "sim/physics/physics_sim.hpp"
+#include "sim/plan/any_angle.hpp"
 #include "sim/plan/astar.hpp"
 #include "experiments/media/film.hpp"
 #include "sim/render/renderer.hpp"
@@ -307,6 +308,20 @@ void BM_EnvStepScaling(benchmark::State& st) {
   st.counters["wall_boxes"] = PhysicsSim(p.env->scene_info().world, p.env->scene_info().robot).num_wall_boxes();
 }
 BENCHMARK(BM_EnvStepScaling)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
+
+// SPL's reference on the physics tier (sim/plan/any_angle.hpp), computed at every reset: from the
+// world's start to its goal on the scaling benchmark's three worlds.
+void BM_ShortestPathBound(benchmark::State& st) {
+  const auto w = load_world(scaling_world(static_cast<int>(st.range(0))));
+  const GridMap& m = w->map;
+  const AnyAngle a(m);
+  const double sx = m.center_x(w->start.x), sy = m.center_y(w->start.y), gx = m.center_x(w->goal.x), gy = m.center_y(w->goal.y);
+  double d = 0;
+  for (auto _ : st) benchmark::DoNotOptimize(d = a.shortest_m(sx, sy, gx, gy));
+  st.counters["metres"] = d;
+  st.counters["corners"] = static_cast<double>(a.corners());
+}
+BENCHMARK(BM_ShortestPathBound)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 
 // BM_EnvStep plus what training adds: exploration noise, storing the transition and one DDPG
 // update (prioritized replay) at the shipped config's sizes, past the warm-up.

@@ -29,6 +29,7 @@
 #include "sim/env/feasibility.hpp"
 #include "sim/fusion/pipeline.hpp"
 #include "sim/physics/physics_sim.hpp"
+#include "sim/plan/any_angle.hpp"
 #include "sim/plan/astar.hpp"
 #include "sim/robot/robot_model.hpp"
 #include "sim/world/world.hpp"
@@ -158,8 +159,14 @@ int check(const std::vector<std::string>& files, const std::vector<std::string>&
       std::printf("  start %s yaw %g, goal %s, max_steps %d\n", cell_str(w->start).c_str(), w->start_yaw,
                   cell_str(w->goal).c_str(), w->max_steps);
       const auto p = astar(w->map, w->start, w->goal);
-      if (p) std::printf("  shortest path %.4f cells (%.3f m)\n", p->length, p->length * w->map.resolution);
-      else std::printf("  WARNING: the goal is not reachable from the start\n");
+      if (p) {
+        std::printf("  shortest path %.4f cells (%.3f m)\n", p->length, p->length * w->map.resolution);
+        const GridMap& m = w->map;
+        const double l = AnyAngle(m).shortest_m(m.center_x(w->start.x), m.center_y(w->start.y), m.center_x(w->goal.x),
+                                                m.center_y(w->goal.y));
+        std::printf("  physics SPL reference %.3f m (a point's shortest path, %.3f m, less the goal radius)\n",
+                    std::max(0.0, l - w->goal_radius), l);
+      } else std::printf("  WARNING: the goal is not reachable from the start\n");
       std::printf("  dynamic obstacles: %zu\n", w->dynamic_obstacles.size());
       const SensorConfig sc = load_sensor_config(f);  // validates the sensors: section
       std::printf("  physics %g Hz, control step %g s; sensor noise %s\n", 1.0 / w->physics_dt, w->control_dt,

@@ -122,8 +122,12 @@ TEST(RobotEnv, ExpertReachesTheGoalOfPaper30WithoutTheObstacle) {
   RobotEnv env({load_scenario(w)}, RobotEnvConfig{});
   env.reset(0);
   // The A* optimum is 47.7 cells (11.93 m); the route keeps the footprint off the walls: a little longer.
-  EXPECT_GT(env.reference_length_m(), 11.9);
-  EXPECT_LT(env.reference_length_m(), 12.6);
+  EXPECT_GT(env.route_length_m(), 11.9);
+  EXPECT_LT(env.route_length_m(), 12.6);
+  // SPL's reference is shorter than any route: a point's shortest path to the goal disk, which
+  // still has to pass the barrier (the straight line is 6 m).
+  EXPECT_LT(env.reference_length_m(), env.route_length_m() - 0.5);
+  EXPECT_GT(env.reference_length_m(), 6.0 + 2.0);
   EnvAction a;
   TimeStep ts;
   while (!env.done()) {
@@ -131,7 +135,9 @@ TEST(RobotEnv, ExpertReachesTheGoalOfPaper30WithoutTheObstacle) {
     ts = env.step(a);
   }
   EXPECT_EQ(ts.info.outcome, Outcome::Goal);
-  EXPECT_LT(ts.info.path_m, 1.15 * env.reference_length_m());
+  EXPECT_LT(ts.info.path_m, 1.15 * env.route_length_m());
+  // A lower bound: not even the expert, which cuts the route's corners, drives shorter.
+  EXPECT_GT(ts.info.path_m, env.reference_length_m());
 }
 
 TEST(RobotEnv, RandomPairsAreFarApartInFreeSpaceAndSeeded) {
@@ -144,7 +150,8 @@ TEST(RobotEnv, RandomPairsAreFarApartInFreeSpaceAndSeeded) {
   for (std::uint64_t seed = 0; seed < 20; ++seed) {
     env.reset(seed);
     again.reset(seed);
-    EXPECT_GE(env.reference_length_m(), 3.0);
+    EXPECT_GE(env.route_length_m(), 3.0);
+    EXPECT_LE(env.reference_length_m(), env.route_length_m());
     const PlanarPose p = env.sim().pose();
     EXPECT_GE(env.safety().wall_distance(p.x, p.y, 1.0), 0.3 - 0.125);
     EXPECT_EQ(p.x, again.sim().pose().x);

@@ -291,6 +291,7 @@ class Env(_EnvBase):
 
     @property
     def reference_length_m(self):
+        """The episode's shortest path in metres, SPL's reference (docs/metrics.md#spl)."""
         return self._core.reference_length_m
 
     def close(self):
