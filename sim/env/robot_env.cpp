@@ -15,8 +15,6 @@ namespace rlnav {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-// Routes keep the footprint this far off the walls (on 0.25 m cells: off the cells next to a wall).
-constexpr double kPlanClearance = 0.05;
 
 double wrap(double a) { return std::remainder(a, 2 * kPi); }
 
@@ -77,7 +75,7 @@ RobotEnv::RobotEnv(std::vector<Scenario> scenarios, RobotEnvConfig cfg) : cfg_(s
     rig->sc = std::move(s);
     const World& w = *rig->sc.world;
     const double radius = footprint_radius(*rig->sc.robot);
-    rig->plan = inflate(w.map, radius + kPlanClearance);
+    rig->plan = inflate(w.map, radius + kPlanClearanceM);
     // Inflation must not close the world's start or goal: plan on the raw map then.
     if (!rig->plan.free(w.start) || !rig->plan.free(w.goal) ||
         !std::isfinite(distance_field(rig->plan, w.goal)[static_cast<std::size_t>(w.map.index(w.start))]))

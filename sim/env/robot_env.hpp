@@ -28,6 +28,10 @@ struct Scenario {
 Scenario load_scenario(const std::string& world_file, const std::string& robot_override = {},
                        const std::vector<std::string>& package_path = {});
 
+// Routes keep the footprint this far off the walls (on 0.25 m cells: off the cells next to a wall):
+// they are planned on the map inflated by the footprint's radius plus this.
+inline constexpr double kPlanClearanceM = 0.05;
+
 struct RobotEnvConfig {
   NavTaskConfig task;
   StateVectorConfig state;

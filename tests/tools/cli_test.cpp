@@ -237,6 +237,58 @@ TEST(Cli, RobotInfo) {
 
 // A world without time_limit_s gets max_steps x control_dt (40 s), shorter than paper30's route
 // at the Burger's top speed (about 46 s): check says so and run refuses it before training.
+static std::string slurp(const std::filesystem::path& f) {
+  std::ifstream in(f);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// rlnav worlds generate: K worlds and worlds.csv, each world passing check; a second run is the
+// same bytes; other parameters into the same folder, bad keys and values are exit 2 naming them.
+TEST(Cli, WorldsGenerateWritesCheckedWorldsAndTheirDifficulty) {
+  const auto d = rlnav::test::temp_dir();
+  const std::string out = (d / "w").string();
+  const auto g = rlnav("worlds generate rooms --seed 7 --count 3 moving=1 --out " + out);
+  ASSERT_EQ(g.status, 0) << g.out;
+  for (int s = 7; s < 10; ++s) {
+    const std::string w = out + "/rooms_" + std::to_string(s) + ".yaml";
+    const auto c = rlnav("check " + w);
+    EXPECT_EQ(c.status, 0) << c.out;
+    EXPECT_NE(c.out.find("robot turtlebot3_burger"), std::string::npos) << c.out;
+    EXPECT_NE(c.out.find("dynamic obstacles: 1"), std::string::npos) << c.out;
+  }
+  const std::string csv = slurp(out + "/worlds.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 4) << csv;
+  EXPECT_EQ(csv.rfind("file,kind,seed,width,height,cell_m,start_x,start_y,goal_x,goal_y,route_m,spl_reference_m,moving,", 0), 0u);
+  EXPECT_NE(csv.find("\nrooms_8.yaml,rooms,8,30,30,0.25,"), std::string::npos) << csv;
+  const std::string before = slurp(out + "/rooms_8.yaml");
+  // The same seed alone, again: the same world; other kinds join the same worlds.csv.
+  ASSERT_EQ(rlnav("worlds generate rooms --seed 8 moving=1 --out " + out).status, 0);
+  EXPECT_EQ(slurp(out + "/rooms_8.yaml"), before);
+  ASSERT_EQ(rlnav("worlds generate cave --seed 8 --out " + out).status, 0);
+  const std::string csv2 = slurp(out + "/worlds.csv");
+  EXPECT_EQ(std::count(csv2.begin(), csv2.end(), '\n'), 5) << csv2;
+  const auto clash = rlnav("worlds generate rooms --seed 8 --out " + out);
+  EXPECT_EQ(clash.status, 2);
+  EXPECT_NE(clash.out.find("rooms_8.yaml: exists with other content"), std::string::npos) << clash.out;
+  for (const auto& [args, msg] : std::vector<std::pair<std::string, std::string>>{
+           {"mazes", "no world generator 'mazes' (did you mean 'maze'?)"},
+           {"maze corridr=3", "maze: unknown parameter 'corridr' (did you mean 'corridor'?)"},
+           {"maze corridor=0x3", "'corridor=0x3': the value is"},
+           {"cave fill=0.7", "cave: fill = 0.7 is outside [0, 0.6]"},
+           {"cave fill", "'fill': expected key=value"},
+           {"cave --size 30", "--size '30': expected WxH"},
+           {"cave --cell nan", "--cell 'nan'"},
+           {"cave --seed 18446744073709551615 --count 2", "the last seed would pass 2^64-1"},
+           {"pillars density=0.45 gap=0 min_route=3", "no navigable layout in 200 tries"}}) {
+    const auto r = rlnav("worlds generate " + args + " --out " + (d / "bad").string());
+    EXPECT_EQ(r.status, 2) << args << ": " << r.out;
+    EXPECT_NE(r.out.find(msg), std::string::npos) << args << ": " << r.out;
+  }
+  const auto k = rlnav("worlds kinds");
+  EXPECT_EQ(k.status, 0);
+  EXPECT_NE(k.out.find("corridor\n  folds"), std::string::npos) << k.out;
+}
+
 TEST(Cli, CheckAndRunRefuseAWorldNoEpisodeCanSolve) {
   const auto d = rlnav::test::temp_dir();
   const std::string w = rlnav::test::write(d / "w.yaml", "map: " + src + "/worlds/paper30.txt\ncell_size: 0.25\n"

@@ -15,6 +15,7 @@
 #include "sim/env/grid_env.hpp"
 #include "sim/fusion/pipeline.hpp"
 #include "sim/physics/physics_sim.hpp"
+#include "sim/gen/generate.hpp"
 #include "sim/plan/any_angle.hpp"
 #include "sim/plan/astar.hpp"
 #include "experiments/media/film.hpp"
@@ -322,6 +323,19 @@ void BM_ShortestPathBound(benchmark::State& st) {
   st.counters["corners"] = static_cast<double>(a.corners());
 }
 BENCHMARK(BM_ShortestPathBound)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
+
+// One procedural world of 30 x 30 cells for the Burger (sim/gen): the layout, the footprint's
+// inflation, start, goal and route, retries included. Arg: the kind's index in generator_kinds().
+void BM_GenerateWorld(benchmark::State& st) {
+  GenRequest r;
+  r.kind = generator_kinds()[static_cast<std::size_t>(st.range(0))];
+  st.SetLabel(r.kind);
+  std::uint64_t seed = 0;
+  int attempts = 0;
+  for (auto _ : st) attempts += generate_world(r, seed++).attempts;
+  st.counters["attempts"] = static_cast<double>(attempts) / static_cast<double>(seed);
+}
+BENCHMARK(BM_GenerateWorld)->DenseRange(0, 4)->Unit(benchmark::kMicrosecond);
 
 // BM_EnvStep plus what training adds: exploration noise, storing the transition and one DDPG
 // update (prioritized replay) at the shipped config's sizes, past the warm-up.

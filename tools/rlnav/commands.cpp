@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
@@ -27,10 +28,14 @@
 #include "experiments/paper/reproduce.hpp"
 #endif
 #include "sim/env/feasibility.hpp"
+#include "sim/env/robot_env.hpp"
+#include "sim/gen/difficulty.hpp"
+#include "sim/gen/generate.hpp"
 #include "sim/fusion/pipeline.hpp"
 #include "sim/physics/physics_sim.hpp"
 #include "sim/plan/any_angle.hpp"
 #include "sim/plan/astar.hpp"
+#include "sim/robot/footprint.hpp"
 #include "sim/robot/robot_model.hpp"
 #include "sim/world/world.hpp"
 #include "sim/world/yaml_reader.hpp"
@@ -641,6 +646,109 @@ int plot(const std::vector<std::string>& runs, const std::string& out) {
   const std::string csv = exp::plot_runs(runs, out);
   std::printf("%s: learning curves of %zu run%s (the numbers in %s)\n", out.c_str(), runs.size(), runs.size() == 1 ? "" : "s",
               csv.c_str());
+  return 0;
+}
+
+// The header of worlds.csv; a folder's file is merged with what is written into it.
+static const char* kWorldsCsvHeader =
+    "file,kind,seed,width,height,cell_m,start_x,start_y,goal_x,goal_y,route_m,spl_reference_m,moving,time_limit_s,"
+    "closest_wall_m,visibility_m,dispersion,characteristic_dimension_m,tortuosity,attempts,params";
+
+int worlds_kinds() {
+  for (const std::string& k : generator_kinds()) {
+    std::printf("%s\n", k.c_str());
+    for (const GenParam& p : generator_params(k))
+      std::printf("  %-16s %-8s in [%s, %s]%s  %s\n", p.name.c_str(), csv_number(p.value).c_str(), csv_number(p.lo).c_str(),
+                  csv_number(p.hi).c_str(), p.integer ? ", whole" : "", p.doc.c_str());
+  }
+  return 0;
+}
+
+int worlds_generate(const WorldsGenerateArgs& a) {
+  GenRequest r;
+  r.kind = a.kind;
+  generator_params(a.kind);  // names an unknown kind first
+  {
+    const auto x = a.size.find('x');
+    std::uint64_t w = 0, h = 0;
+    if (x == std::string::npos || !parse_uint64(a.size.substr(0, x), w) || !parse_uint64(a.size.substr(x + 1), h) ||
+        w > 100000 || h > 100000)
+      throw InputError("--size '" + a.size + "': expected WxH in whole cells, for example 30x30");
+    r.width = static_cast<int>(w);
+    r.height = static_cast<int>(h);
+  }
+  std::string why;
+  if (!parse_double(a.cell, r.cell_m, why)) throw InputError("--cell '" + a.cell + "': " + why);
+  for (const std::string& kv : a.params) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0) throw InputError("'" + kv + "': expected key=value (rlnav worlds kinds lists the keys)");
+    double v = 0;
+    if (!parse_double(kv.substr(eq + 1), v, why)) throw InputError("'" + kv + "': the value is " + why);
+    if (!r.set.emplace(kv.substr(0, eq), v).second) throw InputError("'" + kv + "': " + kv.substr(0, eq) + " is given twice");
+  }
+  const std::uint64_t seed = seed_arg(a.seed);
+  if (static_cast<std::uint64_t>(a.count - 1) > UINT64_MAX - seed)
+    throw InputError("--seed " + a.seed + " --count " + std::to_string(a.count) + ": the last seed would pass 2^64-1");
+  const std::string robot_file = a.robot.empty() ? data_file("robots/turtlebot3_burger/turtlebot3_burger.urdf") : a.robot;
+  const RobotModel robot = load_robot(robot_file);
+  r.inflate_m = footprint_radius(robot) + kPlanClearanceM;
+  r.top_speed_mps = options_for_robot(robot).limits.v_max;
+  validate(r);
+
+  const fs::path out(a.out);
+  fs::create_directories(out);
+  const fs::path abs_out = fs::absolute(out).lexically_normal();
+  const std::string robot_ref = fs::absolute(robot_file).lexically_normal().lexically_relative(abs_out).string();
+  // Rows already in the folder's worlds.csv stay, but for the files written now.
+  std::vector<std::string> rows;
+  const fs::path csv = out / "worlds.csv";
+  std::error_code ec;
+  if (fs::exists(csv, ec)) {
+    std::istringstream in(read_text_file(csv));
+    std::string line;
+    std::getline(in, line);
+    if (line != kWorldsCsvHeader) throw InputError(csv.string() + ": not a worlds.csv of this version (its header differs)");
+    while (std::getline(in, line))
+      if (!line.empty()) rows.push_back(line);
+  }
+  for (int i = 0; i < a.count; ++i) {
+    const std::uint64_t s = seed + static_cast<std::uint64_t>(i);
+    const GeneratedWorld g = generate_world(r, s);
+    const std::string stem = r.kind + "_" + std::to_string(s);
+    const std::string yaml = world_yaml(g, r, s, stem + ".txt", robot_ref);
+    const std::pair<std::string, std::string> files[] = {{stem + ".txt", ascii_map(g.map)}, {stem + ".yaml", yaml}};
+    for (const auto& [name, text] : files)  // both checked before either is written
+      if (fs::exists(out / name, ec) && read_text_file(out / name) != text)
+        throw InputError((out / name).string() + ": exists with other content (other parameters?); choose another --out or remove it");
+    for (const auto& [name, text] : files) write_file_atomic(out / name, text);
+    // The world as every command will read it: what `rlnav check` validates, and solvable.
+    const auto w = load_world((out / (stem + ".yaml")).string());
+    const Feasibility fe = physics_feasibility(*w, robot, options_for_robot(robot).limits);
+    RLNAV_CHECK(fe.impossible.empty());
+    const Difficulty d = difficulty(g.map, g.route);
+    const GridMap& m = g.map;
+    const double l = AnyAngle(m).shortest_m(m.center_x(m.start->x), m.center_y(m.start->y), m.center_x(m.goal->x),
+                                            m.center_y(m.goal->y));
+    std::string params;
+    for (const auto& [k, v] : g.params) params += (params.empty() ? "" : " ") + k + "=" + csv_number(v);
+    std::ostringstream row;
+    row << stem << ".yaml," << r.kind << "," << s << "," << r.width << "," << r.height << "," << csv_number(r.cell_m) << ","
+        << m.start->x << "," << m.start->y << "," << m.goal->x << "," << m.goal->y << "," << csv_number(g.route_m, "%.4f") << ","
+        << csv_number(std::max(0.0, l - w->goal_radius), "%.4f") << "," << g.moving.size() << "," << csv_number(g.time_limit_s)
+        << "," << csv_number(d.closest_wall_m, "%.4f") << "," << csv_number(d.visibility_m, "%.4f") << ","
+        << csv_number(d.dispersion, "%.4f") << "," << csv_number(d.characteristic_dimension_m, "%.4f") << ","
+        << csv_number(d.tortuosity, "%.4f") << "," << g.attempts << "," << params;
+    const std::string file = stem + ".yaml,";
+    rows.erase(std::remove_if(rows.begin(), rows.end(), [&](const std::string& x) { return x.rfind(file, 0) == 0; }), rows.end());
+    rows.push_back(row.str());
+    std::printf("%s: route %.2f m, %zu moving, time limit %g s, tortuosity %.2f, closest wall %.2f m\n",
+                (out / (stem + ".yaml")).string().c_str(), g.route_m, g.moving.size(), g.time_limit_s, d.tortuosity,
+                d.closest_wall_m);
+  }
+  std::string text = std::string(kWorldsCsvHeader) + "\n";
+  for (const auto& row : rows) text += row + "\n";
+  write_file_atomic(csv, text);
+  std::printf("%s: %zu worlds\n", csv.string().c_str(), rows.size());
   return 0;
 }
 

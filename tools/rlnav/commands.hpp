@@ -55,6 +55,14 @@ struct SweepArgs {
   int cpus_per_task = 0, pack = 0;
 };
 int sweep(const SweepArgs& a, const std::string& self_exe);
+// rlnav worlds generate KIND [key=value...] --seed N --count K --out DIR [--size WxH] [--cell M] [--robot URDF]
+struct WorldsGenerateArgs {
+  std::string kind, out, size = "30x30", cell = "0.25", robot, seed = "0";
+  int count = 1;
+  std::vector<std::string> params;
+};
+int worlds_generate(const WorldsGenerateArgs& a);
+int worlds_kinds();  // every generator's parameters, ranges and defaults
 // rlnav plot RUN... --out FILE.png
 int plot(const std::vector<std::string>& runs, const std::string& out);
 int sweep_status(const SweepArgs& a);

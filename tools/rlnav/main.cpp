@@ -131,6 +131,20 @@ int main(int argc, char** argv) {
   plt->add_option("runs", plot_runs, "Run folders (any: copied or unfinished ones too)")->required();
   plt->add_option("--out", plot_out, "The figure (.png; its numbers beside it in .csv), default curves.png");
 
+  cli::WorldsGenerateArgs wg;
+  auto* wld = app.add_subcommand("worlds", "Procedural worlds (docs/worlds.md): generate them, list the generators");
+  wld->require_subcommand(1);
+  auto* wgen = wld->add_subcommand("generate", "Write K navigable worlds of a kind and their difficulty to DIR/worlds.csv");
+  wgen->add_option("kind", wg.kind, "cave, rooms, maze, pillars or corridor")->required();
+  wgen->add_option("params", wg.params, "Generator parameters key=value (rlnav worlds kinds lists them)");
+  wgen->add_option("--seed", wg.seed, "Seed of the first world; world i has seed N + i (0..2^64-1, default 0)");
+  wgen->add_option("--count", wg.count, "Worlds to write (default 1)")->check(CLI::Range(1, 100000));
+  wgen->add_option("--out", wg.out, "Folder for KIND_SEED.yaml, KIND_SEED.txt and worlds.csv")->required();
+  wgen->add_option("--size", wg.size, "Map size WxH in cells, border walls included (default 30x30)");
+  wgen->add_option("--cell", wg.cell, "Metres per cell (default 0.25)");
+  wgen->add_option("--robot", wg.robot, "URDF the worlds must admit and name (default: the TurtleBot3 Burger)");
+  auto* wkinds = wld->add_subcommand("kinds", "Every generator's parameters with their ranges and defaults");
+
   cli::SweepArgs sw;
   auto* swp = app.add_subcommand("sweep", "Run a parameter sweep (grid, variants, random search, seeds) of run configs");
   swp->add_option("spec", sw.spec, "Sweep spec (YAML; docs/sweeps.md)");
@@ -186,6 +200,8 @@ int main(int argc, char** argv) {
     else if (*sw_task) status = cli::sweep_run_task(sw);
     else if (*swp) status = cli::sweep(sw, argv[0]);
     else if (*plt) status = cli::plot(plot_runs, plot_out);
+    else if (*wgen) status = cli::worlds_generate(wg);
+    else if (*wkinds) status = cli::worlds_kinds();
   } catch (const InputError& e) {
     std::fprintf(stderr, "rlnav: error: %s\n", e.what());
     return 2;

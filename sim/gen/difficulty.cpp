@@ -1,0 +1,82 @@
+#include "sim/gen/difficulty.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "core/error.hpp"
+#include "sim/plan/any_angle.hpp"
+
+namespace rlnav {
+
+double free_ray_m(const GridMap& m, double x, double y, double angle) {
+  // Amanatides and Woo's traversal in cell units.
+  const double px = (x - m.origin_x) / m.resolution, py = (y - m.origin_y) / m.resolution;
+  const double dx = std::cos(angle), dy = std::sin(angle);
+  int cx = static_cast<int>(std::floor(px)), cy = static_cast<int>(std::floor(py));
+  if (!m.free(cx, cy)) return 0;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const int sx = dx > 0 ? 1 : -1, sy = dy > 0 ? 1 : -1;
+  const double ddx = dx != 0 ? std::abs(1 / dx) : kInf, ddy = dy != 0 ? std::abs(1 / dy) : kInf;
+  double tx = dx != 0 ? ((dx > 0 ? cx + 1 - px : px - cx) * ddx) : kInf;
+  double ty = dy != 0 ? ((dy > 0 ? cy + 1 - py : py - cy) * ddy) : kInf;
+  for (;;) {
+    double t;
+    if (tx < ty) t = tx, tx += ddx, cx += sx;
+    else t = ty, ty += ddy, cy += sy;
+    if (!m.free(cx, cy)) return t * m.resolution;
+  }
+}
+
+namespace {
+// Distance from a cell's centre to the nearest blocked cell's edge: rings outwards until no
+// nearer cell can be left (a cell r rings out is at least r - 1/2 cells away).
+double nearest_blocked_m(const GridMap& m, CellXY c) {
+  const double x = m.center_x(c.x), y = m.center_y(c.y);
+  double best = std::numeric_limits<double>::infinity();
+  const int far = std::max(m.width, m.height) + 1;
+  for (int r = 1; r <= far && (r - 0.5) * m.resolution < best; ++r)
+    for (int dy = -r; dy <= r; ++dy)
+      for (int dx = -r; dx <= r; dx += (std::abs(dy) == r ? 1 : 2 * r)) {
+        if (m.free(c.x + dx, c.y + dy)) continue;
+        double ox, oy;
+        m.offset_to_cell(x, y, c.x + dx, c.y + dy, ox, oy);
+        best = std::min(best, std::hypot(ox, oy));
+      }
+  return best;
+}
+}  // namespace
+
+Difficulty difficulty(const GridMap& m, const std::vector<CellXY>& route) {
+  RLNAV_CHECK(!route.empty());
+  constexpr double kPi = std::numbers::pi;
+  Difficulty d;
+  for (const CellXY c : route) {
+    RLNAV_CHECK(m.free(c));
+    const double x = m.center_x(c.x), y = m.center_y(c.y);
+    d.closest_wall_m += nearest_blocked_m(m, c);
+    double rays[kVisibilityRays], sum = 0;
+    for (int k = 0; k < kVisibilityRays; ++k) sum += rays[k] = free_ray_m(m, x, y, 2 * kPi * k / kVisibilityRays);
+    d.visibility_m += sum / kVisibilityRays;
+    int alternations = 0;
+    for (int k = 0; k < kVisibilityRays; ++k)
+      alternations += (rays[k] >= kDispersionRadiusM) != (rays[(k + 1) % kVisibilityRays] >= kDispersionRadiusM);
+    d.dispersion += alternations;
+    double narrowest = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < kVisibilityRays / 2; ++k) narrowest = std::min(narrowest, rays[k] + rays[k + kVisibilityRays / 2]);
+    d.characteristic_dimension_m += narrowest;
+  }
+  const double n = static_cast<double>(route.size());
+  d.closest_wall_m /= n;
+  d.visibility_m /= n;
+  d.dispersion /= n;
+  d.characteristic_dimension_m /= n;
+  const CellXY s = route.front(), g = route.back();
+  const double straight = std::hypot(m.center_x(g.x) - m.center_x(s.x), m.center_y(g.y) - m.center_y(s.y));
+  d.tortuosity = straight > 0 ? AnyAngle(m).shortest_m(m.center_x(s.x), m.center_y(s.y), m.center_x(g.x), m.center_y(g.y)) / straight
+                              : 1.0;
+  return d;
+}
+
+}  // namespace rlnav
