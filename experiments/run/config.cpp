@@ -1,5 +1,6 @@
 #include "experiments/run/config.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -253,7 +254,26 @@ static RunConfig parse_config(YAML::Node node, const std::string& file, const Ya
         if (!exists_at(e.where("worlds", i), wf))
           throw InputError(e.where("worlds", i) + ": file not found: " + wf +
                            (fb.empty() || fb == wf ? "" : " (nor at " + fb + ", where the run was started)"));
-        c.worlds.push_back(wf);
+        if (!input_is_directory(wf)) {
+          c.worlds.push_back(wf);
+          continue;
+        }
+        // A folder (of `rlnav worlds generate`, say): its .yaml worlds in name order, listed one by
+        // one from here on, so a run folder's config names the files it trained on.
+        c.worlds_text.pop_back();
+        std::vector<std::string> names;
+        std::error_code ec;
+        for (const auto& f : fs::directory_iterator(wf, ec))
+          if (f.path().extension() == ".yaml") names.push_back(f.path().filename().string());
+        if (ec) throw InputError(e.where("worlds", i) + ": " + wf + ": " + ec.message());
+        if (names.empty()) throw InputError(e.where("worlds", i) + ": the folder " + wf + " has no .yaml world files");
+        if (c.worlds.size() + names.size() > kMaxWorlds)
+          throw InputError(e.where("worlds", i) + ": more than " + std::to_string(kMaxWorlds) + " worlds in all");
+        std::sort(names.begin(), names.end());
+        for (const auto& n : names) {
+          c.worlds_text.push_back((fs::path(wl[i].Scalar()) / n).string());
+          c.worlds.push_back((fs::path(wf) / n).string());
+        }
       }
     }
     RobotEnvConfig& r = c.robot;

@@ -49,6 +49,10 @@ struct TrainConfig {
   double checkpoint_interval_s = 10.0;
 };
 
+// The most training worlds a run may name (a folder's worlds counted one by one): each is built,
+// Bullet world and all, when the env is.
+inline constexpr std::size_t kMaxWorlds = 10000;
+
 struct RunConfig {
   std::string file;        // the config file as given
   std::vector<std::string> overrides;  // the --set overrides applied to it, as given
@@ -62,7 +66,7 @@ struct RunConfig {
   std::uint64_t seed = 0;
   AgentConfig agent;
   Tier tier = Tier::Grid;
-  std::vector<std::string> worlds;  // physics: training worlds (default: world alone)
+  std::vector<std::string> worlds;  // physics: training worlds (default: world alone), folders expanded
   GridRewardConfig reward;          // grid tier
   TabularState tabular_state = TabularState::CellPhase;
   RobotEnvConfig robot;             // physics tier

@@ -26,8 +26,9 @@ namespace fs = std::filesystem;
 std::unique_ptr<CheckedEnv> make_env(const RunConfig& cfg) {
   if (cfg.tier == Tier::Physics) {
     std::vector<Scenario> sc;
+    RobotCache robots;
     for (const auto& w : cfg.worlds) {
-      sc.push_back(load_scenario(w));
+      sc.push_back(load_scenario(w, {}, {}, &robots));
       // A world no run can solve is refused before training spends hours on it, as an unreachable goal is.
       const Feasibility f = physics_feasibility(*sc.back().world, *sc.back().robot,
                                                    options_for_robot(*sc.back().robot, cfg.robot.physics).limits);

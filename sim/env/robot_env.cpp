@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <filesystem>
 #include <numbers>
 
 #include "core/error.hpp"
@@ -31,10 +32,15 @@ bool unit_interval(const std::string& n) {
 }  // namespace
 
 Scenario load_scenario(const std::string& world_file, const std::string& robot_override,
-                       const std::vector<std::string>& package_path_opt) {
+                       const std::vector<std::string>& package_path_opt, RobotCache* robots) {
   Scenario s;
   s.world = load_world(world_file);
-  s.robot = load_world_robot(*s.world, robot_override, package_path_opt);
+  const std::string urdf = robot_override.empty() ? s.world->robot : robot_override;
+  std::error_code ec;
+  const std::string key = urdf.empty() ? "" : std::filesystem::weakly_canonical(urdf, ec).string();
+  if (robots && !key.empty() && !ec && robots->count(key)) s.robot = robots->at(key);
+  else s.robot = load_world_robot(*s.world, robot_override, package_path_opt);
+  if (robots && !key.empty() && !ec) robots->emplace(key, s.robot);
   s.sensors = load_sensor_config(world_file);
   // What SensorSuite checks (frames on the robot's base, the IMU rate), now, with the file named.
   PhysicsSim probe(s.world, s.robot);

@@ -3,6 +3,7 @@
 // through its sensors and fusion, on the Env interface. It owns the order of everything at
 // reset (sim -> sensors -> perception -> task) and at each step (command -> physics substeps
 // with IMU sampling -> sensing -> fusion -> reward and termination).
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -25,8 +26,11 @@ struct Scenario {
   std::shared_ptr<const RobotModel> robot;
   SensorConfig sensors;
 };
+// Robots loaded so far, by the URDF's canonical path: worlds naming the same robot share one model
+// (a pool of 100 generated worlds loaded the Burger, meshes and all, 100 times).
+using RobotCache = std::map<std::string, std::shared_ptr<const RobotModel>>;
 Scenario load_scenario(const std::string& world_file, const std::string& robot_override = {},
-                       const std::vector<std::string>& package_path = {});
+                       const std::vector<std::string>& package_path = {}, RobotCache* robots = nullptr);
 
 // Routes keep the footprint this far off the walls (on 0.25 m cells: off the cells next to a wall):
 // they are planned on the map inflated by the footprint's radius plus this.

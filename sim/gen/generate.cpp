@@ -341,7 +341,9 @@ void validate(const GenRequest& r) {
   RLNAV_CHECK(r.inflate_m >= 0 && r.top_speed_mps > 0);
   std::vector<std::string> names;
   for (const GenParam& g : ps) names.push_back(g.name);
-  for (const auto& [k, v] : r.set) {
+  for (const auto& kv : r.set) {
+    const std::string& k = kv.first;
+    const double v = kv.second;
     const auto it = std::find_if(ps.begin(), ps.end(), [&](const GenParam& g) { return g.name == k; });
     if (it == ps.end()) {
       const std::string near = closest_word(k, names);

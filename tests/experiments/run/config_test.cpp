@@ -90,6 +90,30 @@ TEST(RunConfig, AWorldFromSetIsRelativeToTheWorkingDirectory) {
   EXPECT_EQ(load_run_config(paper("grid_q_learning.yaml")).world, fs::path(test::source_dir() + "/worlds/paper30.yaml").lexically_normal().string());
 }
 
+// A folder in env.worlds is its .yaml worlds in name order, named one by one from then on (so a
+// run folder's config lists what it trained on); an empty folder is an error naming it.
+TEST(RunConfig, AWorldsFolderIsItsWorldsInNameOrder) {
+  const auto d = test::temp_dir();
+  const std::string map = read_text_file(test::source_dir() + "/worlds/paper30.txt");
+  for (const char* n : {"b", "a", "c"}) {
+    test::write(d / "pool" / (std::string(n) + ".txt"), map);
+    test::write(d / "pool" / (std::string(n) + ".yaml"),
+                std::string("map: ") + n + ".txt\ncell_size: 0.25\nstart: {cell: [2, 2]}\ngoal: {cell: [26, 2]}\n");
+  }
+  test::write(d / "pool" / "worlds.csv", "file\n");
+  const auto c = load_run_config(paper("physics_improved_ddpg.yaml"), {"env.worlds=[" + (d / "pool").string() + "]"});
+  ASSERT_EQ(c.worlds.size(), 3u);
+  EXPECT_EQ(c.worlds[0], (d / "pool" / "a.yaml").string());
+  EXPECT_EQ(c.worlds[2], (d / "pool" / "c.yaml").string());
+  ASSERT_EQ(c.worlds_text.size(), 3u);
+  const YAML::Node y = to_yaml(c, true);
+  ASSERT_EQ(y["env"]["worlds"].size(), 3u);
+  EXPECT_EQ(y["env"]["worlds"][1].as<std::string>(), (d / "pool" / "b.yaml").string());
+  fs::create_directories(d / "empty");
+  const std::string e = error_of(paper("physics_improved_ddpg.yaml"), {"env.worlds=[" + (d / "empty").string() + "]"});
+  EXPECT_NE(e.find("the folder " + (d / "empty").string() + " has no .yaml world files"), std::string::npos) << e;
+}
+
 // A changed agent.type is named as the mistake (it was "unknown key 'agent.hidden'"), and an
 // unknown key gets the known key it is closest to.
 TEST(RunConfig, AChangedAgentTypeAndTyposAreNamedForWhatTheyAre) {

@@ -140,6 +140,22 @@ TEST(RobotEnv, ExpertReachesTheGoalOfPaper30WithoutTheObstacle) {
   EXPECT_GT(ts.info.path_m, env.reference_length_m());
 }
 
+// Worlds naming one robot share its model through the cache: a pool of worlds loads it once.
+TEST(RobotEnv, ScenariosShareARobotThroughTheCache) {
+  const auto d = test::temp_dir();
+  const std::string src = test::source_dir();
+  const std::string w = test::write(d / "p.yaml", "map: " + src + "/worlds/paper30.txt\ncell_size: 0.25\n"
+                                    "start: {cell: [2, 2]}\ngoal: {cell: [26, 2]}\ntime_limit_s: 150\nrobot: " + test::burger_urdf() + "\n");
+  RobotCache robots;
+  const Scenario a = load_scenario(w, {}, {}, &robots), b = load_scenario(w, {}, {}, &robots);
+  EXPECT_EQ(a.robot.get(), b.robot.get());
+  EXPECT_EQ(robots.size(), 1u);
+  EXPECT_NE(load_scenario(w).robot.get(), a.robot.get());
+  RobotEnv env({a, b}, RobotEnvConfig{});
+  env.reset(0);
+  EXPECT_EQ(env.scene_info().robot.get(), a.robot.get());
+}
+
 TEST(RobotEnv, RandomPairsAreFarApartInFreeSpaceAndSeeded) {
   const auto s = room();
   RobotEnvConfig c;
