@@ -10,6 +10,7 @@
 #include "core/text.hpp"
 #include "sim/plan/astar.hpp"
 #include "sim/plan/geodesic.hpp"
+#include "sim/world/moves.hpp"
 
 namespace rlnav {
 
@@ -250,18 +251,24 @@ void corridor(GridMap& m, Rng& rng, const Params& p) {
   blocks(m, rng, p.i("blocks"));
 }
 
-// The cells of the largest 8-connected component of free cells on `plan` (no corner cutting).
+// The cells of the largest component of free cells on `plan` under the grid's moves (no corner
+// cutting): one breadth-first pass, linear in the map.
 std::vector<int> largest_component(const GridMap& plan) {
-  std::vector<int> label(plan.cells.size(), -1), best;
-  int next = 0;
+  std::vector<char> seen(plan.cells.size(), 0);
+  std::vector<int> best, comp;
   for (int s = 0; s < static_cast<int>(plan.cells.size()); ++s) {
-    if (plan.cells[static_cast<std::size_t>(s)] != Cell::Free || label[static_cast<std::size_t>(s)] >= 0) continue;
-    const std::vector<double> d = distance_field(plan, plan.cell_of(s));
-    std::vector<int> comp;
-    for (int k = 0; k < static_cast<int>(d.size()); ++k)
-      if (std::isfinite(d[static_cast<std::size_t>(k)])) label[static_cast<std::size_t>(k)] = next, comp.push_back(k);
-    ++next;
-    if (comp.size() > best.size()) best = std::move(comp);
+    if (plan.cells[static_cast<std::size_t>(s)] != Cell::Free || seen[static_cast<std::size_t>(s)]) continue;
+    comp.assign(1, s);
+    seen[static_cast<std::size_t>(s)] = 1;
+    for (std::size_t q = 0; q < comp.size(); ++q) {
+      const CellXY c = plan.cell_of(comp[q]);
+      for (int k = 0; k < kNumMoves; ++k) {
+        if (!move_legal(plan, c, k)) continue;
+        const int n = plan.index({c.x + kMoveDx[k], c.y + kMoveDy[k]});
+        if (!seen[static_cast<std::size_t>(n)]) seen[static_cast<std::size_t>(n)] = 1, comp.push_back(n);
+      }
+    }
+    if (comp.size() > best.size()) best.swap(comp);
   }
   return best;
 }
