@@ -38,9 +38,13 @@ Scenario load_scenario(const std::string& world_file, const std::string& robot_o
   const std::string urdf = robot_override.empty() ? s.world->robot : robot_override;
   std::error_code ec;
   const std::string key = urdf.empty() ? "" : std::filesystem::weakly_canonical(urdf, ec).string();
-  if (robots && !key.empty() && !ec && robots->count(key)) s.robot = robots->at(key);
-  else s.robot = load_world_robot(*s.world, robot_override, package_path_opt);
-  if (robots && !key.empty() && !ec) robots->emplace(key, s.robot);
+  if (robots && !key.empty() && !ec) {
+    std::shared_ptr<const RobotModel>& cached = (*robots)[key];
+    if (!cached) cached = load_world_robot(*s.world, robot_override, package_path_opt);
+    s.robot = cached;
+  } else {
+    s.robot = load_world_robot(*s.world, robot_override, package_path_opt);
+  }
   s.sensors = load_sensor_config(world_file);
   // What SensorSuite checks (frames on the robot's base, the IMU rate), now, with the file named.
   PhysicsSim probe(s.world, s.robot);
@@ -71,7 +75,7 @@ struct RobotEnv::Rig {
 // No driver can reach the goal disk on a shorter path than a point through the free cells.
 // +inf where the goal cannot be reached (a pose put by place()).
 static double lower_bound(const AnyAngle& free_space, const World& w, double sx, double sy, double gx, double gy) {
-  return std::max(0.0, free_space.shortest_m(sx, sy, gx, gy) - w.goal_radius);
+  return to_goal_disk_m(free_space.shortest_m(sx, sy, gx, gy), w.goal_radius);
 }
 
 RobotEnv::RobotEnv(std::vector<Scenario> scenarios, RobotEnvConfig cfg) : cfg_(std::move(cfg)), task_(cfg_.task) {

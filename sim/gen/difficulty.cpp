@@ -10,23 +10,15 @@
 
 namespace rlnav {
 
-double free_ray_m(const GridMap& m, double x, double y, double angle) {
-  // Amanatides and Woo's traversal in cell units.
-  const double px = (x - m.origin_x) / m.resolution, py = (y - m.origin_y) / m.resolution;
+double free_ray_m(const Raycaster2D& rays, const GridMap& m, double x, double y, double angle) {
   const double dx = std::cos(angle), dy = std::sin(angle);
-  int cx = static_cast<int>(std::floor(px)), cy = static_cast<int>(std::floor(py));
-  if (!m.free(cx, cy)) return 0;
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  const int sx = dx > 0 ? 1 : -1, sy = dy > 0 ? 1 : -1;
-  const double ddx = dx != 0 ? std::abs(1 / dx) : kInf, ddy = dy != 0 ? std::abs(1 / dy) : kInf;
-  double tx = dx != 0 ? ((dx > 0 ? cx + 1 - px : px - cx) * ddx) : kInf;
-  double ty = dy != 0 ? ((dy > 0 ? cy + 1 - py : py - cy) * ddy) : kInf;
-  for (;;) {
-    double t;
-    if (tx < ty) t = tx, tx += ddx, cx += sx;
-    else t = ty, ty += ddy, cy += sy;
-    if (!m.free(cx, cy)) return t * m.resolution;
-  }
+  const double hit = rays.cast_walls(x, y, dx, dy, std::hypot(m.width, m.height) * m.resolution);
+  if (std::isfinite(hit)) return hit;
+  // Off the map, whose edge counts as a wall: where the ray leaves it.
+  double t = std::numeric_limits<double>::infinity();
+  if (dx != 0) t = std::min(t, ((dx > 0 ? m.width * m.resolution : 0.0) + m.origin_x - x) / dx);
+  if (dy != 0) t = std::min(t, ((dy > 0 ? m.height * m.resolution : 0.0) + m.origin_y - y) / dy);
+  return t;
 }
 
 namespace {
@@ -51,20 +43,21 @@ double nearest_blocked_m(const GridMap& m, CellXY c) {
 Difficulty difficulty(const GridMap& m, const std::vector<CellXY>& route) {
   RLNAV_CHECK(!route.empty());
   constexpr double kPi = std::numbers::pi;
+  const Raycaster2D rays(m);
   Difficulty d;
   for (const CellXY c : route) {
     RLNAV_CHECK(m.free(c));
     const double x = m.center_x(c.x), y = m.center_y(c.y);
     d.closest_wall_m += nearest_blocked_m(m, c);
-    double rays[kVisibilityRays], sum = 0;
-    for (int k = 0; k < kVisibilityRays; ++k) sum += rays[k] = free_ray_m(m, x, y, 2 * kPi * k / kVisibilityRays);
+    double ray[kVisibilityRays], sum = 0;
+    for (int k = 0; k < kVisibilityRays; ++k) sum += ray[k] = free_ray_m(rays, m, x, y, 2 * kPi * k / kVisibilityRays);
     d.visibility_m += sum / kVisibilityRays;
     int alternations = 0;
     for (int k = 0; k < kVisibilityRays; ++k)
-      alternations += (rays[k] >= kDispersionRadiusM) != (rays[(k + 1) % kVisibilityRays] >= kDispersionRadiusM);
+      alternations += (ray[k] >= kDispersionRadiusM) != (ray[(k + 1) % kVisibilityRays] >= kDispersionRadiusM);
     d.dispersion += alternations;
     double narrowest = std::numeric_limits<double>::infinity();
-    for (int k = 0; k < kVisibilityRays / 2; ++k) narrowest = std::min(narrowest, rays[k] + rays[k + kVisibilityRays / 2]);
+    for (int k = 0; k < kVisibilityRays / 2; ++k) narrowest = std::min(narrowest, ray[k] + ray[k + kVisibilityRays / 2]);
     d.characteristic_dimension_m += narrowest;
   }
   const double n = static_cast<double>(route.size());
@@ -74,8 +67,8 @@ Difficulty difficulty(const GridMap& m, const std::vector<CellXY>& route) {
   d.characteristic_dimension_m /= n;
   const CellXY s = route.front(), g = route.back();
   const double straight = std::hypot(m.center_x(g.x) - m.center_x(s.x), m.center_y(g.y) - m.center_y(s.y));
-  d.tortuosity = straight > 0 ? AnyAngle(m).shortest_m(m.center_x(s.x), m.center_y(s.y), m.center_x(g.x), m.center_y(g.y)) / straight
-                              : 1.0;
+  d.shortest_path_m = AnyAngle(m).shortest_m(m.center_x(s.x), m.center_y(s.y), m.center_x(g.x), m.center_y(g.y));
+  d.tortuosity = straight > 0 ? d.shortest_path_m / straight : 1.0;
   return d;
 }
 

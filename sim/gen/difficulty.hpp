@@ -4,6 +4,7 @@
 // route from cell centres, in metres where they are lengths.
 #include <vector>
 
+#include "sim/sensors/raycast.hpp"
 #include "sim/world/grid_map.hpp"
 
 namespace rlnav {
@@ -14,13 +15,14 @@ struct Difficulty {
   double dispersion = 0;                 // mean alternations open/closed among 32 rays at 2 m
   double characteristic_dimension_m = 0; // mean width of the narrowest chord through the cell (16 axes)
   double tortuosity = 0;                 // the free space's shortest path over the straight line, start to goal
+  double shortest_path_m = 0;            // that shortest path (AnyAngle), start cell centre to goal cell centre
 };
 inline constexpr int kVisibilityRays = 32;
 inline constexpr double kDispersionRadiusM = 2.0;
 
-// The distance (m) from (x, y) along `angle` to the first blocked or unknown cell (exact grid
-// traversal; the map's edge counts as blocked).
-double free_ray_m(const GridMap& m, double x, double y, double angle);
+// The distance (m) from (x, y) along `angle` to the first blocked or unknown cell: the lidar's
+// exact grid traversal (`rays` built on `m`), where the map's edge counts as blocked too.
+double free_ray_m(const Raycaster2D& rays, const GridMap& m, double x, double y, double angle);
 // Along `route` (cells, start first, at least one): RLNAV_CHECK that every cell is free.
 Difficulty difficulty(const GridMap& m, const std::vector<CellXY>& route);
 

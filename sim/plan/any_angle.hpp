@@ -2,6 +2,7 @@
 // The Euclidean shortest path of a point through a map's free cells (docs/metrics.md#spl): the
 // lower bound that no robot, however it drives, can beat. SPL and the path ratio on the physics
 // tier are measured against it; an 8-connected route is up to 8 % longer than a straight line.
+#include <algorithm>
 #include <vector>
 
 #include "sim/world/grid_map.hpp"
@@ -32,5 +33,9 @@ class AnyAngle {
   std::vector<int> cx_, cy_;          // the reflex corners (grid points)
   std::vector<signed char> sx_, sy_;  // the quadrant of each one's blocked cell (-1 or +1)
 };
+
+// SPL's reference on the physics tier: the shortest way to the goal disk, given the point's
+// shortest path to its centre.
+inline double to_goal_disk_m(double shortest_m, double goal_radius_m) { return std::max(0.0, shortest_m - goal_radius_m); }
 
 }  // namespace rlnav

@@ -170,7 +170,7 @@ int check(const std::vector<std::string>& files, const std::vector<std::string>&
         const double l = AnyAngle(m).shortest_m(m.center_x(w->start.x), m.center_y(w->start.y), m.center_x(w->goal.x),
                                                 m.center_y(w->goal.y));
         std::printf("  physics SPL reference %.3f m (a point's shortest path, %.3f m, less the goal radius)\n",
-                    std::max(0.0, l - w->goal_radius), l);
+                    to_goal_disk_m(l, w->goal_radius), l);
       } else std::printf("  WARNING: the goal is not reachable from the start\n");
       std::printf("  dynamic obstacles: %zu\n", w->dynamic_obstacles.size());
       const SensorConfig sc = load_sensor_config(f);  // validates the sensors: section
@@ -691,8 +691,9 @@ int worlds_generate(const WorldsGenerateArgs& a) {
     throw InputError("--seed " + a.seed + " --count " + std::to_string(a.count) + ": the last seed would pass 2^64-1");
   const std::string robot_file = a.robot.empty() ? data_file("robots/turtlebot3_burger/turtlebot3_burger.urdf") : a.robot;
   const RobotModel robot = load_robot(robot_file);
+  const DiffDriveLimits limits = options_for_robot(robot).limits;
   r.inflate_m = footprint_radius(robot) + kPlanClearanceM;
-  r.top_speed_mps = options_for_robot(robot).limits.v_max;
+  r.top_speed_mps = limits.v_max;
   validate(r);
 
   const fs::path out(a.out);
@@ -723,18 +724,16 @@ int worlds_generate(const WorldsGenerateArgs& a) {
     for (const auto& [name, text] : files) write_file_atomic(out / name, text);
     // The world as every command will read it: what `rlnav check` validates, and solvable.
     const auto w = load_world((out / (stem + ".yaml")).string());
-    const Feasibility fe = physics_feasibility(*w, robot, options_for_robot(robot).limits);
+    const Feasibility fe = physics_feasibility(*w, robot, limits);
     RLNAV_CHECK(fe.impossible.empty());
-    const Difficulty d = difficulty(g.map, g.route);
+    const Difficulty d = difficulty(g.map, g.route);  // the route runs from the start cell to the goal cell
     const GridMap& m = g.map;
-    const double l = AnyAngle(m).shortest_m(m.center_x(m.start->x), m.center_y(m.start->y), m.center_x(m.goal->x),
-                                            m.center_y(m.goal->y));
     std::string params;
     for (const auto& [k, v] : g.params) params += (params.empty() ? "" : " ") + k + "=" + csv_number(v);
     std::ostringstream row;
     row << stem << ".yaml," << r.kind << "," << s << "," << r.width << "," << r.height << "," << csv_number(r.cell_m) << ","
         << m.start->x << "," << m.start->y << "," << m.goal->x << "," << m.goal->y << "," << csv_number(g.route_m, "%.4f") << ","
-        << csv_number(std::max(0.0, l - w->goal_radius), "%.4f") << "," << g.moving.size() << "," << csv_number(g.time_limit_s)
+        << csv_number(to_goal_disk_m(d.shortest_path_m, w->goal_radius), "%.4f") << "," << g.moving.size() << "," << csv_number(g.time_limit_s)
         << "," << csv_number(d.closest_wall_m, "%.4f") << "," << csv_number(d.visibility_m, "%.4f") << ","
         << csv_number(d.dispersion, "%.4f") << "," << csv_number(d.characteristic_dimension_m, "%.4f") << ","
         << csv_number(d.tortuosity, "%.4f") << "," << g.attempts << "," << params;

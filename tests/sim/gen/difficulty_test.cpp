@@ -16,12 +16,17 @@ GridMap map_of(const std::string& text, double res) {
 
 TEST(Difficulty, RaysStopAtTheFirstBlockedCell) {
   const GridMap m = map_of("######\n#....#\n#....#\n######\n", 0.5);
+  const Raycaster2D rays(m);
   // From (1.25, 0.75) m, the centre of cell (2, 1): the east wall's face is at x = 2.5 m.
-  EXPECT_NEAR(free_ray_m(m, 1.25, 0.75, 0), 1.25, 1e-12);
-  EXPECT_NEAR(free_ray_m(m, 1.25, 0.75, std::numbers::pi), 0.75, 1e-12);
-  EXPECT_NEAR(free_ray_m(m, 1.25, 0.75, std::numbers::pi / 2), 0.75, 1e-12);
-  EXPECT_NEAR(free_ray_m(m, 1.25, 0.75, std::atan2(0.75, 1.25)), std::hypot(1.25, 0.75), 1e-9);
-  EXPECT_EQ(free_ray_m(m, 0.25, 0.25, 0), 0.0);  // from inside a wall
+  EXPECT_NEAR(free_ray_m(rays, m, 1.25, 0.75, 0), 1.25, 1e-12);
+  EXPECT_NEAR(free_ray_m(rays, m, 1.25, 0.75, std::numbers::pi), 0.75, 1e-12);
+  EXPECT_NEAR(free_ray_m(rays, m, 1.25, 0.75, std::numbers::pi / 2), 0.75, 1e-12);
+  EXPECT_NEAR(free_ray_m(rays, m, 1.25, 0.75, std::atan2(0.75, 1.25)), std::hypot(1.25, 0.75), 1e-9);
+  EXPECT_EQ(free_ray_m(rays, m, 0.25, 0.25, 0), 0.0);  // from inside a wall
+  // Without a border the map's edge stops the ray.
+  const GridMap open = map_of("....\n....\n", 0.5);
+  EXPECT_NEAR(free_ray_m(Raycaster2D(open), open, 0.25, 0.25, 0), 1.75, 1e-12);
+  EXPECT_NEAR(free_ray_m(Raycaster2D(open), open, 0.25, 0.25, std::numbers::pi / 2), 0.75, 1e-12);
 }
 
 // A straight corridor two cells wide: the metrics as geometry gives them.
