@@ -171,13 +171,12 @@ void maze(GridMap& m, Rng& rng, const Params& p) {
   auto y0 = [&](int j) { return w + j * pitch; };
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i < nx; ++i) fill_rect(m, x0(i), y0(j), x0(i) + c - 1, y0(j) + c - 1, Cell::Free);
+  static constexpr int dx[4] = {1, -1, 0, 0}, dy[4] = {0, 0, 1, -1};
   auto open = [&](int i, int j, int d) {  // the wall between lattice cell (i, j) and its neighbour d
-    static constexpr int dx[4] = {1, -1, 0, 0}, dy[4] = {0, 0, 1, -1};
     const int ni = i + dx[d], nj = j + dy[d];
     fill_rect(m, std::min(x0(i), x0(ni)), std::min(y0(j), y0(nj)), std::max(x0(i), x0(ni)) + c - 1,
               std::max(y0(j), y0(nj)) + c - 1, Cell::Free);
   };
-  static constexpr int dx[4] = {1, -1, 0, 0}, dy[4] = {0, 0, 1, -1};
   std::vector<char> seen(static_cast<std::size_t>(nx * ny), 0);
   std::vector<int> degree(seen.size(), 0);
   std::vector<std::pair<int, int>> stack{{below(rng, nx), below(rng, ny)}};
@@ -270,6 +269,8 @@ std::vector<int> largest_component(const GridMap& plan) {
     }
     if (comp.size() > best.size()) best.swap(comp);
   }
+  // In index order: the cells drawn from it (start, goal) do not depend on how it was searched.
+  std::sort(best.begin(), best.end());
   return best;
 }
 
@@ -331,8 +332,10 @@ std::vector<GenParam> generator_params(const std::string& kind) {
   const auto it = kind_params().find(kind);
   if (it == kind_params().end()) {
     const std::string near = closest_word(kind, generator_kinds());
+    std::string kinds;
+    for (const std::string& k : generator_kinds()) kinds += (kinds.empty() ? "" : ", ") + k;
     throw InputError("no world generator '" + kind + "'" + (near.empty() ? "" : " (did you mean '" + near + "'?)") +
-                     "; the kinds are cave, rooms, maze, pillars, corridor");
+                     "; the kinds are " + kinds);
   }
   std::vector<GenParam> out = it->second;
   out.insert(out.end(), common_params().begin(), common_params().end());

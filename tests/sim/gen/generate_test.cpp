@@ -57,6 +57,27 @@ TEST(Generate, EveryKindIsNavigableBorderedAndDeterministic) {
   }
 }
 
+// Seed 0 of each kind, pinned: the worlds docs/results/physics.md trained and tested on must come
+// out of the same command again (a change in how the largest component was searched once moved
+// every start and goal).
+TEST(Generate, SeedZeroOfEachKindIsPinned) {
+  struct Pin {
+    const char* kind;
+    CellXY start, goal;
+    std::size_t blocked;
+    double route_m;
+  };
+  for (const Pin& p : {Pin{"cave", {2, 18}, {17, 14}, 375, 5.7855}, Pin{"rooms", {15, 26}, {26, 12}, 207, 14.3211},
+                       Pin{"maze", {16, 26}, {25, 3}, 315, 21.3033}, Pin{"pillars", {17, 3}, {2, 9}, 211, 9.9320},
+                       Pin{"corridor", {4, 13}, {24, 10}, 185, 15.6997}}) {
+    const GeneratedWorld g = generate_world(request(p.kind), 0);
+    EXPECT_EQ(*g.map.start, p.start) << p.kind;
+    EXPECT_EQ(*g.map.goal, p.goal) << p.kind;
+    EXPECT_EQ(g.map.count(Cell::Occupied), p.blocked) << p.kind;
+    EXPECT_NEAR(g.route_m, p.route_m, 5e-5) << p.kind;
+  }
+}
+
 TEST(Generate, ParametersShapeTheWorld) {
   GenRequest sparse = request("cave"), dense = request("cave");
   sparse.set["fill"] = 0.1;
