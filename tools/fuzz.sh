@@ -6,7 +6,7 @@
 #   sh tools/fuzz.sh check [RUNS]           a fixed, seeded number of inputs per target (CI)
 set -eu
 cd "$(dirname "$0")/.."
-ALL="ascii_map ros_map world config urdf mesh mesh_scene recording checkpoint sweep_spec manifest xacro"
+ALL="ascii_map ros_map world config urdf mesh mesh_scene recording checkpoint sweep_spec manifest xacro npy sdf"
 B=build-fuzz
 LIMITS="-rss_limit_mb=2048 -malloc_limit_mb=2048 -timeout=25"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:allocator_may_return_null=1

@@ -9,6 +9,7 @@
 
 #include "core/error.hpp"
 #include "core/fs.hpp"
+#include "sim/world/world.hpp"
 #include "sim/world/yaml_reader.hpp"
 
 namespace rlnav::exp {
@@ -254,25 +255,30 @@ static RunConfig parse_config(YAML::Node node, const std::string& file, const Ya
         if (!exists_at(e.where("worlds", i), wf))
           throw InputError(e.where("worlds", i) + ": file not found: " + wf +
                            (fb.empty() || fb == wf ? "" : " (nor at " + fb + ", where the run was started)"));
-        if (!input_is_directory(wf)) {
+        const bool folder = input_is_directory(wf);
+        if (!folder && fs::path(wf).extension() != ".txt") {
           c.worlds.push_back(wf);
           continue;
         }
-        // A folder (of `rlnav worlds generate`, say): its .yaml worlds in name order, listed one by
-        // one from here on, so a run folder's config names the files it trained on.
+        // A folder (of `rlnav worlds generate`, say; its .yaml worlds in name order) or a world list
+        // (a BARN split, say): listed one by one from here on, so a run folder's config names the
+        // files it trained on.
         c.worlds_text.pop_back();
         std::vector<std::string> names;
-        std::error_code ec;
-        for (const auto& f : fs::directory_iterator(wf, ec))
-          if (f.path().extension() == ".yaml") names.push_back(f.path().filename().string());
-        if (ec) throw InputError(e.where("worlds", i) + ": " + wf + ": " + ec.message());
-        if (names.empty()) throw InputError(e.where("worlds", i) + ": the folder " + wf + " has no .yaml world files");
+        try {
+          names = folder ? folder_worlds(wf) : read_world_list(wf);
+        } catch (const InputError& x) {
+          throw InputError(e.where("worlds", i) + ": " + x.what());
+        }
         if (c.worlds.size() + names.size() > kMaxWorlds)
           throw InputError(e.where("worlds", i) + ": more than " + std::to_string(kMaxWorlds) + " worlds in all");
-        std::sort(names.begin(), names.end());
+        const fs::path text_dir = folder ? fs::path(wl[i].Scalar()) : fs::path(wl[i].Scalar()).parent_path();
+        const fs::path file_dir = folder ? fs::path(wf) : fs::path(wf).parent_path();
         for (const auto& n : names) {
-          c.worlds_text.push_back((fs::path(wl[i].Scalar()) / n).string());
-          c.worlds.push_back((fs::path(wf) / n).string());
+          const bool rel = fs::path(n).is_relative();
+          // A list's entries start with ../ (BARN's splits): normalized; a folder's names as they were.
+          c.worlds_text.push_back(!rel ? n : folder ? (text_dir / n).string() : (text_dir / n).lexically_normal().string());
+          c.worlds.push_back(!rel ? n : folder ? (file_dir / n).string() : (file_dir / n).lexically_normal().string());
         }
       }
     }

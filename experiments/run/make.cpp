@@ -17,6 +17,7 @@
 #include "sim/env/grid_env.hpp"
 #include "sim/env/robot_env.hpp"
 #include "sim/sensors/sensors.hpp"
+#include "sim/world/world.hpp"
 #include "sim/world/yaml_reader.hpp"
 
 namespace rlnav::exp {
@@ -155,7 +156,13 @@ CheckpointEval evaluate_checkpoint(const std::string& checkpoint, const std::vec
   std::vector<std::string> ws;
   for (const auto& w : worlds) {
     if (!input_exists(w)) throw InputError("--world " + w + ": file not found");
-    ws.push_back(fs::absolute(w).lexically_normal().string());
+    std::vector<std::string> expanded;
+    try {
+      expanded = expand_world_arg(w);  // a folder or a world list: each of its worlds
+    } catch (const InputError& e) {
+      throw InputError("--world " + w + ": " + e.what());
+    }
+    for (const auto& x : expanded) ws.push_back(fs::absolute(x).lexically_normal().string());
   }
   std::sort(ws.begin(), ws.end());
   ws.erase(std::unique(ws.begin(), ws.end()), ws.end());

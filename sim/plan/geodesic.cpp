@@ -25,9 +25,23 @@ std::vector<double> clearance_field(const GridMap& m, double cap_m) {
   RLNAV_CHECK(cap_m > 0);
   const int k = static_cast<int>(std::ceil(cap_m / m.resolution)) + 1;
   std::vector<double> out(m.cells.size(), 0.0);
+  // Blocked cells counted over rectangles (a summed-area table): a window inside the map with none
+  // is skipped, its answer the cap, as the scan would find.
+  const std::size_t W = static_cast<std::size_t>(m.width) + 1;
+  std::vector<int> sat(W * (static_cast<std::size_t>(m.height) + 1), 0);
+  for (int y = 0; y < m.height; ++y)
+    for (int x = 0; x < m.width; ++x)
+      sat[(y + 1) * W + x + 1] = sat[y * W + x + 1] + sat[(y + 1) * W + x] - sat[y * W + x] + (m.free(x, y) ? 0 : 1);
   for (int y = 0; y < m.height; ++y)
     for (int x = 0; x < m.width; ++x) {
       if (!m.free(x, y)) continue;
+      if (x - k >= 0 && y - k >= 0 && x + k < m.width && y + k < m.height) {
+        const std::size_t x0 = x - k, y0 = y - k, x1 = x + k + 1, y1 = y + k + 1;
+        if (sat[y1 * W + x1] - sat[y0 * W + x1] - sat[y1 * W + x0] + sat[y0 * W + x0] == 0) {
+          out[static_cast<std::size_t>(m.index({x, y}))] = cap_m;
+          continue;
+        }
+      }
       const double cx = m.center_x(x), cy = m.center_y(y);
       double best = cap_m;
       for (int dy = -k; dy <= k; ++dy)

@@ -1,10 +1,12 @@
 #include "sim/world/world.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <sstream>
 
 #include "core/error.hpp"
 #include "core/fs.hpp"
@@ -188,6 +190,50 @@ std::shared_ptr<const World> load_world(const std::string& file) {
   }
   y.finish();
   return w;
+}
+
+std::vector<std::string> read_world_list(const std::string& file) {
+  std::istringstream in(read_text_file(file));
+  std::vector<std::string> out;
+  std::string line;
+  const fs::path dir = fs::path(file).parent_path();
+  for (int n = 1; std::getline(in, line); ++n) {
+    while (!line.empty() && (line.back() == '\r' || line.back() == ' ' || line.back() == '\t')) line.pop_back();
+    const auto a = line.find_first_not_of(" \t");
+    if (a == std::string::npos || line[a] == '#') continue;
+    line = line.substr(a);
+    const fs::path p = fs::path(line).is_relative() ? dir / line : fs::path(line);
+    if (!input_exists(p)) throw InputError(file + ": line " + std::to_string(n) + ": file not found: " + p.string());
+    if (input_is_directory(p)) throw InputError(file + ": line " + std::to_string(n) + ": " + p.string() + " is a folder, not a world file");
+    if (out.size() >= kMaxWorldList) throw InputError(file + ": more than " + std::to_string(kMaxWorldList) + " worlds");
+    out.push_back(line);
+  }
+  if (out.empty()) throw InputError(file + ": the world list names no world");
+  return out;
+}
+
+std::vector<std::string> folder_worlds(const std::string& dir) {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& f : fs::directory_iterator(dir, ec))
+    if (f.path().extension() == ".yaml") names.push_back(f.path().filename().string());
+  if (ec) throw InputError(dir + ": " + ec.message());
+  if (names.empty()) throw InputError("the folder " + dir + " has no .yaml world files");
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+std::vector<std::string> expand_world_arg(const std::string& path) {
+  std::vector<std::string> out;
+  if (input_is_directory(path)) {
+    for (const auto& n : folder_worlds(path)) out.push_back((fs::path(path) / n).string());
+  } else if (fs::path(path).extension() == ".txt") {
+    const fs::path dir = fs::path(path).parent_path();
+    for (const auto& e : read_world_list(path)) out.push_back(fs::path(e).is_relative() ? (dir / e).string() : e);
+  } else {
+    out.push_back(path);
+  }
+  return out;
 }
 
 }  // namespace rlnav

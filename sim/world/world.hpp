@@ -46,6 +46,18 @@ inline constexpr long long kMaxEpisodeSteps = 1'000'000;
 
 std::shared_ptr<const World> load_world(const std::string& file);
 
+// The most entries a world list may hold.
+inline constexpr std::size_t kMaxWorldList = 10000;
+// A world list (docs/formats.md#world-lists): a .txt file naming one world file per line, relative
+// to the list's folder; blank lines and lines starting with '#' are skipped. The entries as
+// written, in order; InputError naming the list and line for an entry that does not exist.
+std::vector<std::string> read_world_list(const std::string& file);
+// The .yaml worlds of a folder, by name; InputError naming the folder when it has none.
+std::vector<std::string> folder_worlds(const std::string& dir);
+// A world argument expanded: a folder to its worlds, a .txt list to its entries (resolved), a file
+// to itself.
+std::vector<std::string> expand_world_arg(const std::string& path);
+
 // Cells of the 8-connected straight line from a to b, both included (Bresenham).
 std::vector<CellXY> line_cells(CellXY a, CellXY b);
 

@@ -1,5 +1,5 @@
 # One libFuzzer target per parser (README in this folder); built with -DRLNAV_FUZZ=ON and clang.
-foreach(t ascii_map ros_map world config urdf mesh mesh_scene recording checkpoint sweep_spec manifest xacro)
+foreach(t ascii_map ros_map world config urdf mesh mesh_scene recording checkpoint sweep_spec manifest xacro npy sdf)
   add_executable(fuzz_${t} fuzz_${t}.cpp)
   target_link_libraries(fuzz_${t} PRIVATE rlnav::run)
   target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)

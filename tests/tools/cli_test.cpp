@@ -289,6 +289,64 @@ TEST(Cli, WorldsGenerateWritesCheckedWorldsAndTheirDifficulty) {
   EXPECT_NE(k.out.find("corridor\n  folds"), std::string::npos) << k.out;
 }
 
+// rlnav import barn: 300 checked worlds in BARN's frame, worlds.csv and the splits; a second import
+// is the same bytes; a malformed file is exit 2 naming it and the byte. Skips without the testdata.
+TEST(Cli, ImportBarnWritesEveryWorldItsDifficultyAndTheSplits) {
+  const std::string barn = rlnav::test::testdata_dir() + "/barn";
+  if (!std::filesystem::exists(barn + "/worlds")) GTEST_SKIP() << "shared testdata absent: " << barn;
+  const auto d = rlnav::test::temp_dir();
+  const std::string out = (d / "b").string();
+  // Three imports of 300 worlds take minutes under ASan: there only the errors (the readers are
+  // unit-tested and fuzzed under it).
+  if (!rlnav::test::under_sanitizer()) {
+    const auto r = rlnav("import barn " + barn + " --out " + out);
+    ASSERT_EQ(r.status, 0) << r.out;
+    EXPECT_NE(r.out.find("300 BARN worlds (arena layout)"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("307 cells the BARN writer left out filled in 166 worlds; BARN's path 11.42 m on average"),
+              std::string::npos) << r.out;
+    for (int i : {0, 299}) {
+      const auto c = rlnav("check " + out + "/world_" + std::to_string(i) + ".yaml");
+      EXPECT_EQ(c.status, 0) << c.out;
+      EXPECT_NE(c.out.find("size 50x100 cells, resolution 0.15 m, origin (-6, 0) m"), std::string::npos) << c.out;
+      EXPECT_NE(c.out.find("start (25, 20) yaw 1.5708, goal (25, 86)"), std::string::npos) << c.out;
+    }
+    const std::string csv = slurp(out + "/worlds.csv");
+    EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 301);
+    EXPECT_NE(csv.find("\nworld_0.yaml,barn,0,50,100,0.15,25,20,25,86,"), std::string::npos) << csv.substr(0, 400);
+    const std::string ch = slurp(out + "/splits/challenge_50.txt");
+    EXPECT_EQ(ch.rfind("../world_0.yaml\n../world_6.yaml\n", 0), 0u) << ch;
+    EXPECT_EQ(std::count(ch.begin(), ch.end(), '\n'), 50);
+    const std::string tr = slurp(out + "/splits/ros_jackal_train_250.txt");
+    EXPECT_EQ(std::count(tr.begin(), tr.end(), '\n'), 250);
+    EXPECT_EQ(slurp(out + "/splits/ros_jackal_test_50.txt").rfind("../world_250.yaml\n../world_292.yaml\n", 0), 0u);
+    const std::string w7 = slurp(out + "/world_7.yaml"), m7 = slurp(out + "/maps/world_7.pgm");
+    const auto f = rlnav("import barn " + barn + " --out " + out + " --layout field");
+    ASSERT_EQ(f.status, 0) << f.out;
+    EXPECT_NE(slurp(out + "/world_7.yaml"), w7);
+    ASSERT_EQ(rlnav("import barn " + barn + " --out " + out).status, 0);
+    EXPECT_EQ(slurp(out + "/world_7.yaml"), w7);
+    EXPECT_EQ(slurp(out + "/maps/world_7.pgm"), m7);
+  }
+  // BARN with one path file cut short (the rest linked, never copied into the tree).
+  const auto bad = d / "barn_bad";
+  std::filesystem::create_directories(bad / "path_files");
+  std::filesystem::create_directory_symlink(barn + "/worlds", bad / "worlds");
+  for (int i = 0; i < 300; ++i) {
+    const std::string n = "path_" + std::to_string(i) + ".npy";
+    if (i == 12) rlnav::test::write(bad / "path_files" / n, slurp(barn + "/path_files/" + n).substr(0, 100));
+    else std::filesystem::create_symlink(barn + "/path_files/" + n, bad / "path_files" / n);
+  }
+  const auto e = rlnav("import barn " + bad.string() + " --out " + (d / "o").string());
+  EXPECT_EQ(e.status, 2) << e.out;
+  EXPECT_NE(e.out.find("path_12.npy: byte 100: the shape needs"), std::string::npos) << e.out;
+  const auto none = rlnav("import barn " + d.string() + " --out " + (d / "o").string());
+  EXPECT_EQ(none.status, 2);
+  EXPECT_NE(none.out.find("not a BARN folder"), std::string::npos) << none.out;
+  EXPECT_EQ(rlnav("import barn " + barn + " --out " + (d / "o").string() + " --layout ring").status, 2);
+  EXPECT_NE(rlnav("import barn " + barn + " --out " + (d / "o").string() + " --time-factor 0.5").out.find("--time-factor '0.5'"),
+            std::string::npos);
+}
+
 TEST(Cli, CheckAndRunRefuseAWorldNoEpisodeCanSolve) {
   const auto d = rlnav::test::temp_dir();
   const std::string w = rlnav::test::write(d / "w.yaml", "map: " + src + "/worlds/paper30.txt\ncell_size: 0.25\n"

@@ -4,12 +4,14 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
+#include <thread>
 #include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
@@ -29,6 +31,7 @@
 #endif
 #include "sim/env/feasibility.hpp"
 #include "sim/env/robot_env.hpp"
+#include "sim/gen/barn.hpp"
 #include "sim/gen/difficulty.hpp"
 #include "sim/gen/generate.hpp"
 #include "sim/fusion/pipeline.hpp"
@@ -37,6 +40,8 @@
 #include "sim/plan/astar.hpp"
 #include "sim/robot/footprint.hpp"
 #include "sim/robot/robot_model.hpp"
+#include "sim/world/npy.hpp"
+#include "sim/world/sdf.hpp"
 #include "sim/world/world.hpp"
 #include "sim/world/yaml_reader.hpp"
 
@@ -654,6 +659,20 @@ static const char* kWorldsCsvHeader =
     "file,kind,seed,width,height,cell_m,start_x,start_y,goal_x,goal_y,route_m,spl_reference_m,moving,time_limit_s,"
     "closest_wall_m,visibility_m,dispersion,characteristic_dimension_m,tortuosity,attempts,params";
 
+// One world's row: `d` its difficulty, `spl_reference_m` the shortest way to its goal disk.
+static std::string worlds_csv_row(const std::string& file, const std::string& kind, std::uint64_t seed, const GridMap& m,
+                                  double route_m, double spl_reference_m, std::size_t moving, double time_limit_s,
+                                  const Difficulty& d, int attempts, const std::string& params) {
+  std::ostringstream row;
+  row << file << "," << kind << "," << seed << "," << m.width << "," << m.height << "," << csv_number(m.resolution) << ","
+      << m.start->x << "," << m.start->y << "," << m.goal->x << "," << m.goal->y << "," << csv_number(route_m, "%.4f") << ","
+      << csv_number(spl_reference_m, "%.4f") << "," << moving << "," << csv_number(time_limit_s) << ","
+      << csv_number(d.closest_wall_m, "%.4f") << "," << csv_number(d.visibility_m, "%.4f") << "," << csv_number(d.dispersion, "%.4f")
+      << "," << csv_number(d.characteristic_dimension_m, "%.4f") << "," << csv_number(d.tortuosity, "%.4f") << "," << attempts
+      << "," << params;
+  return row.str();
+}
+
 int worlds_kinds() {
   for (const std::string& k : generator_kinds()) {
     std::printf("%s\n", k.c_str());
@@ -727,19 +746,12 @@ int worlds_generate(const WorldsGenerateArgs& a) {
     const Feasibility fe = physics_feasibility(*w, robot, limits);
     RLNAV_CHECK(fe.impossible.empty());
     const Difficulty d = difficulty(g.map, g.route);  // the route runs from the start cell to the goal cell
-    const GridMap& m = g.map;
     std::string params;
     for (const auto& [k, v] : g.params) params += (params.empty() ? "" : " ") + k + "=" + csv_number(v);
-    std::ostringstream row;
-    row << stem << ".yaml," << r.kind << "," << s << "," << r.width << "," << r.height << "," << csv_number(r.cell_m) << ","
-        << m.start->x << "," << m.start->y << "," << m.goal->x << "," << m.goal->y << "," << csv_number(g.route_m, "%.4f") << ","
-        << csv_number(to_goal_disk_m(d.shortest_path_m, w->goal_radius), "%.4f") << "," << g.moving.size() << "," << csv_number(g.time_limit_s)
-        << "," << csv_number(d.closest_wall_m, "%.4f") << "," << csv_number(d.visibility_m, "%.4f") << ","
-        << csv_number(d.dispersion, "%.4f") << "," << csv_number(d.characteristic_dimension_m, "%.4f") << ","
-        << csv_number(d.tortuosity, "%.4f") << "," << g.attempts << "," << params;
     const std::string file = stem + ".yaml,";
     rows.erase(std::remove_if(rows.begin(), rows.end(), [&](const std::string& x) { return x.rfind(file, 0) == 0; }), rows.end());
-    rows.push_back(row.str());
+    rows.push_back(worlds_csv_row(stem + ".yaml", r.kind, s, g.map, g.route_m, to_goal_disk_m(d.shortest_path_m, w->goal_radius),
+                                  g.moving.size(), g.time_limit_s, d, g.attempts, params));
     std::printf("%s: route %.2f m, %zu moving, time limit %g s, tortuosity %.2f, closest wall %.2f m\n",
                 (out / (stem + ".yaml")).string().c_str(), g.route_m, g.moving.size(), g.time_limit_s, d.tortuosity,
                 d.closest_wall_m);
@@ -748,6 +760,102 @@ int worlds_generate(const WorldsGenerateArgs& a) {
   for (const auto& row : rows) text += row + "\n";
   write_file_atomic(csv, text);
   std::printf("%s: %zu worlds\n", csv.string().c_str(), rows.size());
+  return 0;
+}
+
+int import_barn(const ImportBarnArgs& a) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const fs::path src(a.src);
+  if (!input_is_directory(src / "worlds") || !input_is_directory(src / "path_files"))
+    throw InputError(a.src + ": not a BARN folder (it needs worlds/world_N.world and path_files/path_N.npy)");
+  const BarnLayout layout = a.layout == "field" ? BarnLayout::Field : BarnLayout::Arena;
+  double time_factor = 0;
+  std::string why;
+  if (!parse_double(a.time_factor, time_factor, why) || !(time_factor >= 1.2 && time_factor <= 20))
+    throw InputError("--time-factor '" + a.time_factor + "': must be a number in [1.2, 20] (the time limit over the route's time at top speed)");
+  const std::string robot_file = a.robot.empty() ? data_file("robots/turtlebot3_burger/turtlebot3_burger.urdf") : a.robot;
+  const RobotModel robot = load_robot(robot_file);
+  const DiffDriveLimits limits = options_for_robot(robot).limits;
+  const double inflate_m = footprint_radius(robot) + kPlanClearanceM;
+
+  const fs::path out(a.out);
+  fs::create_directories(out / "maps");
+  fs::create_directories(out / "splits");
+  const fs::path abs_out = fs::absolute(out).lexically_normal();
+  const std::string robot_ref = fs::absolute(robot_file).lexically_normal().lexically_relative(abs_out).string();
+  // Worlds are independent: imported on every core, their rows and errors taken in index order.
+  struct Done {
+    std::string row, error;
+    int filled = 0;
+    double path_m = 0;
+  };
+  std::vector<Done> done(kBarnWorlds);
+  auto one = [&](int i) {
+    const std::string n = std::to_string(i);
+    const std::string sdf_file = (src / "worlds" / ("world_" + n + ".world")).string();
+    const std::string npy_file = (src / "path_files" / ("path_" + n + ".npy")).string();
+    const BarnWorld b = barn_world(load_sdf_world(sdf_file), sdf_file, load_npy(npy_file), npy_file, layout, inflate_m,
+                                   limits.v_max, time_factor);
+    const std::string stem = "world_" + n;
+    write_file_atomic(out / "maps" / (stem + ".pgm"), pgm_image(b.map));
+    write_file_atomic(out / "maps" / (stem + ".yaml"), map_server_yaml(b.map, stem + ".pgm"));
+    write_file_atomic(out / (stem + ".yaml"), barn_world_yaml(b, i, layout, "maps/" + stem + ".yaml", robot_ref));
+    // The world as every command reads it, and solvable for the robot.
+    const auto w = load_world((out / (stem + ".yaml")).string());
+    RLNAV_CHECK(w->map.cells == b.map.cells && w->start == *b.map.start && w->goal == *b.map.goal);
+    const Feasibility fe = physics_feasibility(*w, robot, limits);
+    if (!fe.impossible.empty()) throw InputError(sdf_file + ": " + fe.impossible.front());
+    // BARN's metrics on its field along its path; the SPL reference on the world itself.
+    const Difficulty field = difficulty(b.field, b.field_path);
+    const Difficulty own = difficulty(b.map, b.route);
+    Done& d = done[static_cast<std::size_t>(i)];
+    d.filled = b.filled;
+    d.path_m = b.barn_path_m;
+    d.row = worlds_csv_row(stem + ".yaml", "barn", static_cast<std::uint64_t>(i), b.map, b.route_m,
+                           to_goal_disk_m(own.shortest_path_m, w->goal_radius), 0, b.time_limit_s, field, 0,
+                           "layout=" + a.layout + " barn_path_m=" + csv_number(b.barn_path_m, "%.4f") +
+                               " filled=" + std::to_string(b.filled));
+  };
+  std::atomic<int> next{0};
+  auto worker = [&] {
+    for (int i; (i = next++) < kBarnWorlds;) {
+      try {
+        one(i);
+      } catch (const std::exception& e) {
+        done[static_cast<std::size_t>(i)].error = e.what();
+        next = kBarnWorlds;  // the first error by index is reported; the rest need not run
+      }
+    }
+  };
+  {
+    std::vector<std::jthread> pool;
+    for (unsigned k = 1; k < std::max(1u, std::thread::hardware_concurrency()); ++k) pool.emplace_back(worker);
+    worker();
+  }
+  std::string csv = std::string(kWorldsCsvHeader) + "\n";
+  int filled_worlds = 0, filled_cells = 0;
+  double path_sum = 0;
+  for (const Done& d : done) {
+    if (!d.error.empty()) throw InputError(d.error);
+    filled_worlds += d.filled > 0;
+    filled_cells += d.filled;
+    path_sum += d.path_m;
+    csv += d.row + "\n";
+  }
+  write_file_atomic(out / "worlds.csv", csv);
+  const std::pair<const char*, std::vector<int>> splits[] = {{"challenge_50", barn_challenge_50()},
+                                                             {"ros_jackal_test_50", barn_ros_jackal_test_50()},
+                                                             {"ros_jackal_train_250", barn_ros_jackal_train_250()}};
+  for (const auto& [name, ids] : splits) {
+    std::string text;
+    for (int i : ids) text += "../world_" + std::to_string(i) + ".yaml\n";
+    write_file_atomic(out / "splits" / (std::string(name) + ".txt"), text);
+  }
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("%s: %d BARN worlds (%s layout) for %s in %.1f s; %d cells the BARN writer left out filled in %d worlds; "
+              "BARN's path %.2f m on average\n%s: challenge_50, ros_jackal_test_50, ros_jackal_train_250\n",
+              out.string().c_str(), kBarnWorlds, a.layout.c_str(), robot_file.c_str(), secs, filled_cells, filled_worlds,
+              path_sum / kBarnWorlds, (out / "splits").string().c_str());
   return 0;
 }
 

@@ -62,7 +62,12 @@ struct WorldsGenerateArgs {
   std::vector<std::string> params;
 };
 int worlds_generate(const WorldsGenerateArgs& a);
-int worlds_kinds();  // every generator's parameters, ranges and defaults
+int worlds_kinds();
+// rlnav import barn SRC --out DIR: BARN's 300 worlds as rlnav worlds, their difficulty and splits.
+struct ImportBarnArgs {
+  std::string src, out, layout = "arena", robot, time_factor = "3";
+};
+int import_barn(const ImportBarnArgs& a);  // every generator's parameters, ranges and defaults
 // rlnav plot RUN... --out FILE.png
 int plot(const std::vector<std::string>& runs, const std::string& out);
 int sweep_status(const SweepArgs& a);

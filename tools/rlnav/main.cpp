@@ -91,7 +91,7 @@ int main(int argc, char** argv) {
   cli::EvalArgs ea;
   auto* evl = app.add_subcommand("eval", "Greedy episodes of a run's checkpoint on a fixed seeded test set");
   evl->add_option("checkpoint", ea.checkpoint, "RUN_DIR/checkpoint.bin (read with the run folder's config)")->required();
-  evl->add_option("--world", ea.worlds, "Evaluate on these worlds instead of the run's (repeatable)");
+  evl->add_option("--world", ea.worlds, "Evaluate on these worlds instead of the run's: files, folders or .txt world lists (repeatable)");
   evl->add_option("--episodes", ea.episodes, "Test episodes (default 100)")->check(CLI::Range(1, 1000000));
   evl->add_option("--seed", ea.seed, "Test-set seed (default 0; 0..2^64-1)");
   evl->add_flag("--random-pairs", ea.random_pairs, "Random start/goal pairs (physics tier)");
@@ -144,6 +144,17 @@ int main(int argc, char** argv) {
   wgen->add_option("--cell", wg.cell, "Metres per cell (default 0.25)");
   wgen->add_option("--robot", wg.robot, "URDF the worlds must admit and name (default: the TurtleBot3 Burger)");
   auto* wkinds = wld->add_subcommand("kinds", "Every generator's parameters with their ranges and defaults");
+
+  cli::ImportBarnArgs ib;
+  auto* imp = app.add_subcommand("import", "Benchmarks' worlds as rlnav worlds (docs/worlds.md#barn)");
+  imp->require_subcommand(1);
+  auto* ibarn = imp->add_subcommand("barn", "BARN's 300 worlds (SDF cylinders and .npy paths) with their difficulty and splits");
+  ibarn->add_option("src", ib.src, "BARN's folder: worlds/world_N.world and path_files/path_N.npy")->required();
+  ibarn->add_option("--out", ib.out, "Folder for world_N.yaml, maps/, splits/ and worlds.csv")->required();
+  ibarn->add_option("--layout", ib.layout, "arena (BARN's task: the whole arena, its start and goal) or field (the 30 x 30 field, the path's ends)")
+      ->check(CLI::IsMember({"arena", "field"}));
+  ibarn->add_option("--robot", ib.robot, "URDF the worlds must admit and name (default: the TurtleBot3 Burger)");
+  ibarn->add_option("--time-factor", ib.time_factor, "Time limit over the route's time at the robot's top speed (default 3)");
 
   cli::SweepArgs sw;
   auto* swp = app.add_subcommand("sweep", "Run a parameter sweep (grid, variants, random search, seeds) of run configs");
@@ -202,6 +213,7 @@ int main(int argc, char** argv) {
     else if (*plt) status = cli::plot(plot_runs, plot_out);
     else if (*wgen) status = cli::worlds_generate(wg);
     else if (*wkinds) status = cli::worlds_kinds();
+    else if (*ibarn) status = cli::import_barn(ib);
   } catch (const InputError& e) {
     std::fprintf(stderr, "rlnav: error: %s\n", e.what());
     return 2;

@@ -114,6 +114,30 @@ TEST(RunConfig, AWorldsFolderIsItsWorldsInNameOrder) {
   EXPECT_NE(e.find("the folder " + (d / "empty").string() + " has no .yaml world files"), std::string::npos) << e;
 }
 
+// A world list (a BARN split, say) in env.worlds is its entries, relative to the list, in its
+// order; a missing entry names the list and line.
+TEST(RunConfig, AWorldListIsItsEntriesInItsOrder) {
+  const auto d = test::temp_dir();
+  const std::string map = read_text_file(test::source_dir() + "/worlds/paper30.txt");
+  for (const char* n : {"w1", "w2"}) {
+    test::write(d / "set" / (std::string(n) + ".txt"), map);
+    test::write(d / "set" / (std::string(n) + ".yaml"),
+                std::string("map: ") + n + ".txt\ncell_size: 0.25\nstart: {cell: [2, 2]}\ngoal: {cell: [26, 2]}\n");
+  }
+  test::write(d / "set" / "splits" / "s.txt", "# a split\n../w2.yaml\n\n  ../w1.yaml  \n");
+  const auto c = load_run_config(paper("physics_improved_ddpg.yaml"), {"env.worlds=[" + (d / "set/splits/s.txt").string() + "]"});
+  ASSERT_EQ(c.worlds.size(), 2u);
+  EXPECT_EQ(c.worlds[0], (d / "set" / "w2.yaml").string());
+  EXPECT_EQ(c.worlds[1], (d / "set" / "w1.yaml").string());
+  test::write(d / "set" / "splits" / "bad.txt", "../w1.yaml\n../w3.yaml\n");
+  const std::string e = error_of(paper("physics_improved_ddpg.yaml"), {"env.worlds=[" + (d / "set/splits/bad.txt").string() + "]"});
+  EXPECT_NE(e.find((d / "set/splits/bad.txt").string() + ": line 2: file not found: "), std::string::npos) << e;
+  test::write(d / "set" / "splits" / "empty.txt", "# nothing\n");
+  EXPECT_NE(error_of(paper("physics_improved_ddpg.yaml"), {"env.worlds=[" + (d / "set/splits/empty.txt").string() + "]"})
+                .find("the world list names no world"),
+            std::string::npos);
+}
+
 // A changed agent.type is named as the mistake (it was "unknown key 'agent.hidden'"), and an
 // unknown key gets the known key it is closest to.
 TEST(RunConfig, AChangedAgentTypeAndTyposAreNamedForWhatTheyAre) {

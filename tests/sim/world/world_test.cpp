@@ -165,4 +165,30 @@ TEST(LineCells, EightConnectedAndInclusive) {
   }
 }
 
+// A folder is its .yaml worlds by name; a .txt list its entries relative to the list, in its
+// order, comments and blank lines skipped; anything else itself.
+TEST(WorldList, FoldersAndListsExpand) {
+  const auto d = test::temp_dir();
+  test::write(d / "f" / "b.yaml", "x");
+  test::write(d / "f" / "a.yaml", "x");
+  test::write(d / "f" / "a.txt", "x");
+  test::write(d / "f" / "l" / "s.txt", "# split\r\n../b.yaml\r\n\n\t../a.yaml\n" + (d / "f" / "a.yaml").string() + "\n");
+  const std::string f = (d / "f").string();
+  EXPECT_EQ(expand_world_arg(f), (std::vector<std::string>{f + "/a.yaml", f + "/b.yaml"}));
+  EXPECT_EQ(expand_world_arg(f + "/l/s.txt"),
+            (std::vector<std::string>{f + "/l/../b.yaml", f + "/l/../a.yaml", f + "/a.yaml"}));
+  EXPECT_EQ(read_world_list(f + "/l/s.txt"), (std::vector<std::string>{"../b.yaml", "../a.yaml", f + "/a.yaml"}));
+  EXPECT_EQ(expand_world_arg(f + "/a.yaml"), (std::vector<std::string>{f + "/a.yaml"}));
+  test::write(d / "f" / "l" / "bad.txt", "../a.yaml\n../l\n");
+  try {
+    read_world_list(f + "/l/bad.txt");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.txt: line 2: " + f + "/l/../l is a folder, not a world file"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(folder_worlds(f + "/l"), InputError);
+}
+
 }  // namespace rlnav
+
