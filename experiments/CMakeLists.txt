@@ -11,7 +11,7 @@ add_custom_target(rlnav_git_revision
   COMMENT "git revision")
 
 add_library(rlnav_run STATIC
-  run/config.cpp run/results.cpp run/metrics.cpp run/run_dir.cpp run/episode.cpp run/make.cpp run/loop_state.cpp
+  run/config.cpp run/results.cpp run/metrics.cpp run/run_dir.cpp run/episode.cpp run/make.cpp run/planner.cpp run/loop_state.cpp
   run/trainer.cpp run/checkpoint.cpp run/progress.cpp run/stats.cpp run/recording.cpp run/soak.cpp run/report_json.cpp)
 add_library(rlnav::run ALIAS rlnav_run)
 add_dependencies(rlnav_run rlnav_git_revision)

@@ -151,6 +151,13 @@ LoadedRun load_checkpoint(const std::string& checkpoint, const std::vector<std::
 
 CheckpointEval evaluate_checkpoint(const std::string& checkpoint, const std::vector<std::string>& worlds, int episodes,
                                    std::uint64_t seed, bool random_pairs, const std::string& record_dir, int record) {
+  return evaluate_runs([&](const std::vector<std::string>& ws) { return load_checkpoint(checkpoint, ws, random_pairs); }, worlds,
+                       episodes, seed, record_dir, record);
+}
+
+CheckpointEval evaluate_runs(const std::function<LoadedRun(const std::vector<std::string>&)>& load,
+                             const std::vector<std::string>& worlds, int episodes, std::uint64_t seed,
+                             const std::string& record_dir, int record) {
   const auto t0 = std::chrono::steady_clock::now();
   CheckpointEval out;
   std::vector<std::string> ws;
@@ -167,7 +174,7 @@ CheckpointEval evaluate_checkpoint(const std::string& checkpoint, const std::vec
   std::sort(ws.begin(), ws.end());
   ws.erase(std::unique(ws.begin(), ws.end()), ws.end());
   if (ws.size() <= 1) {
-    LoadedRun r = load_checkpoint(checkpoint, ws, random_pairs);
+    LoadedRun r = load(ws);
     out.pooled = evaluate(*r.env, *r.learner, episodes, seed, r.cfg, record_dir, record);
     if (!ws.empty()) out.worlds.emplace_back(ws.front(), out.pooled);
     out.cfg = std::move(r.cfg);
@@ -176,7 +183,7 @@ CheckpointEval evaluate_checkpoint(const std::string& checkpoint, const std::vec
   } else {
     std::vector<EvalSummary> parts;
     for (std::size_t k = 0; k < ws.size(); ++k) {
-      LoadedRun r = load_checkpoint(checkpoint, {ws[k]}, random_pairs);
+      LoadedRun r = load({ws[k]});
       const std::string rec =
           record_dir.empty() ? "" : (fs::path(record_dir) / (std::to_string(k) + "_" + fs::path(ws[k]).stem().string())).string();
       parts.push_back(evaluate(*r.env, *r.learner, episodes, seed, r.cfg, rec, record));

@@ -1,6 +1,7 @@
 #pragma once
 // What a run config makes: its env, its learner, its recorder, and a run's checkpoint loaded
 // back with its folder's config (docs/run-folders.md#checkpoints).
+#include <functional>
 #include <memory>
 #include <string>
 #include <utility>
@@ -56,6 +57,11 @@ struct CheckpointEval {
 };
 CheckpointEval evaluate_checkpoint(const std::string& checkpoint, const std::vector<std::string>& worlds, int episodes,
                                    std::uint64_t seed, bool random_pairs, const std::string& record_dir = {}, int record = 0);
+// The same for any policy: `load` builds the env and learner for a list of worlds (empty: the
+// config's own).
+CheckpointEval evaluate_runs(const std::function<LoadedRun(const std::vector<std::string>&)>& load,
+                             const std::vector<std::string>& worlds, int episodes, std::uint64_t seed,
+                             const std::string& record_dir = {}, int record = 0);
 
 // One greedy episode of a run's checkpoint (its folder's config.resolved.yaml rebuilds the
 // learner), recorded; on `world_file` instead of the run's world when not empty.

@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "core/error.hpp"
+#include "sim/control/pure_pursuit.hpp"
 #include "sim/plan/any_angle.hpp"
 #include "sim/plan/astar.hpp"
 #include "sim/robot/footprint.hpp"
@@ -14,10 +15,6 @@
 namespace rlnav {
 
 namespace {
-
-constexpr double kPi = std::numbers::pi;
-
-double wrap(double a) { return std::remainder(a, 2 * kPi); }
 
 // A point given in the robot frame, in the world frame of the robot's pose p.
 void robot_to_world(const PlanarPose& p, double rx, double ry, double& wx, double& wy) {
@@ -374,32 +371,8 @@ TimeStep RobotEnv::observe() {
 
 bool RobotEnv::expert_action(EnvAction& out) {
   if (done_ || route_.empty()) return false;
-  const PlanarPose p = sim().pose();
-  // The nearest route point ahead (the route never folds back within a few points).
-  std::size_t best = route_i_;
-  double bd = 1e300;
-  for (std::size_t i = route_i_; i < std::min(route_.size(), route_i_ + 12); ++i) {
-    const double d = std::hypot(route_[i].x - p.x, route_[i].y - p.y);
-    if (d < bd) bd = d, best = i;
-  }
-  route_i_ = best;
-  constexpr double kAhead = 0.35;  // m: about two Burger lengths, smooth at 0.2 m/s
-  PlanarPose t = route_.back();
-  for (std::size_t i = route_i_; i < route_.size(); ++i)
-    if (std::hypot(route_[i].x - p.x, route_[i].y - p.y) >= kAhead) {
-      t = route_[i];
-      break;
-    }
-  const double alpha = wrap(std::atan2(t.y - p.y, t.x - p.x) - p.yaw);
-  const double L = std::max(0.05, std::hypot(t.x - p.x, t.y - p.y));
-  const DiffDriveLimits& lim = limits();
   double v = 0, omega = 0;
-  if (std::abs(alpha) > 0.7) {
-    omega = std::clamp(3.0 * alpha, -lim.omega_max, lim.omega_max);  // turn in place towards the route
-  } else {
-    v = lim.v_max * std::cos(alpha);
-    omega = 2 * v * std::sin(alpha) / L;  // pure pursuit: curvature 2 sin(alpha) / L
-  }
+  pure_pursuit(sim().pose(), route_, route_i_, limits(), PursuitConfig{}, v, omega);  // on ground truth: a teacher
   out.index = -1;
   out.value = action_of(v, omega);
   return true;

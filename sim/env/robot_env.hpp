@@ -92,6 +92,7 @@ class RobotEnv final : public Env {
   PlanarPose goal() const { return {goal_x_, goal_y_, 0}; }
   const std::vector<PlanarPose>& route() const { return route_; }  // metres, start to goal
   RewardTerms last_reward() const { return terms_; }
+  int steps() const { return steps_; }  // control steps of this episode so far
   // Command for an action, before the drive's limits.
   void command_of(const std::vector<float>& a, double& v, double& omega) const;
   std::vector<float> action_of(double v, double omega) const;  // the inverse, clipped to the box

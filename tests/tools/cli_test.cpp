@@ -457,6 +457,39 @@ TEST(Cli, EvalAGridAndAPhysicsCheckpoint) {
   EXPECT_NE(m.out.find("observation size"), std::string::npos) << m.out;
 }
 
+// rlnav eval --planner: the keys of a checkpoint's evaluation, the same numbers twice, a world
+// list expanded, recordings in ./eval_recordings/NAME; a planner and a checkpoint at once, an
+// unknown planner and --config without one are exit 2.
+TEST(Cli, EvalAPlannerAsACheckpointIsEvaluated) {
+  const auto d = rlnav::test::temp_dir();
+  rlnav::test::InFolder here(d);
+  rlnav::test::write(d / "two.txt", src + "/worlds/paper30.yaml\n" + src + "/worlds/heldout_rooms.yaml\n");
+  const auto r = rlnav("eval --planner pure_pursuit --world " + (d / "two.txt").string() + " --episodes 2 --json --record 1");
+  ASSERT_EQ(r.status, 0) << r.out;
+  auto j = nlohmann::json::parse(r.out);
+  for (const char* k : {"episodes", "success_rate", "success_ci95", "wall_rate", "obstacle_rate", "time_limit_rate",
+                        "diverged_rate", "spl", "mean_path_m", "mean_time_to_goal_s", "steps", "tier", "worlds", "policy",
+                        "policy_episode", "per_world", "checkpoint", "random_pairs", "seed"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_EQ(j["checkpoint"], "planner pure_pursuit");
+  EXPECT_EQ(j["tier"], "physics");
+  EXPECT_EQ(j["per_world"].size(), 2u);
+  EXPECT_EQ(j["episodes"], 4);
+  EXPECT_TRUE(std::filesystem::exists(d / "eval_recordings" / "pure_pursuit" / "0_heldout_rooms" / "test_000000.json"));
+  auto again = nlohmann::json::parse(rlnav("eval --planner pure_pursuit --world " + (d / "two.txt").string() + " --episodes 2 --json").out);
+  j.erase("wall_time_s");
+  again.erase("wall_time_s");
+  EXPECT_EQ(j, again);
+  const auto ck = rlnav("eval " + (d / "x.bin").string() + " --planner dwa");
+  EXPECT_EQ(ck.status, 2);
+  EXPECT_NE(ck.out.find("give a checkpoint or --planner, not both"), std::string::npos) << ck.out;
+  const auto un = rlnav("eval --planner dwb");
+  EXPECT_EQ(un.status, 2);
+  EXPECT_NE(un.out.find("--planner 'dwb': no such planner (dwa or pure_pursuit; did you mean 'dwa'?)"), std::string::npos) << un.out;
+  EXPECT_EQ(rlnav("eval " + (d / "x.bin").string() + " --config c.yaml").status, 2);
+  EXPECT_EQ(rlnav("eval").status, 2);
+}
+
 bool have_ffmpeg() { return std::system("command -v ffmpeg > /dev/null 2>&1 && command -v ffprobe > /dev/null 2>&1") == 0; }
 
 TEST(Cli, RenderADriveToMp4AndFrames) {

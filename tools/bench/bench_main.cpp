@@ -11,10 +11,12 @@
 #include "agent/tabular.hpp"
 #include "experiments/run/checkpoint.hpp"
 #include "experiments/run/config.hpp"
+#include "experiments/run/planner.hpp"
 #include "experiments/run/run.hpp"
 #include "sim/env/grid_env.hpp"
 #include "sim/fusion/pipeline.hpp"
 #include "sim/physics/physics_sim.hpp"
+#include "sim/robot/footprint.hpp"
 #include "sim/gen/generate.hpp"
 #include "sim/plan/any_angle.hpp"
 #include "sim/plan/astar.hpp"
@@ -336,6 +338,31 @@ void BM_GenerateWorld(benchmark::State& st) {
   st.counters["attempts"] = static_cast<double>(attempts) / static_cast<double>(seed);
 }
 BENCHMARK(BM_GenerateWorld)->DenseRange(0, 4)->Unit(benchmark::kMicrosecond);
+
+// One DWA command (sim/control/dwa.hpp) on paper30's scan: the window's 7 x 21 arcs rolled out
+// 1.7 s against the lidar's returns within 2 m, as `rlnav eval --planner dwa` runs it every step.
+// Arg: where the robot stands (0: the start, open; 1: beside the barrier, many returns near).
+void BM_DwaCommand(benchmark::State& st) {
+  PhysicsAgent p;
+  auto& robot = dynamic_cast<RobotEnv&>(static_cast<CheckedEnv&>(*p.env).inner());
+  robot.place(st.range(0) == 0 ? PlanarPose{0.625, 0.625, 0} : PlanarPose{3.0, 2.0, 0});
+  std::vector<Eigen::Vector2d> pts;
+  exp::scan_points(robot, pts);
+  FootprintBox box;
+  footprint_box(*robot.scenario().robot, box.x_min, box.x_max, box.y_min, box.y_max);
+  Dwa dwa({}, robot.limits(), box, 0.1);
+  std::vector<PlanarPose> route;
+  for (int i = 0; i <= 40; ++i) route.push_back({robot.sim().pose().x + 0.1 * i, robot.sim().pose().y + 0.05 * i, 0});
+  int found = 0, n = 0;
+  for (auto _ : st) {
+    dwa.reset();
+    found += dwa.command(robot.perception().ekf().pose(), pts, route).found;
+    ++n;
+  }
+  st.counters["returns"] = static_cast<double>(pts.size());
+  st.counters["found"] = static_cast<double>(found) / n;
+}
+BENCHMARK(BM_DwaCommand)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 // BM_EnvStep plus what training adds: exploration noise, storing the transition and one DDPG
 // update (prioritized replay) at the shipped config's sizes, past the warm-up.

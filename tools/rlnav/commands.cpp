@@ -18,6 +18,7 @@
 #include "core/fs.hpp"
 #include "core/text.hpp"
 #include "experiments/run/config.hpp"
+#include "experiments/run/planner.hpp"
 #include "experiments/run/report_json.hpp"
 #include "experiments/run/run.hpp"
 #include "experiments/run/soak.hpp"
@@ -464,11 +465,21 @@ int soak(const SoakArgs& a) {
 }
 
 int eval(const EvalArgs& a) {
-  const std::string rec_dir = a.record > 0 ? exp::RunDir(fs::path(a.checkpoint).parent_path()).eval_recordings().string() : "";
+  const bool planner = !a.planner.empty();
+  if (planner == !a.checkpoint.empty())
+    throw InputError(planner ? "give a checkpoint or --planner, not both" : "give a checkpoint (RUN_DIR/checkpoint.bin) or --planner NAME");
+  if (!planner && !a.config.empty()) throw InputError("--config: only with --planner (a checkpoint is read with its run folder's config)");
+  const std::string rec_dir =
+      a.record <= 0 ? ""
+      : planner     ? (fs::path("eval_recordings") / a.planner).string()
+                    : exp::RunDir(fs::path(a.checkpoint).parent_path()).eval_recordings().string();
   const std::uint64_t seed = seed_arg(a.seed);
-  const exp::CheckpointEval e = exp::evaluate_checkpoint(a.checkpoint, a.worlds, a.episodes, seed, a.random_pairs, rec_dir, a.record);
+  const exp::CheckpointEval e =
+      planner ? exp::evaluate_planner(a.planner, a.config, a.worlds, a.episodes, seed, a.random_pairs, rec_dir, a.record)
+              : exp::evaluate_checkpoint(a.checkpoint, a.worlds, a.episodes, seed, a.random_pairs, rec_dir, a.record);
+  const std::string source = planner ? "planner " + a.planner : a.checkpoint;
   if (a.json) {
-    std::printf("%s\n", exp::eval_report(a.checkpoint, a.random_pairs, seed, e).dump().c_str());
+    std::printf("%s\n", exp::eval_report(source, a.random_pairs, seed, e).dump().c_str());
     return 0;
   }
   auto line = [&](const char* what, const exp::EvalSummary& s) {
@@ -478,7 +489,7 @@ int eval(const EvalArgs& a) {
                 s.success_hi, s.wall_rate, s.obstacle_rate, s.time_limit_rate, s.diverged_rate, s.spl,
                 md_number(s.mean_path_m, "%.2f").c_str(), md_number(s.mean_time_to_goal_s, "%.1f").c_str());
   };
-  std::printf("%s: %s\n", a.checkpoint.c_str(), e.policy.c_str());
+  std::printf("%s: %s\n", source.c_str(), e.policy.c_str());
   if (e.worlds.size() > 1)
     for (const auto& [w, s] : e.worlds) line((fs::path(w).filename().string() + ": ").c_str(), s);
   line(e.worlds.size() > 1 ? "all worlds: " : "", e.pooled);

@@ -25,7 +25,7 @@ struct RunArgs {
 };
 int run(const RunArgs& a);
 struct EvalArgs {
-  std::string checkpoint;
+  std::string checkpoint, planner, config;
   std::vector<std::string> worlds;
   int episodes = 100, record = 0;
   std::string seed = "0";

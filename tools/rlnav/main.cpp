@@ -89,13 +89,15 @@ int main(int argc, char** argv) {
   run->add_flag("--quiet", ra.quiet, "No progress on stderr");
 
   cli::EvalArgs ea;
-  auto* evl = app.add_subcommand("eval", "Greedy episodes of a run's checkpoint on a fixed seeded test set");
-  evl->add_option("checkpoint", ea.checkpoint, "RUN_DIR/checkpoint.bin (read with the run folder's config)")->required();
+  auto* evl = app.add_subcommand("eval", "Greedy episodes of a run's checkpoint, or of a classical planner, on a fixed seeded test set");
+  evl->add_option("checkpoint", ea.checkpoint, "RUN_DIR/checkpoint.bin (read with the run folder's config)");
+  evl->add_option("--planner", ea.planner, "Instead of a checkpoint: dwa or pure_pursuit (docs/planners.md)");
+  evl->add_option("--config", ea.config, "With --planner: the run config whose env it drives (default the shipped physics_improved_ddpg.yaml)");
   evl->add_option("--world", ea.worlds, "Evaluate on these worlds instead of the run's: files, folders or .txt world lists (repeatable)");
   evl->add_option("--episodes", ea.episodes, "Test episodes (default 100)")->check(CLI::Range(1, 1000000));
   evl->add_option("--seed", ea.seed, "Test-set seed (default 0; 0..2^64-1)");
   evl->add_flag("--random-pairs", ea.random_pairs, "Random start/goal pairs (physics tier)");
-  evl->add_option("--record", ea.record, "Record the first K episodes into RUN_DIR/eval_recordings/")
+  evl->add_option("--record", ea.record, "Record the first K episodes into RUN_DIR/eval_recordings/ (a planner's: ./eval_recordings/NAME/)")
       ->check(CLI::Range(0, 1000000));
   evl->add_flag("--json", ea.json, "Print JSON (keys: docs/formats.md#eval-json)");
 

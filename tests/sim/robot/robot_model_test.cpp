@@ -2,7 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include "core/error.hpp"
+#include "sim/physics/physics_sim.hpp"
+#include "sim/robot/footprint.hpp"
 #include "test_util.hpp"
 
 namespace rlnav {
@@ -27,6 +31,28 @@ TEST(RobotModel, OurBurgerMatchesItsSpecification) {
   const RobotLink* wheel = r.link("wheel_left_link");
   ASSERT_TRUE(wheel && wheel->visual.size() == 1 && wheel->visual[0].geometry.mesh);
   EXPECT_NEAR(wheel->visual[0].geometry.mesh->max().x(), 0.033, 1e-6);
+}
+
+// Our Waffle: the published size, mass and wheels, the Burger's sensor frames (so both give one
+// state vector), and the published drive limits.
+TEST(RobotModel, OurWaffleMatchesItsSpecification) {
+  const RobotModel r = load_robot(test::source_dir() + "/robots/turtlebot3_waffle/turtlebot3_waffle.urdf");
+  EXPECT_EQ(r.name, "turtlebot3_waffle");
+  EXPECT_NEAR(r.total_mass(), 1.8, 0.01);
+  ASSERT_TRUE(r.wheels);
+  EXPECT_DOUBLE_EQ(r.wheels->radius, 0.033);
+  EXPECT_NEAR(r.wheels->separation, 0.287, 1e-9);
+  EXPECT_NEAR(r.X_RL.at("wheel_left_link").translation().z(), 0.033, 1e-9);
+  double x0 = 0, x1 = 0, y0 = 0, y1 = 0;
+  footprint_box(r, x0, x1, y0, y1);
+  EXPECT_NEAR(x1 - x0, 0.281, 0.01);  // 281 x 306 mm
+  EXPECT_NEAR(y1 - y0, 0.306, 0.002);
+  const auto burger = load_robot(ours()).sensor_frames(), waffle = r.sensor_frames();
+  EXPECT_EQ(std::set<std::string>(waffle.begin(), waffle.end()), std::set<std::string>(burger.begin(), burger.end()));
+  EXPECT_TRUE(r.warnings.empty());
+  const DiffDriveLimits lim = options_for_robot(r).limits;
+  EXPECT_DOUBLE_EQ(lim.v_max, 0.26);
+  EXPECT_DOUBLE_EQ(lim.omega_max, 1.82);
 }
 
 TEST(RobotModel, RobotisBurgerLoadsFromThePackagePath) {
