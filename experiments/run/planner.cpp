@@ -1,7 +1,7 @@
 #include "experiments/run/planner.hpp"
 
+#include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <stdexcept>
 
 #include "core/error.hpp"
@@ -12,8 +12,6 @@
 
 namespace rlnav::exp {
 
-namespace fs = std::filesystem;
-
 const std::vector<std::string>& planner_names() {
   static const std::vector<std::string> n = {"dwa", "pure_pursuit"};
   return n;
@@ -22,9 +20,7 @@ const std::vector<std::string>& planner_names() {
 void scan_points(const RobotEnv& env, std::vector<Eigen::Vector2d>& out) {
   out.clear();
   const LaserScan& s = env.sensors().lidar();
-  const auto it = env.scenario().robot->X_RL.find(env.sensors().config().lidar.frame);
-  RLNAV_CHECK(it != env.scenario().robot->X_RL.end());
-  const Eigen::Isometry3d& X = it->second;
+  const Eigen::Isometry3d& X = env.scene_info().lidar_mount;  // the URDF's fixed frames
   const double mx = X.translation().x(), my = X.translation().y();
   const double myaw = std::atan2(X.linear()(1, 0), X.linear()(0, 0));
   for (std::size_t i = 0; i < s.ranges.size(); ++i) {
@@ -36,6 +32,15 @@ void scan_points(const RobotEnv& env, std::vector<Eigen::Vector2d>& out) {
 }
 
 namespace {
+
+// InputError naming the known planners (and the closest) for another name.
+void require_planner(const std::string& name) {
+  const auto& n = planner_names();
+  if (std::find(n.begin(), n.end(), name) != n.end()) return;
+  const std::string near = closest_word(name, n);
+  throw InputError("--planner '" + name + "': no such planner (dwa or pure_pursuit" +
+                   (near.empty() ? std::string(")") : "; did you mean '" + near + "'?)"));
+}
 
 // The global plan keeps the body's half-width plus this off the walls.
 constexpr double kPlanMarginM = 0.02;
@@ -55,23 +60,21 @@ class PlannerPolicy final : public agent::Learner {
   PlannerPolicy(std::string name, const RobotEnv& env, const DwaConfig& dwa, const PursuitConfig& pursuit)
       : name_(std::move(name)),
         env_(env),
-        dwa_(dwa, env.limits(), box_of(env), env.world().control_dt),
-        pursuit_(pursuit) {
-    const FootprintBox b = box_of(env);
-    half_width_ = 0.5 * (b.y_max - b.y_min);
-  }
+        box_(box_of(env)),
+        dwa_(dwa, env.limits(), box_, env.world().control_dt),
+        pursuit_(pursuit) {}
 
   void begin_episode() override {
     dwa_.reset();
     route_i_ = 0;
   }
   agent::Action act(const agent::Observation&, bool) override {
-    if (env_.steps() == 0) begin_episode();  // evaluation never calls begin_episode
     const PlanarPose pose = env_.perception().ekf().pose();  // the estimate, never ground truth
     if (env_.steps() == 0) {
+      begin_episode();  // evaluation never calls it
       // The global plan, once per episode from the known map: centred where it can be.
       const PlanarPose g = env_.goal();
-      route_ = costmap_route(env_.world().map, half_width_ + kPlanMarginM, pose.x, pose.y, g.x, g.y);
+      route_ = costmap_route(env_.world().map, 0.5 * (box_.y_max - box_.y_min) + kPlanMarginM, pose.x, pose.y, g.x, g.y);
       if (route_.empty()) route_ = env_.route();
     }
     const std::vector<PlanarPose>& route = route_;
@@ -100,35 +103,25 @@ class PlannerPolicy final : public agent::Learner {
  private:
   std::string name_;
   const RobotEnv& env_;
+  FootprintBox box_;
   Dwa dwa_;
   PursuitConfig pursuit_;
   std::size_t route_i_ = 0;
   std::vector<Eigen::Vector2d> points_;
   std::vector<PlanarPose> route_;
-  double half_width_ = 0;
 };
 
 }  // namespace
 
 std::unique_ptr<agent::Learner> make_planner(const std::string& name, const RobotEnv& env, const DwaConfig& dwa,
                                              const PursuitConfig& pursuit) {
-  const auto& n = planner_names();
-  if (std::find(n.begin(), n.end(), name) == n.end()) {
-    const std::string near = closest_word(name, n);
-    throw InputError("--planner '" + name + "': no such planner (dwa or pure_pursuit" +
-                     (near.empty() ? std::string(")") : "; did you mean '" + near + "'?)"));
-  }
+  require_planner(name);
   return std::make_unique<PlannerPolicy>(name, env, dwa, pursuit);
 }
 
 CheckpointEval evaluate_planner(const std::string& name, const std::string& config, const std::vector<std::string>& worlds,
                                 int episodes, std::uint64_t seed, bool random_pairs, const std::string& record_dir, int record) {
-  const auto& n = planner_names();
-  if (std::find(n.begin(), n.end(), name) == n.end()) {
-    const std::string near = closest_word(name, n);
-    throw InputError("--planner '" + name + "': no such planner (dwa or pure_pursuit" +
-                     (near.empty() ? std::string(")") : "; did you mean '" + near + "'?)"));
-  }
+  require_planner(name);  // before any world is loaded
   const std::string cfg_file = config.empty() ? data_file("experiments/paper/physics_improved_ddpg.yaml") : config;
   auto load = [&](const std::vector<std::string>& ws) {
     LoadedRun r;
