@@ -2,7 +2,7 @@ add_library(rlnav_sim STATIC
   world/yaml_reader.cpp world/grid_map.cpp world/world.cpp world/npy.cpp world/sdf.cpp
   plan/any_angle.cpp plan/astar.cpp plan/geodesic.cpp plan/costmap.cpp
   control/pure_pursuit.cpp control/dwa.cpp
-  gen/generate.cpp gen/difficulty.cpp gen/barn.cpp
+  gen/generate.cpp gen/difficulty.cpp gen/barn.cpp gen/mix.cpp
   env/obstacle_track.cpp env/checked_env.cpp env/grid_task.cpp env/grid_env.cpp env/nav_task.cpp env/safety_filter.cpp env/robot_env.cpp env/feasibility.cpp
   robot/mesh.cpp robot/robot_model.cpp robot/footprint.cpp robot/urdf_text.cpp
   physics/wall_boxes.cpp physics/diff_drive.cpp physics/robot_bodies.cpp physics/obstacle_path.cpp

@@ -198,6 +198,65 @@ static bool exists_at(const std::string& where, const std::string& path) {
   }
 }
 
+// env.worlds: {generate: {...}} (docs/formats.md#generated-worlds).
+static WorldMix parse_mix(const YamlReader& worlds) {
+  const YamlReader g = worlds.child("generate");
+  WorldMix m;
+  const YAML::Node kinds = g.raw("kinds");
+  if (!kinds.IsSequence()) g.fail("kinds", "expected a list of generators, for example [cave, rooms, maze, pillars, corridor]");
+  for (std::size_t i = 0; i < kinds.size(); ++i) {
+    if (!kinds[i].IsScalar()) throw InputError(g.where("kinds", i) + ": expected a generator's name");
+    m.kinds.push_back(kinds[i].Scalar());
+  }
+  m.seed = g.get_uint64("seed", 0);
+  m.count = g.get_int("count", 0);
+  if (g.has("size")) {
+    const auto sz = g.get_doubles("size", 2);
+    for (double v : sz)
+      if (v != std::floor(v) || v < 8 || v > 1000) g.fail("size", "expected [width, height], whole cells in 8..1000");
+    m.width = static_cast<int>(sz[0]);
+    m.height = static_cast<int>(sz[1]);
+  }
+  m.cell_m = g.get_double_in("cell", m.cell_m, 0.01, 10, "metres");
+  if (g.has("params")) {
+    const YamlReader ps = g.child("params");
+    for (const auto& kv : g.raw("params")) {
+      const std::string kind = kv.first.Scalar();
+      const YamlReader k = ps.child(kind);
+      for (const auto& pv : kv.second) {
+        const std::string name = pv.first.Scalar(), where = k.where(name);
+        const YAML::Node v = k.raw(name);
+        ParamRange r;
+        if (v.IsSequence()) {
+          if (v.size() != 2) throw InputError(where + ": expected a value or a range [lo, hi]");
+          r.lo = YamlReader::as_double(v[0], where);
+          r.hi = YamlReader::as_double(v[1], where);
+        } else {
+          r.lo = r.hi = YamlReader::as_double(v, where);
+        }
+        m.params[kind][name] = r;
+      }
+      k.finish();
+    }
+    ps.finish();
+  }
+  if (g.has("curriculum")) {
+    const YamlReader c = g.child("curriculum");
+    const long long levels = c.get_int("levels", m.curriculum.levels), window = c.get_int("window", m.curriculum.window);
+    if (levels < 1 || levels > 100) c.fail("levels", "must be in 1..100 (1: no curriculum)");
+    if (window < 1 || window > 100000) c.fail("window", "must be in 1..100000 episodes");
+    m.curriculum.levels = static_cast<int>(levels);
+    m.curriculum.window = static_cast<int>(window);
+    m.curriculum.promote_at = c.get_double("promote_at", m.curriculum.promote_at);
+    if (!(m.curriculum.promote_at > 0 && m.curriculum.promote_at <= 1)) c.fail("promote_at", "must be in (0, 1]");
+    c.finish();
+  }
+  g.finish();
+  worlds.finish();
+  validate(m, worlds.where("generate"));
+  return m;
+}
+
 static RunConfig parse_config(YAML::Node node, const std::string& file, const YamlReader::Overrides& overrides) {
   RunConfig c;
   c.file = file;
@@ -244,9 +303,11 @@ static RunConfig parse_config(YAML::Node node, const std::string& file, const Ya
     if (ts == "cell_phase") c.tabular_state = TabularState::CellPhase;
     else if (ts == "cell") c.tabular_state = TabularState::Cell;
     else e.fail("tabular_state", "expected cell_phase or cell, got '" + ts + "'");
-    if (e.has("worlds")) {
+    if (e.has("worlds") && e.raw("worlds").IsMap()) {
+      c.generate = parse_mix(e.child("worlds"));
+    } else if (e.has("worlds")) {
       const YAML::Node wl = e.raw("worlds");
-      if (!wl.IsSequence() || wl.size() == 0) e.fail("worlds", "expected a non-empty list of world files");
+      if (!wl.IsSequence() || wl.size() == 0) e.fail("worlds", "expected a non-empty list of world files, or {generate: ...}");
       for (std::size_t i = 0; i < wl.size(); ++i) {
         if (!wl[i].IsScalar()) throw InputError(e.where("worlds", i) + ": expected a world file");
         c.worlds_text.push_back(wl[i].Scalar());
@@ -385,7 +446,7 @@ static RunConfig parse_config(YAML::Node node, const std::string& file, const Ya
   if (y.has("provenance")) y.raw("provenance");  // written by rlnav run into config.resolved.yaml; informational
   y.finish();
   c.robot.filter = c.prior.filter_illegal;
-  if (c.worlds.empty()) {
+  if (c.worlds.empty() && !c.generate) {
     c.worlds = {c.world};
     c.worlds_text = {c.world_text};
   }
@@ -520,6 +581,30 @@ YAML::Node to_yaml(const RunConfig& c, bool as_written) {
   YAML::Node e;
   e["tier"] = to_string(c.tier);
   if (phys) {
+    if (c.generate) {
+      const WorldMix& m = *c.generate;
+      YAML::Node g;
+      for (const auto& k : m.kinds) g["kinds"].push_back(k);
+      g["seed"] = m.seed;
+      g["count"] = m.count;
+      g["size"].push_back(m.width);
+      g["size"].push_back(m.height);
+      g["cell"] = real(m.cell_m);
+      g["params"] = YAML::Node(YAML::NodeType::Map);
+      for (const auto& [kind, ranges] : m.params)
+        for (const auto& [k, r] : ranges) {
+          YAML::Node range;
+          range.push_back(real(r.lo));
+          range.push_back(real(r.hi));
+          g["params"][kind][k] = range;
+        }
+      if (m.curriculum.levels > 1) {
+        g["curriculum"]["levels"] = m.curriculum.levels;
+        g["curriculum"]["promote_at"] = real(m.curriculum.promote_at);
+        g["curriculum"]["window"] = m.curriculum.window;
+      }
+      e["worlds"]["generate"] = g;
+    }
     for (const auto& w : as_written ? c.worlds_text : c.worlds) e["worlds"].push_back(w);
     const RobotEnvConfig& r = c.robot;
     e["starts"]["random"] = r.starts.random;

@@ -4,6 +4,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,7 @@
 #include "experiments/run/recording.hpp"
 #include "sim/env/grid_env.hpp"
 #include "sim/env/robot_env.hpp"
+#include "sim/gen/mix.hpp"
 
 namespace rlnav::exp {
 
@@ -67,6 +69,9 @@ struct RunConfig {
   AgentConfig agent;
   Tier tier = Tier::Grid;
   std::vector<std::string> worlds;  // physics: training worlds (default: world alone), folders expanded
+  // physics: env.worlds: {generate: ...}, a world per episode in memory (worlds then empty); the
+  // worlds take `world`'s robot, sensors and physics rates.
+  std::optional<WorldMix> generate;
   GridRewardConfig reward;          // grid tier
   TabularState tabular_state = TabularState::CellPhase;
   RobotEnvConfig robot;             // physics tier

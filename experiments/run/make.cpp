@@ -16,6 +16,8 @@
 #include "sim/env/feasibility.hpp"
 #include "sim/env/grid_env.hpp"
 #include "sim/env/robot_env.hpp"
+#include "sim/gen/mix.hpp"
+#include "sim/robot/footprint.hpp"
 #include "sim/sensors/sensors.hpp"
 #include "sim/world/world.hpp"
 #include "sim/world/yaml_reader.hpp"
@@ -25,6 +27,18 @@ namespace rlnav::exp {
 namespace fs = std::filesystem;
 
 std::unique_ptr<CheckedEnv> make_env(const RunConfig& cfg) {
+  if (cfg.tier == Tier::Physics && cfg.generate) {
+    // Generated worlds take `world`'s robot, sensors and physics rates; each is navigable for the
+    // robot's footprint by construction (generate_world), so no feasibility check per episode.
+    const Scenario like = load_scenario(cfg.world);
+    const WorldMix mix = *cfg.generate;
+    const double inflate = footprint_radius(*like.robot) + kPlanClearanceM;
+    const double top = options_for_robot(*like.robot, cfg.robot.physics).limits.v_max;
+    ScenarioDraw draw = [like, mix, inflate, top](std::uint64_t episode_seed, int level) {
+      return Scenario{mix_world(mix, episode_seed, inflate, top, *like.world, level), like.robot, like.sensors};
+    };
+    return std::make_unique<CheckedEnv>(std::make_unique<RobotEnv>(std::move(draw), derive_seed(mix.seed, "worlds.probe"), cfg.robot));
+  }
   if (cfg.tier == Tier::Physics) {
     std::vector<Scenario> sc;
     RobotCache robots;
@@ -102,6 +116,7 @@ LoadedRun load_checkpoint(const std::string& checkpoint, const std::vector<std::
   if (!worlds.empty()) {
     r.cfg.world = fs::absolute(worlds.front()).lexically_normal().string();
     r.cfg.worlds.clear();
+    r.cfg.generate.reset();
     for (const auto& w : worlds) r.cfg.worlds.push_back(fs::absolute(w).lexically_normal().string());
   }
   if (random_pairs && r.cfg.tier != Tier::Physics)

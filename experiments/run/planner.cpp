@@ -130,6 +130,7 @@ CheckpointEval evaluate_planner(const std::string& name, const std::string& conf
     if (!ws.empty()) {
       r.cfg.world = ws.front();
       r.cfg.worlds = ws;
+      r.cfg.generate.reset();
     }
     r.cfg.robot.starts.random = random_pairs;
     r.cfg.robot.filter = false;

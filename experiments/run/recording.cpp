@@ -38,8 +38,18 @@ void save_record(const std::string& file, const EpisodeRecord& r) {
   j["kind"] = r.kind;
   // Relative where a copied run folder keeps finding them (portable_path); absolute beside them.
   const fs::path dir = fs::absolute(fs::path(file)).parent_path();
-  j["world"] = portable_path(r.world, dir);
-  j["world_absolute"] = r.world;
+  std::string world = r.world;
+  if (r.generated) {
+    const World& w = *r.generated;
+    const fs::path wd = dir / "worlds", stem = fs::path(w.file).stem();
+    fs::create_directories(wd);
+    write_file_atomic(wd / (stem.string() + ".txt"), ascii_map(w.map));
+    write_file_atomic(wd / (stem.string() + ".yaml"),
+                      world_yaml_text(w, stem.string() + ".txt", w.robot.empty() ? "" : portable_path(w.robot, wd)));
+    world = (wd / (stem.string() + ".yaml")).lexically_normal().string();
+  }
+  j["world"] = portable_path(world, dir);
+  j["world_absolute"] = world;
   j["robot"] = r.robot.empty() ? "" : portable_path(r.robot, dir);
   j["robot_absolute"] = r.robot;
   j["episode"] = r.episode;
@@ -170,16 +180,17 @@ void Recorder::begin(const Env& env, int episode, const std::string& kind) {
   const World& w = *info.world;
   rec_ = EpisodeRecord{};
   rec_.tier = spec.tier;
-  rec_.world = fs::absolute(w.file).lexically_normal().string();
+  rec_.world = w.generated.empty() ? fs::absolute(w.file).lexically_normal().string() : w.file;
+  if (!w.generated.empty()) rec_.generated = info.world;
   if (info.robot) rec_.robot = fs::absolute(info.robot->file).lexically_normal().string();
   // Grid episodes play at 5 steps a second (one cell a frame is easy to follow); physics in real time.
   rec_.fps = spec.tier == Tier::Grid ? 5.0 : 1.0 / spec.control_dt;
   radii_.clear();
   for (const auto& d : w.dynamic_obstacles) radii_.push_back(d.radius);
   if (lidar_) {
-    if (world_ != &w) {
+    if (world_ != info.world) {
       raycaster_.emplace(w.map);
-      world_ = &w;
+      world_ = info.world;
     }
     lidar_cfg_ = info.lidar ? *info.lidar : grid_lidar_;
     X_RS_ = info.lidar_mount;

@@ -28,6 +28,9 @@ struct EpisodeRecord {
   Tier tier = Tier::Grid;
   std::string kind = "train";  // train | eval | greedy | drive
   std::string world;           // world file (absolute)
+  // A world made in memory (World::generated): save_record writes it beside the recording, in
+  // worlds/, and names that file.
+  std::shared_ptr<const World> generated;
   std::string robot;           // URDF on the physics tier; empty on the grid
   int episode = 0;
   double fps = 5.0;            // playback rate: one frame per control step
@@ -68,7 +71,7 @@ class Recorder {
   void sample(const Env& env);
   bool lidar_ = false;
   LidarConfig grid_lidar_, lidar_cfg_;
-  const World* world_ = nullptr;  // the world the raycaster was built for
+  std::shared_ptr<const World> world_;  // the world the raycaster was built for (held: a generated one is freed at the next reset)
   EpisodeRecord rec_;
   std::optional<Raycaster2D> raycaster_;
   Eigen::Isometry3d X_RS_ = Eigen::Isometry3d::Identity();

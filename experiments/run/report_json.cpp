@@ -14,6 +14,11 @@ nlohmann::json eval_report(const std::string& checkpoint, const RunConfig& cfg, 
   j["checkpoint"] = checkpoint;
   j["tier"] = to_string(cfg.tier);
   j["worlds"] = cfg.worlds;
+  if (cfg.generate) {
+    // Worlds generated from the evaluation's episode seeds: none of them a training world.
+    j["generated"] = {{"kinds", cfg.generate->kinds}, {"seed", cfg.generate->seed}, {"count", cfg.generate->count},
+                      {"size", {cfg.generate->width, cfg.generate->height}}, {"cell_m", cfg.generate->cell_m}};
+  }
   j["random_pairs"] = random_pairs;
   j["seed"] = seed;
   j.update(to_json(s));

@@ -26,6 +26,8 @@
 #include "experiments/run/run_dir.hpp"
 #include "experiments/run/stats.hpp"
 #include "rlnav_git_revision.hpp"
+#include "sim/env/robot_env.hpp"
+#include "sim/gen/mix.hpp"
 
 namespace rlnav::exp {
 
@@ -275,6 +277,7 @@ class Trainer {
           row.epsilon = learner_->epsilon();
         }
         if (record) fs::create_directories(rec_dir);
+        set_curriculum_level();
         std::vector<EnvAction> log;
         ctl.replay = &L_.actions;
         ctl.log = &log;
@@ -431,6 +434,19 @@ class Trainer {
     recorder_.emplace(make_recorder(cfg_));
   }
 
+  std::vector<bool> training_successes() const {
+    std::vector<bool> s;
+    for (const auto& r : L_.rows) s.push_back(r.success);
+    return s;
+  }
+
+  // The curriculum's level from the training episodes so far (so a resumed run has it too); the
+  // test and greedy evaluations always draw from the whole distribution.
+  void set_curriculum_level() {
+    if (!cfg_.generate || cfg_.generate->curriculum.levels <= 1) return;
+    if (auto* r = dynamic_cast<RobotEnv*>(&env_->inner())) r->set_level(curriculum_level(cfg_.generate->curriculum, training_successes()));
+  }
+
   void write_resolved_config() {
     YAML::Node resolved = to_yaml(cfg_, true);
     resolved["provenance"]["world_absolute"] = cfg_.world;  // fallbacks when the relative paths are not there
@@ -568,6 +584,11 @@ class Trainer {
       j["kept_policy_test_success"] = L_.best_episode > 0 ? nlohmann::json(L_.best_success) : nlohmann::json(nullptr);
     }
     j["test_steps"] = L_.test_steps;
+    if (cfg_.generate && cfg_.generate->curriculum.levels > 1) {
+      std::vector<int> promoted;
+      j["curriculum_level"] = curriculum_level(cfg_.generate->curriculum, training_successes(), &promoted);
+      j["curriculum_promoted_after"] = promoted;  // the training episodes after which the level went up
+    }
     j["steps_to_converge"] = m.steps_to_converge;
     j["steps_per_second"] = lastrow.wall_time_s > 0 ? static_cast<double>(L_.env_steps_all) / lastrow.wall_time_s : 0.0;
     j["tier"] = to_string(cfg_.tier);

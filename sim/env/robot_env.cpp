@@ -75,44 +75,62 @@ static double lower_bound(const AnyAngle& free_space, const World& w, double sx,
   return to_goal_disk_m(free_space.shortest_m(sx, sy, gx, gy), w.goal_radius);
 }
 
+std::unique_ptr<RobotEnv::Rig> RobotEnv::build_rig(Scenario s) const {
+  auto rig = std::make_unique<Rig>();
+  rig->sc = std::move(s);
+  const World& w = *rig->sc.world;
+  const double radius = footprint_radius(*rig->sc.robot);
+  rig->plan = inflate(w.map, radius + kPlanClearanceM);
+  // Inflation must not close the world's start or goal: plan on the raw map then.
+  if (!rig->plan.free(w.start) || !rig->plan.free(w.goal) ||
+      !std::isfinite(distance_field(rig->plan, w.goal)[static_cast<std::size_t>(w.map.index(w.start))]))
+    rig->plan = w.map;
+  rig->clearance = clearance_field(w.map, std::max(cfg_.starts.clearance_m, radius) + w.map.resolution);
+  // The drive limits are the robot's own (a Waffle is faster than a Burger and turns slower).
+  rig->sim = std::make_unique<PhysicsSim>(rig->sc.world, rig->sc.robot, options_for_robot(*rig->sc.robot, cfg_.physics));
+  rig->sensors = std::make_unique<SensorSuite>(*rig->sim, rig->sc.sensors, 0);
+  rig->perception = std::make_unique<Perception>(*rig->sensors, *rig->sim, cfg_.state);
+  SafetyConfig sc = cfg_.safety;
+  sc.radius_m = radius;
+  footprint_box(*rig->sc.robot, sc.x_min, sc.x_max, sc.y_min, sc.y_max);
+  rig->safety = std::make_unique<SafetyFilter>(w.map, sc, rig->sim->options().limits);
+  rig->world_field = GeodesicField(rig->plan, w.goal);
+  rig->free_space = AnyAngle(w.map);
+  rig->X_RS = rig->sc.robot->X_RL.at(rig->sc.sensors.lidar.frame);
+  rig->info.world = rig->sc.world;
+  rig->info.robot = rig->sc.robot;
+  rig->info.lidar = &rig->sc.sensors.lidar;
+  rig->info.lidar_mount = rig->X_RS;
+  rig->starts = StartSampler(w, rig->plan, rig->clearance, cfg_.starts);
+  return rig;
+}
+
+void RobotEnv::check_rig(const Rig& r) const {
+  const Rig& first = *rigs_.front();
+  if (r.perception->names() != first.perception->names())
+    throw InputError(r.sc.world->file + ": its sensors give another state vector than " + first.sc.world->file);
+  if (std::abs(first.sc.world->control_dt - r.sc.world->control_dt) > 1e-12)
+    throw InputError(r.sc.world->file + ": physics.control_dt differs from the other worlds'");
+}
+
 RobotEnv::RobotEnv(std::vector<Scenario> scenarios, RobotEnvConfig cfg) : cfg_(std::move(cfg)), task_(cfg_.task) {
   RLNAV_CHECK(!scenarios.empty());
   for (Scenario& s : scenarios) {
-    auto rig = std::make_unique<Rig>();
-    rig->sc = std::move(s);
-    const World& w = *rig->sc.world;
-    const double radius = footprint_radius(*rig->sc.robot);
-    rig->plan = inflate(w.map, radius + kPlanClearanceM);
-    // Inflation must not close the world's start or goal: plan on the raw map then.
-    if (!rig->plan.free(w.start) || !rig->plan.free(w.goal) ||
-        !std::isfinite(distance_field(rig->plan, w.goal)[static_cast<std::size_t>(w.map.index(w.start))]))
-      rig->plan = w.map;
-    rig->clearance = clearance_field(w.map, std::max(cfg_.starts.clearance_m, radius) + w.map.resolution);
-    // The drive limits are the robot's own (a Waffle is faster than a Burger and turns slower).
-    rig->sim = std::make_unique<PhysicsSim>(rig->sc.world, rig->sc.robot, options_for_robot(*rig->sc.robot, cfg_.physics));
-    rig->sensors = std::make_unique<SensorSuite>(*rig->sim, rig->sc.sensors, 0);
-    rig->perception = std::make_unique<Perception>(*rig->sensors, *rig->sim, cfg_.state);
-    SafetyConfig sc = cfg_.safety;
-    sc.radius_m = radius;
-    footprint_box(*rig->sc.robot, sc.x_min, sc.x_max, sc.y_min, sc.y_max);
-    rig->safety = std::make_unique<SafetyFilter>(w.map, sc, rig->sim->options().limits);
-    rig->world_field = GeodesicField(rig->plan, w.goal);
-    rig->free_space = AnyAngle(w.map);
-    rig->X_RS = rig->sc.robot->X_RL.at(rig->sc.sensors.lidar.frame);
-    rig->info.world = rig->sc.world;
-    rig->info.robot = rig->sc.robot;
-    rig->info.lidar = &rig->sc.sensors.lidar;
-    rig->info.lidar_mount = rig->X_RS;
-    rig->starts = StartSampler(w, rig->plan, rig->clearance, cfg_.starts);
-    rigs_.push_back(std::move(rig));
+    rigs_.push_back(build_rig(std::move(s)));
+    check_rig(*rigs_.back());
   }
-  const auto& names0 = rigs_.front()->perception->names();
-  for (const auto& r : rigs_)
-    if (r->perception->names() != names0)
-      throw InputError(r->sc.world->file + ": its sensors give another state vector than " + rigs_.front()->sc.world->file);
-  if (std::abs(rigs_.front()->sc.world->control_dt - rigs_.back()->sc.world->control_dt) > 1e-12)
-    throw InputError(rigs_.back()->sc.world->file + ": physics.control_dt differs from the other worlds'");
+  init();
+}
 
+RobotEnv::RobotEnv(ScenarioDraw draw, std::uint64_t probe_seed, RobotEnvConfig cfg)
+    : draw_(std::move(draw)), cfg_(std::move(cfg)), task_(cfg_.task) {
+  RLNAV_CHECK(draw_);
+  rigs_.push_back(build_rig(draw_(probe_seed, -1)));
+  init();
+}
+
+void RobotEnv::init() {
+  const auto& names0 = rigs_.front()->perception->names();
   goal_cell_ = rigs_.front()->sc.world->goal;
   {
     const World& w0 = *rigs_.front()->sc.world;
@@ -188,6 +206,11 @@ void RobotEnv::begin_episode(const PlanarPose& start, CellXY goal_cell, std::uin
 
 TimeStep RobotEnv::reset(std::uint64_t episode_seed) {
   Rng rng(episode_seed, "robot_env.episode");
+  if (draw_) {
+    std::unique_ptr<Rig> next = build_rig(draw_(episode_seed, level_));
+    check_rig(*next);
+    rigs_.front() = std::move(next);
+  }
   k_ = rigs_.size() > 1 ? static_cast<int>(rng.below(rigs_.size())) : 0;
   Rig& R = *rigs_[static_cast<std::size_t>(k_)];
   const World& w = *R.sc.world;

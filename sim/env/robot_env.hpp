@@ -3,6 +3,7 @@
 // through its sensors and fusion, on the Env interface. It owns the order of everything at
 // reset (sim -> sensors -> perception -> task) and at each step (command -> physics substeps
 // with IMU sampling -> sensing -> fusion -> reward and termination).
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -57,17 +58,27 @@ struct RobotEnvConfig {
   PhysicsOptions physics;
 };
 
+// A world per episode, built when the episode starts (generated worlds): the scenario of an episode
+// seed at a curriculum level (-1: the whole distribution).
+using ScenarioDraw = std::function<Scenario(std::uint64_t episode_seed, int level)>;
+
 class RobotEnv final : public Env {
  public:
   // Several scenarios: each episode's seed picks one (training on a list of worlds). They must
   // give the same observation.
   RobotEnv(std::vector<Scenario> scenarios, RobotEnvConfig cfg);
+  // Each reset draws its episode's world; until the first, the world of probe_seed stands. Every
+  // world must give the same observation as the first.
+  RobotEnv(ScenarioDraw draw, std::uint64_t probe_seed, RobotEnvConfig cfg);
   ~RobotEnv() override;
 
   const EnvSpec& spec() const override { return spec_; }
   TimeStep reset(std::uint64_t episode_seed) override;
   TimeStep step(const EnvAction& a) override;
   void set_filter(bool on) { cfg_.filter = on; }
+  // The curriculum level the next resets draw their worlds at (drawn worlds only; -1: the whole
+  // distribution, the default).
+  void set_level(int level) { level_ = level; }
   // Pure pursuit along the episode's A* route from the ground-truth pose (a privileged teacher).
   bool expert_action(EnvAction& out) override;
   void scene(SceneState& out) const override;
@@ -99,12 +110,17 @@ class RobotEnv final : public Env {
 
  private:
   struct Rig;
+  std::unique_ptr<Rig> build_rig(Scenario s) const;
+  void check_rig(const Rig& r) const;  // the same observation and control step as the first world's
+  void init();
   void begin_episode(const PlanarPose& start, CellXY goal_cell, std::uint64_t sensor_seed);
   TimeStep observe();
   bool command_safe(double v, double omega) const;
   void update_filter_points();
 
   std::vector<std::unique_ptr<Rig>> rigs_;
+  ScenarioDraw draw_;  // set: rigs_ holds the current episode's world alone
+  int level_ = -1;
   RobotEnvConfig cfg_;
   EnvSpec spec_;
   NavTask task_;

@@ -432,16 +432,6 @@ GeneratedWorld generate_world(const GenRequest& r, std::uint64_t seed) {
                    "smaller min_route)");
 }
 
-std::string ascii_map(const GridMap& m) {
-  std::string s;
-  s.reserve(static_cast<std::size_t>((m.width + 1) * m.height));
-  for (int y = m.height - 1; y >= 0; --y) {
-    for (int x = 0; x < m.width; ++x) s += m.free(x, y) ? '.' : '#';
-    s += '\n';
-  }
-  return s;
-}
-
 std::string world_yaml(const GeneratedWorld& g, const GenRequest& r, std::uint64_t seed, const std::string& map_file,
                        const std::string& robot) {
   std::ostringstream o;

@@ -52,8 +52,7 @@ struct GeneratedWorld {
 // navigable (the parameters leave no room for the footprint).
 GeneratedWorld generate_world(const GenRequest& r, std::uint64_t seed);
 
-// The map as ASCII ('#', '.'; the top text line is the top row) and the world file naming it.
-std::string ascii_map(const GridMap& m);
+// The world file naming map_file (an ASCII map, ascii_map).
 std::string world_yaml(const GeneratedWorld& g, const GenRequest& r, std::uint64_t seed, const std::string& map_file,
                        const std::string& robot);
 

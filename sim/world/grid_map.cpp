@@ -99,6 +99,16 @@ GridMap parse_ascii_map(const std::string& text, const std::string& source) {
   return m;
 }
 
+std::string ascii_map(const GridMap& m) {
+  std::string s;
+  s.reserve(static_cast<std::size_t>((m.width + 1) * m.height));
+  for (int y = m.height - 1; y >= 0; --y) {
+    for (int x = 0; x < m.width; ++x) s += m.free(x, y) ? '.' : '#';
+    s += '\n';
+  }
+  return s;
+}
+
 GridMap load_ascii_map(const std::string& file) { return parse_ascii_map(read_text_file(file), file); }
 
 namespace {

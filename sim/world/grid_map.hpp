@@ -63,6 +63,8 @@ inline constexpr double kMinCellSize = 0.001, kMaxCellSize = 1000;  // metres pe
 // ASCII grid: '#' occupied, '.' free, 'S' start, 'G' goal; ';' comment lines. Resolution 1, origin 0.
 GridMap load_ascii_map(const std::string& file);
 GridMap parse_ascii_map(const std::string& text, const std::string& source);
+// The map as ASCII ('#', '.'; the top text line is the top row): what parse_ascii_map reads back.
+std::string ascii_map(const GridMap& m);
 // ROS map_server YAML + PGM (P5 or P2), trinary mode.
 GridMap load_ros_map(const std::string& yaml_file);
 // By extension: .txt -> ASCII, .yaml/.yml -> ROS.

@@ -192,6 +192,30 @@ std::shared_ptr<const World> load_world(const std::string& file) {
   return w;
 }
 
+std::string world_yaml_text(const World& w, const std::string& map_file, const std::string& robot_ref) {
+  RLNAV_CHECK(w.map.origin_x == 0 && w.map.origin_y == 0);
+  auto num = [](double v) { return shortest_text(v); };
+  auto cell = [](CellXY c) { return "[" + std::to_string(c.x) + ", " + std::to_string(c.y) + "]"; };
+  std::ostringstream o;
+  if (!w.generated.empty()) o << "# Generated: " << w.generated << "\n";
+  o << "map: " << map_file << "\ncell_size: " << num(w.map.resolution) << "\nwall_height: " << num(w.wall_height)
+    << "\nstart: {cell: " << cell(w.start) << ", yaw: " << num(w.start_yaw) << "}\ngoal: {cell: " << cell(w.goal)
+    << "}\ngoal_radius: " << num(w.goal_radius) << "\nmax_steps: " << w.max_steps << "\n";
+  if (w.time_limit_s > 0) o << "time_limit_s: " << num(w.time_limit_s) << "\n";
+  if (!robot_ref.empty()) o << "robot: " << robot_ref << "\n";
+  o << "physics: {rate_hz: " << num(1.0 / w.physics_dt) << ", control_dt: " << num(w.control_dt) << "}\n";
+  if (!w.dynamic_obstacles.empty()) {
+    o << "dynamic_obstacles:\n";
+    for (const auto& d : w.dynamic_obstacles) {
+      o << "  - {radius: " << num(d.radius) << ", speed_ratio: " << num(d.speed_ratio) << ", height: " << num(d.height)
+        << ", loop: " << (d.loop ? "true" : "false") << ", waypoints: [";
+      for (std::size_t i = 0; i < d.waypoints.size(); ++i) o << (i ? ", " : "") << cell(d.waypoints[i]);
+      o << "]}\n";
+    }
+  }
+  return o.str();
+}
+
 std::vector<std::string> read_world_list(const std::string& file) {
   std::istringstream in(read_text_file(file));
   std::vector<std::string> out;

@@ -36,6 +36,9 @@ struct World {
   double control_dt = 0.1;          // seconds
   int substeps = 5;                 // control_dt / physics_dt
   std::vector<DynamicObstacleSpec> dynamic_obstacles;
+  // A world made in memory (a run's generated worlds, docs/worlds.md#training-on-generated-worlds):
+  // the command that writes it to files; file is then only its name.
+  std::string generated;
 
   double time_limit() const { return time_limit_s > 0 ? time_limit_s : max_steps * control_dt; }
 };
@@ -45,6 +48,10 @@ struct World {
 inline constexpr long long kMaxEpisodeSteps = 1'000'000;
 
 std::shared_ptr<const World> load_world(const std::string& file);
+// The world file that load_world reads back as w (every number exact, physics and obstacles
+// included), naming map_file for its map and robot_ref for its robot (empty: none). The map must
+// be one an ASCII map can hold (origin 0): write it with ascii_map.
+std::string world_yaml_text(const World& w, const std::string& map_file, const std::string& robot_ref);
 
 // The most entries a world list may hold.
 inline constexpr std::size_t kMaxWorldList = 10000;

@@ -278,7 +278,8 @@ TEST(Cli, WorldsGenerateWritesCheckedWorldsAndTheirDifficulty) {
            {"cave fill", "'fill': expected key=value"},
            {"cave --size 30", "--size '30': expected WxH"},
            {"cave --cell nan", "--cell 'nan'"},
-           {"cave --seed 18446744073709551615 --count 2", "the last seed would pass 2^64-1"},
+           {"cave --seed 18446744073709551615 --count 2", "seeds must stay below 2^63"},
+           {"cave --seed 9223372036854775807 --count 2", "seeds must stay below 2^63"},
            {"pillars density=0.45 gap=0 min_route=3", "no navigable layout in 200 tries"}}) {
     const auto r = rlnav("worlds generate " + args + " --out " + (d / "bad").string());
     EXPECT_EQ(r.status, 2) << args << ": " << r.out;

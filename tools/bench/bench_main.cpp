@@ -278,6 +278,21 @@ void BM_EnvStep(benchmark::State& st) {
 }
 BENCHMARK(BM_EnvStep)->Unit(benchmark::kMicrosecond);
 
+// An episode's reset on a fresh generated world (env.worlds: {generate: ...}): the world drawn and
+// generated, its Bullet world, distance fields, route and samplers built, the sensors' first
+// readings. Arg 0: the five kinds' mix; 1 for comparison: a reset on paper30, the same world.
+void BM_EnvResetNewWorld(benchmark::State& st) {
+  const std::vector<std::string> sets = {
+      "env.worlds={generate: {kinds: [cave, rooms, maze, pillars, corridor], seed: 3}}", "env.starts.random=true"};
+  exp::RunConfig cfg = exp::load_run_config(src("experiments/paper/physics_improved_ddpg.yaml"),
+                                            st.range(0) == 0 ? sets : std::vector<std::string>{sets[1]});
+  std::unique_ptr<Env> env = exp::make_env(cfg);
+  std::uint64_t ep = 0;
+  for (auto _ : st) benchmark::DoNotOptimize(env->reset(++ep).obs);
+  st.counters["resets/s"] = benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_EnvResetNewWorld)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
 // How the agent step's cost grows with the world (issue 24): Arg 0 paper30 (30 x 30 cells, its
 // walls and one moving obstacle), 1 a dense 30 x 30 world of pillars two cells apart (BARN-like
 // clutter), 2 an open 100 x 100 world with rows of walls. The worlds are written to a temp folder.

@@ -35,6 +35,7 @@
 #include "sim/gen/barn.hpp"
 #include "sim/gen/difficulty.hpp"
 #include "sim/gen/generate.hpp"
+#include "sim/gen/mix.hpp"
 #include "sim/fusion/pipeline.hpp"
 #include "sim/physics/physics_sim.hpp"
 #include "sim/plan/any_angle.hpp"
@@ -717,8 +718,10 @@ int worlds_generate(const WorldsGenerateArgs& a) {
     if (!r.set.emplace(kv.substr(0, eq), v).second) throw InputError("'" + kv + "': " + kv.substr(0, eq) + " is given twice");
   }
   const std::uint64_t seed = seed_arg(a.seed);
-  if (static_cast<std::uint64_t>(a.count - 1) > UINT64_MAX - seed)
-    throw InputError("--seed " + a.seed + " --count " + std::to_string(a.count) + ": the last seed would pass 2^64-1");
+  // Seeds from 2^63 on are training's (kMixSeedBit): a generated evaluation set never holds a world a run trained on.
+  if (seed >= kMixSeedBit || static_cast<std::uint64_t>(a.count - 1) > kMixSeedBit - 1 - seed)
+    throw InputError("--seed " + a.seed + " --count " + std::to_string(a.count) +
+                     ": seeds must stay below 2^63 (those above are runs' generated training worlds, docs/worlds.md#training-on-generated-worlds)");
   const std::string robot_file = a.robot.empty() ? data_file("robots/turtlebot3_burger/turtlebot3_burger.urdf") : a.robot;
   const RobotModel robot = load_robot(robot_file);
   const DiffDriveLimits limits = options_for_robot(robot).limits;

@@ -138,6 +138,57 @@ TEST(RunConfig, AWorldListIsItsEntriesInItsOrder) {
             std::string::npos);
 }
 
+// env.worlds: {generate: ...}: a world per episode from a mix of generators; written back as read;
+// its mistakes named by key.
+TEST(RunConfig, GeneratedWorldsAreAMixOfGenerators) {
+  const std::string f = paper("physics_improved_ddpg.yaml");
+  const auto c = load_run_config(
+      f, {"env.worlds={generate: {kinds: [cave, maze], seed: 4, count: 12, size: [40, 32], cell: 0.2, "
+          "params: {cave: {fill: [0.2, 0.3], smooth: 4}, maze: {corridor: [2, 3]}}, "
+          "curriculum: {levels: 3, promote_at: 0.7, window: 20}}}"});
+  ASSERT_TRUE(c.generate);
+  EXPECT_TRUE(c.worlds.empty());
+  const WorldMix& m = *c.generate;
+  EXPECT_EQ(m.kinds, (std::vector<std::string>{"cave", "maze"}));
+  EXPECT_EQ(m.seed, 4u);
+  EXPECT_EQ(m.count, 12);
+  EXPECT_EQ(m.width, 40);
+  EXPECT_EQ(m.height, 32);
+  EXPECT_EQ(m.cell_m, 0.2);
+  EXPECT_EQ(m.params.at("cave").at("fill").lo, 0.2);
+  EXPECT_EQ(m.params.at("cave").at("fill").hi, 0.3);
+  EXPECT_EQ(m.params.at("cave").at("smooth").lo, 4);
+  EXPECT_EQ(m.params.at("cave").at("smooth").hi, 4);
+  EXPECT_EQ(m.curriculum.levels, 3);
+  EXPECT_EQ(m.curriculum.promote_at, 0.7);
+  EXPECT_EQ(m.curriculum.window, 20);
+  const RunConfig back = parse_run_config(to_yaml(c), f);
+  ASSERT_TRUE(back.generate);
+  EXPECT_EQ(*back.generate, m);
+  EXPECT_EQ(canonical_yaml(back), canonical_yaml(c));
+  // --world on a checkpoint replaces the mix by the files given (load_checkpoint's override).
+  const auto files = load_run_config(f, {"env.worlds=[" + test::source_dir() + "/worlds/paper30.yaml]"});
+  EXPECT_FALSE(files.generate);
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"{generate: {kinds: [cave, cavern]}}", "key 'env.worlds.generate': kinds[1]: no world generator 'cavern'"},
+      {"{generate: {kinds: cave}}", "key 'env.worlds.generate.kinds': expected a list of generators"},
+      {"{generate: {kinds: [cave], params: {cave: {fil: 0.3}}}}", "params.cave.fil: cave has no such parameter (did you mean 'fill'?)"},
+      {"{generate: {kinds: [cave], params: {cave: {fill: [0.3]}}}}", "key 'env.worlds.generate.params.cave.fill': expected a value or a range"},
+      {"{generate: {kinds: [cave], params: {cave: {fill: [0.5, 0.7]}}}}", "fill = 0.7 is outside [0, 0.6]"},
+      {"{generate: {kinds: [cave], size: [30, 7]}}", "key 'env.worlds.generate.size': expected [width, height], whole cells in 8..1000"},
+      {"{generate: {kinds: [cave], sead: 3}}", "env.worlds.generate.sead"},
+      {"{generate: {kinds: [cave]}, extra: 1}", "env.worlds.extra"},
+      {"{make: {kinds: [cave]}}", "env.worlds.generate"},
+      {"{generate: {kinds: [cave], curriculum: {levels: 1000}}}", "key 'env.worlds.generate.curriculum.levels': must be in 1..100"},
+      {"{generate: {kinds: [cave], curriculum: {promote_at: 0}}}", "key 'env.worlds.generate.curriculum.promote_at': must be in (0, 1]"},
+      {"{generate: {kinds: [cave], curriculum: {window: 0}}}", "curriculum.window"},
+  };
+  for (const auto& [value, want] : bad) {
+    const std::string e = error_of(f, {"env.worlds=" + value});
+    EXPECT_NE(e.find(want), std::string::npos) << value << ": " << e;
+  }
+}
+
 // A changed agent.type is named as the mistake (it was "unknown key 'agent.hidden'"), and an
 // unknown key gets the known key it is closest to.
 TEST(RunConfig, AChangedAgentTypeAndTyposAreNamedForWhatTheyAre) {

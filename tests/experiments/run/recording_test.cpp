@@ -12,6 +12,7 @@
 #include "experiments/run/config.hpp"
 #include "experiments/run/run.hpp"
 #include "sim/env/robot_env.hpp"
+#include "sim/gen/mix.hpp"
 #include "test_util.hpp"
 
 namespace rlnav::exp {
@@ -222,6 +223,56 @@ TEST_F(RecordingTest, EachEpisodeOfAMultiWorldEnvIsRecordedOnItsOwnWorld) {
     seen.insert(file);
   }
   EXPECT_EQ(seen.size(), 2u);  // both worlds came up
+}
+
+// A generated world exists only in memory: its recording writes it beside itself (worlds/) and
+// names that file, which holds the episode's own map; the lidar is cast on it, not on the world
+// of an earlier episode.
+TEST_F(RecordingTest, AGeneratedWorldIsWrittenBesideItsRecording) {
+  const std::string urdf = test::source_dir() + "/robots/turtlebot3_burger/turtlebot3_burger.urdf";
+  test::write(d / "room.txt", "##########\n#........#\n#........#\n##########\n");
+  const Scenario like = load_scenario(test::write(d / "like.yaml", "map: room.txt\ncell_size: 0.25\nstart: {cell: [1, 1]}\n"
+                                                                   "goal: {cell: [8, 1]}\nrobot: " + urdf + "\n"));
+  WorldMix mix;
+  mix.kinds = {"rooms", "maze"};
+  RobotEnv env([&](std::uint64_t s, int) { return Scenario{mix_world(mix, s, 0.16, 0.22, *like.world), like.robot, like.sensors}; },
+               0, RobotEnvConfig{});
+  Recorder rec(true);
+  std::set<std::string> files;
+  for (std::uint64_t seed = 0; seed < 2; ++seed) {
+    env.reset(seed);
+    rec.begin(env, static_cast<int>(seed), "train");
+    rec.step(env, env.step(EnvAction{-1, {0.0f, 0.0f}}));
+    const std::string out = (d / "rec" / ("train_" + std::to_string(seed) + ".json")).string();
+    save_record(out, rec.record());
+    const EpisodeRecord r = load_record(out);
+    EXPECT_EQ(fs::path(r.world).parent_path(), d / "rec" / "worlds");
+    const auto w = load_world(r.world);
+    EXPECT_EQ(w->map.cells, env.world().map.cells);
+    EXPECT_EQ(w->start, env.world().start);
+    EXPECT_NE(read_text_file(r.world).find("# Generated: env.worlds.generate: "), std::string::npos);
+    files.insert(r.world);
+    // The recorded scan is the episode's world's: a cast on the written map gives the same ranges.
+    ASSERT_TRUE(r.has_lidar);
+    ASSERT_EQ(r.ranges.size(), 2u);
+    EXPECT_EQ(r.ranges[0].size(), 360u);
+    Recorder again(true);
+    RobotEnv from_file({load_scenario(r.world)}, RobotEnvConfig{});
+    from_file.place(env.sim().pose());
+    again.begin(from_file, 0, "train");
+    const auto& cast = again.record().ranges[0];
+    const auto& recorded = rec.record().ranges[1];
+    ASSERT_EQ(cast.size(), recorded.size());
+    int returns = 0;
+    for (std::size_t i = 0; i < cast.size(); ++i) {
+      EXPECT_EQ(std::isfinite(cast[i]), std::isfinite(recorded[i])) << "beam " << i;
+      if (!std::isfinite(cast[i]) || !std::isfinite(recorded[i])) continue;
+      EXPECT_NEAR(cast[i], recorded[i], 1e-4) << "beam " << i;
+      ++returns;
+    }
+    EXPECT_GT(returns, 30);
+  }
+  EXPECT_EQ(files.size(), 2u);
 }
 
 TEST_F(RecordingTest, RunsRecordTheEpisodesTheConfigSelects) {

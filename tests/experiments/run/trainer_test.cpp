@@ -11,6 +11,7 @@
 #include <thread>
 
 #include <algorithm>
+#include <set>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -290,14 +291,24 @@ void expect_same_run(const fs::path& a, const fs::path& b) {
   EXPECT_EQ(test::untimed(a / "episodes.csv"), test::untimed(b / "episodes.csv"));
   EXPECT_EQ(read_text_file(a / "train.csv"), read_text_file(b / "train.csv"));
   EXPECT_EQ(file_or_empty(a / "eval.csv"), file_or_empty(b / "eval.csv"));
+  // Recordings, and the generated worlds beside them (which name their folder: a's path read as b's).
+  auto as_b = [&](std::string t) {
+    const std::string from = a.string(), to = b.string();
+    for (std::size_t at = t.find(from); at != std::string::npos; at = t.find(from, at + to.size())) t.replace(at, from.size(), to);
+    return t;
+  };
   int recordings = 0;
   if (fs::exists(a / "recordings"))
-    for (const auto& e : fs::directory_iterator(a / "recordings")) {
+    for (const auto& e : fs::recursive_directory_iterator(a / "recordings")) {
+      if (e.is_directory()) continue;
       ++recordings;
-      EXPECT_EQ(read_text_file(e.path()), file_or_empty(b / "recordings" / e.path().filename())) << e.path();
+      const fs::path rel = fs::relative(e.path(), a);
+      EXPECT_EQ(as_b(read_text_file(e.path())), file_or_empty(b / rel)) << e.path();
     }
   if (fs::exists(b / "recordings")) {
-    EXPECT_EQ(std::distance(fs::directory_iterator(b / "recordings"), fs::directory_iterator{}), recordings);
+    int in_b = 0;
+    for (const auto& e : fs::recursive_directory_iterator(b / "recordings")) in_b += !e.is_directory();
+    EXPECT_EQ(in_b, recordings);
   }
   const Checkpoint ca = read_checkpoint((a / "checkpoint.bin").string()), cb = read_checkpoint((b / "checkpoint.bin").string());
   EXPECT_EQ(ca.sections.config, cb.sections.config);
@@ -507,6 +518,20 @@ TEST_F(PhysicsRunTest, ResumeAfterKillsIsBitExactImprovedDdpg) {
   c.replace(c.find("stats_every: 50}"), 16, "stats_every: 50, checkpoint_every: 1, checkpoint_interval_s: 0}");
   kill_and_resume(test::write(d / "p.yaml", c), d / "ref", d / "run",
                   {{kSteps, 0.05}, {kSteps, 0.2}, {kInCheckpoint, 2}, {kSteps, 0.3}});
+}
+
+// On generated worlds (a fresh world per episode, built in memory): the same seed gives the same
+// run, a kill anywhere resumes bit-exact, and recorded episodes bring their worlds along.
+TEST_F(PhysicsRunTest, ResumeAfterKillsIsBitExactOnGeneratedWorlds) {
+  std::string c = read_text_file(config(4, "record: {every: 2}\n"));
+  c.replace(c.find("env: {tier: physics}"), 20,
+            "env: {tier: physics, worlds: {generate: {kinds: [pillars, rooms, corridor], seed: 3, size: [16, 12]}}}");
+  c.replace(c.find("stats_every: 50}"), 16, "stats_every: 50, checkpoint_every: 1, checkpoint_interval_s: 0}");
+  kill_and_resume(test::write(d / "g.yaml", c), d / "ref", d / "run", {{kSteps, 0.1}, {kInCheckpoint, 2}, {kSteps, 0.4}});
+  std::set<std::string> maps;
+  for (const auto& e : fs::directory_iterator(d / "run" / "recordings" / "worlds"))
+    if (e.path().extension() == ".txt") maps.insert(read_text_file(e.path()));
+  EXPECT_GE(maps.size(), 2u);  // episodes 2 and 4, trained and evaluated: each episode seed its own world
 }
 
 TEST_F(RunTest, ResumingAFinishedRunDoesNothing) {

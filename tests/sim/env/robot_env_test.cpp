@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <set>
 
+#include "sim/gen/mix.hpp"
 #include "sim/sim_test_util.hpp"
 
 namespace rlnav {
@@ -154,6 +156,44 @@ TEST(RobotEnv, ScenariosShareARobotThroughTheCache) {
   RobotEnv env({a, b}, RobotEnvConfig{});
   env.reset(0);
   EXPECT_EQ(env.scene_info().robot.get(), a.robot.get());
+}
+
+// A world per episode (env.worlds: {generate: ...}): each reset builds its seed's world, the same
+// seed the same world and episode, and an episode on the world in memory is the episode on its files.
+TEST(RobotEnv, DrawnWorldsAreTheirEpisodeSeedsAndEqualTheirFiles) {
+  const Scenario base = room();
+  WorldMix mix;
+  mix.kinds = generator_kinds();
+  mix.seed = 2;
+  mix.params["pillars"]["moving"] = {1, 1};
+  const double inflate = 0.16, top = 0.22;
+  ScenarioDraw draw = [&](std::uint64_t s, int) { return Scenario{mix_world(mix, s, inflate, top, *base.world), base.robot, base.sensors}; };
+  RobotEnvConfig c;
+  RobotEnv env(draw, 99, c), again(draw, 99, c);
+  EXPECT_EQ(env.spec().observation.names, make(base).spec().observation.names);
+  std::set<std::string> seen;
+  for (std::uint64_t seed = 0; seed < 6; ++seed) {
+    std::vector<float> a = *env.reset(seed).obs, b = *again.reset(seed).obs;
+    EXPECT_EQ(a, b);
+    EXPECT_EQ(env.world().file, again.world().file);
+    seen.insert(env.world().file);
+    EXPECT_FALSE(env.world().generated.empty());
+    EXPECT_EQ(env.scene_info().world.get(), &env.world());
+    // The same world from its files: the same episode, step for step.
+    const auto d = test::temp_dir();
+    test::write(d / "w.txt", ascii_map(env.world().map));
+    const Scenario f = load_scenario(test::write(d / "w.yaml", world_yaml_text(env.world(), "w.txt", base.world->robot) +
+                                                                   "sensors: {noise: false}\n"));
+    RobotEnv files({f}, c);
+    EXPECT_EQ(*files.reset(seed).obs, a);
+    for (int k = 0; k < 30 && !env.done(); ++k) {
+      const TimeStep ts = env.step({-1, act(0.6f, 0.2f * static_cast<float>(k % 3) - 0.2f)});
+      const TimeStep tf = files.step({-1, act(0.6f, 0.2f * static_cast<float>(k % 3) - 0.2f)});
+      ASSERT_EQ(*ts.obs, *tf.obs) << "seed " << seed << " step " << k;
+      ASSERT_EQ(ts.reward, tf.reward);
+    }
+  }
+  EXPECT_EQ(seen.size(), 6u);
 }
 
 TEST(RobotEnv, RandomPairsAreFarApartInFreeSpaceAndSeeded) {
