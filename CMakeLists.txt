@@ -75,6 +75,9 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
+# Policy export (experiments/export): Debian's libonnx-dev and protobuf.
+find_package(Protobuf REQUIRED)
+find_package(ONNX REQUIRED)
 
 # The build tree's share/rlnav points at the source tree's shipped files, where an installed
 # rlnav finds them beside itself (core/fs.hpp, data_file).

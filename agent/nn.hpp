@@ -36,6 +36,7 @@ class Mlp {
   int in() const { return sizes_.front(); }
   int out() const { return sizes_.back(); }
   int num_layers() const { return static_cast<int>(sizes_.size()) - 1; }
+  Activation activation(int l) const { return act_of(l); }
   Eigen::Index num_params() const { return params_.size(); }
   Vec& params() { return params_; }
   const Vec& params() const { return params_; }

@@ -1,8 +1,9 @@
-# experiments/ in four libraries with a one-way order (docs/architecture.md):
+# experiments/ in five libraries with a one-way order (docs/architecture.md):
 #   run    one run, one folder (no GL, no child processes)
 #   study  many runs: sweeps on a local process pool or Slurm            -> run
 #   media  films of recorded episodes (the only one that links rendering) -> run, render
 #   paper  the paper's comparison as a suite                             -> study, media
+#   export the policy as ONNX, the observation's spec                    -> run
 # tests/tools/layering_test.cpp fails when an include points the other way.
 add_custom_target(rlnav_git_revision
   COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_BINARY_DIR}/generated/rlnav_git_revision.hpp
@@ -17,6 +18,11 @@ add_library(rlnav::run ALIAS rlnav_run)
 add_dependencies(rlnav_run rlnav_git_revision)
 target_include_directories(rlnav_run PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(rlnav_run PUBLIC rlnav::sim rlnav::agent nlohmann_json::nlohmann_json)
+
+# The policy outside the simulator: ONNX export (Debian's libonnx-dev and protobuf).
+add_library(rlnav_export STATIC export/policy_export.cpp)
+add_library(rlnav::export ALIAS rlnav_export)
+target_link_libraries(rlnav_export PUBLIC rlnav::run PRIVATE onnx onnx_proto protobuf::libprotobuf)
 
 add_library(rlnav_study STATIC
   study/jobs.cpp study/spec.cpp study/manifest.cpp study/sweep.cpp study/slurm.cpp study/summary.cpp study/plot_runs.cpp)

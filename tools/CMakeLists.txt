@@ -1,5 +1,5 @@
 add_executable(rlnav rlnav/main.cpp rlnav/commands.cpp)
-target_link_libraries(rlnav PRIVATE rlnav::run rlnav::study CLI11::CLI11)
+target_link_libraries(rlnav PRIVATE rlnav::run rlnav::study rlnav::export CLI11::CLI11)
 if(RLNAV_RENDER)
   target_link_libraries(rlnav PRIVATE rlnav::media rlnav::paper)
   target_compile_definitions(rlnav PRIVATE RLNAV_HAVE_RENDER=1)

@@ -491,6 +491,33 @@ TEST(Cli, EvalAPlannerAsACheckpointIsEvaluated) {
   EXPECT_EQ(rlnav("eval").status, 2);
 }
 
+// rlnav export: the ONNX actor and the observation spec of a physics run; a tabular checkpoint,
+// a missing one and nothing asked are exit 2.
+TEST(Cli, ExportWritesTheOnnxActorAndTheObservationSpec) {
+  const auto d = rlnav::test::temp_dir();
+  const auto r = rlnav("run " + src + "/experiments/paper/physics_improved_ddpg.yaml --quiet --set train.episodes=1 "
+                       "--set prior.demonstrations=0 --set agent.warmup=50 --out " + (d / "p").string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  const std::string ck = (d / "p" / "checkpoint.bin").string();
+  const auto e = rlnav("export " + ck + " --onnx " + (d / "a.onnx").string() + " --observation-spec " + (d / "s.json").string());
+  ASSERT_EQ(e.status, 0) << e.out;
+  EXPECT_NE(e.out.find("ONNX IR 8, opset 13"), std::string::npos) << e.out;
+  EXPECT_GT(std::filesystem::file_size(d / "a.onnx"), 10000u);
+  const auto spec = nlohmann::json::parse(rlnav::read_text_file(d / "s.json"));
+  EXPECT_EQ(spec["format"], "rlnav-observation-spec");
+  EXPECT_EQ(spec["elements"].size(), spec["size"].get<std::size_t>());
+  const auto g = rlnav("run " + src + "/experiments/paper/grid_q_learning.yaml --quiet --set train.episodes=2 --out " + (d / "g").string());
+  ASSERT_EQ(g.status, 0) << g.out;
+  for (const auto& [args, msg] : std::vector<std::pair<std::string, std::string>>{
+           {(d / "g" / "checkpoint.bin").string() + " --onnx x.onnx", "has no actor network"},
+           {(d / "none.bin").string() + " --onnx x.onnx", "checkpoint not found"},
+           {ck, "nothing to write"}}) {
+    const auto x = rlnav("export " + args);
+    EXPECT_EQ(x.status, 2) << args << ": " << x.out;
+    EXPECT_NE(x.out.find(msg), std::string::npos) << args << ": " << x.out;
+  }
+}
+
 bool have_ffmpeg() { return std::system("command -v ffmpeg > /dev/null 2>&1 && command -v ffprobe > /dev/null 2>&1") == 0; }
 
 TEST(Cli, RenderADriveToMp4AndFrames) {

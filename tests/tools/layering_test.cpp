@@ -1,5 +1,5 @@
 // The tree's layering (docs/architecture.md): every #include points down the order
-// core -> agent, sim -> experiments/run -> study, media -> paper -> tools. In particular the run
+// core -> agent, sim -> experiments/run -> study, media, export; study, media -> paper -> tools. In particular the run
 // library includes no study, suite, media or rendering header, so `rlnav run` builds without GL.
 #include <gtest/gtest.h>
 
@@ -18,7 +18,7 @@ const fs::path kSrc = RLNAV_SOURCE_DIR;
 
 // The layer of a path inside the tree ("sim/render/video.hpp" -> "sim/render").
 std::string layer_of(const std::string& rel) {
-  for (const char* l : {"experiments/run", "experiments/study", "experiments/media", "experiments/paper", "sim/render"})
+  for (const char* l : {"experiments/run", "experiments/study", "experiments/media", "experiments/paper", "experiments/export", "sim/render"})
     if (rel.rfind(std::string(l) + "/", 0) == 0) return l;
   for (const char* l : {"core", "agent", "sim", "tools"})
     if (rel.rfind(std::string(l) + "/", 0) == 0) return l;
@@ -34,6 +34,7 @@ const std::map<std::string, std::set<std::string>>& allowed() {
       {"sim/render", {"core", "sim", "sim/render"}},
       {"experiments/run", {"core", "agent", "sim", "experiments/run"}},
       {"experiments/study", {"core", "agent", "sim", "experiments/run", "experiments/study"}},
+      {"experiments/export", {"core", "agent", "sim", "experiments/run", "experiments/export"}},
       {"experiments/media", {"core", "agent", "sim", "sim/render", "experiments/run", "experiments/media"}},
       {"experiments/paper",
        {"core", "agent", "sim", "sim/render", "experiments/run", "experiments/study", "experiments/media", "experiments/paper"}},

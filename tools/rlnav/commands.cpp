@@ -36,6 +36,7 @@
 #include "sim/gen/difficulty.hpp"
 #include "sim/gen/generate.hpp"
 #include "sim/gen/mix.hpp"
+#include "experiments/export/policy_export.hpp"
 #include "sim/fusion/pipeline.hpp"
 #include "sim/physics/physics_sim.hpp"
 #include "sim/plan/any_angle.hpp"
@@ -878,6 +879,21 @@ int sweep_summarize(const SweepArgs& a) {
   if (!fs::exists(fs::path(a.dir) / "manifest.json", ec)) throw InputError(a.dir + ": not a sweep folder (no manifest.json)");
   exp::summarize_sweep(a.dir);
   std::printf("%s/trials.csv, summary.csv, summary.md rewritten\n", a.dir.c_str());
+  return 0;
+}
+
+int export_policy(const ExportArgs& a) {
+  if (a.onnx.empty() && a.spec.empty()) throw InputError("export: nothing to write: give --onnx FILE and/or --observation-spec FILE");
+  const exp::LoadedRun r = exp::load_checkpoint(a.checkpoint);
+  if (!a.onnx.empty()) {
+    write_file_atomic(a.onnx, exp::onnx_model(r, a.checkpoint));
+    std::printf("%s: the actor of %s (%s), ONNX IR %d, opset %d\n", a.onnx.c_str(), a.checkpoint.c_str(), r.policy.c_str(),
+                exp::kOnnxIrVersion, exp::kOnnxOpset);
+  }
+  if (!a.spec.empty()) {
+    write_file_atomic(a.spec, exp::observation_spec(r).dump(2) + "\n");
+    std::printf("%s: the observation's %d elements\n", a.spec.c_str(), r.env->spec().observation.size());
+  }
   return 0;
 }
 

@@ -67,7 +67,12 @@ int worlds_kinds();
 struct ImportBarnArgs {
   std::string src, out, layout = "arena", robot, time_factor = "3";
 };
-int import_barn(const ImportBarnArgs& a);  // every generator's parameters, ranges and defaults
+int import_barn(const ImportBarnArgs& a);
+struct ExportArgs {
+  std::string checkpoint, onnx, spec;
+};
+// rlnav export CKPT [--onnx FILE] [--observation-spec FILE] (docs/export.md)
+int export_policy(const ExportArgs& a);  // every generator's parameters, ranges and defaults
 // rlnav plot RUN... --out FILE.png
 int plot(const std::vector<std::string>& runs, const std::string& out);
 int sweep_status(const SweepArgs& a);

@@ -158,6 +158,12 @@ int main(int argc, char** argv) {
   ibarn->add_option("--robot", ib.robot, "URDF the worlds must admit and name (default: the TurtleBot3 Burger)");
   ibarn->add_option("--time-factor", ib.time_factor, "Time limit over the route's time at the robot's top speed (default 3)");
 
+  cli::ExportArgs ex;
+  auto* exp_cmd = app.add_subcommand("export", "A trained policy for use outside rlnav: ONNX actor, observation spec (docs/export.md)");
+  exp_cmd->add_option("checkpoint", ex.checkpoint, "RUN/checkpoint.bin of a physics-tier ddpg or td3 run")->required();
+  exp_cmd->add_option("--onnx", ex.onnx, "Write the actor as an ONNX model (IR 8, opset 13) with its metadata");
+  exp_cmd->add_option("--observation-spec", ex.spec, "Write what each observation element is, from which sensor, frame and unit (JSON)");
+
   cli::SweepArgs sw;
   auto* swp = app.add_subcommand("sweep", "Run a parameter sweep (grid, variants, random search, seeds) of run configs");
   swp->add_option("spec", sw.spec, "Sweep spec (YAML; docs/sweeps.md)");
@@ -216,6 +222,7 @@ int main(int argc, char** argv) {
     else if (*wgen) status = cli::worlds_generate(wg);
     else if (*wkinds) status = cli::worlds_kinds();
     else if (*ibarn) status = cli::import_barn(ib);
+    else if (*exp_cmd) status = cli::export_policy(ex);
   } catch (const InputError& e) {
     std::fprintf(stderr, "rlnav: error: %s\n", e.what());
     return 2;
