@@ -20,7 +20,7 @@ target_include_directories(rlnav_run PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(rlnav_run PUBLIC rlnav::sim rlnav::agent nlohmann_json::nlohmann_json)
 
 # The policy outside the simulator: ONNX export (Debian's libonnx-dev and protobuf).
-add_library(rlnav_export STATIC export/policy_export.cpp)
+add_library(rlnav_export STATIC export/policy_export.cpp export/mcap.cpp export/episode_mcap.cpp)
 add_library(rlnav::export ALIAS rlnav_export)
 target_link_libraries(rlnav_export PUBLIC rlnav::run PRIVATE onnx onnx_proto protobuf::libprotobuf)
 

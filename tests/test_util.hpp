@@ -106,4 +106,22 @@ inline bool under_sanitizer() {
 }
 inline std::string testdata_dir() { return std::string(RLNAV_SOURCE_DIR) + "/../shared/testdata"; }
 
+// The npm readers of tools/node (docs/testing.md#readers): "" when installed; else why not, and
+// whether that is a reason to skip (tools/install-deps.sh found the registry unreachable) or a failure.
+struct NodeReaders {
+  std::filesystem::path dir;
+  std::string missing;
+  bool skip = false;
+};
+inline NodeReaders node_readers(const std::string& package) {
+  NodeReaders r;
+  r.dir = std::filesystem::path(RLNAV_SOURCE_DIR) / "tools" / "node";
+  if (std::filesystem::exists(r.dir / "node_modules" / package)) return r;
+  const auto marker = r.dir / ".registry-unreachable";
+  r.skip = std::filesystem::exists(marker);
+  r.missing = package + " is not installed in " + (r.dir / "node_modules").string() + ": " +
+              (r.skip ? read(marker) : std::string("run tools/install-deps.sh"));
+  return r;
+}
+
 }  // namespace rlnav::test

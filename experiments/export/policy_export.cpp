@@ -250,7 +250,8 @@ nlohmann::json observation_spec(const LoadedRun& r) {
                                          "ahead of the pose's nearest point along it"
                                        : std::string(n == "route_sin" ? "sin" : "cos") + "(atan2(p_y - y, p_x - x) - yaw)";
     } else {
-      RLNAV_CHECK(!"an observation element export does not know");
+      std::fprintf(stderr, "rlnav: internal error: observation element '%s' has no description\n", n.c_str());
+      RLNAV_CHECK(false);
     }
     e["clamp"] = "to [low, high]; a non-finite value becomes 0 first";
     items.push_back(std::move(e));

@@ -96,7 +96,7 @@ EpisodeStats run_episode(Env& env, agent::Learner& learner, EpisodeMode mode, st
     s.illegal += ts.info.illegal;
     s.filtered += ts.info.filtered;
     s.ret += ts.reward;
-    if (recorder) recorder->step(env, ts);
+    if (recorder) recorder->step(env, ts, &a);
     if (ctl && ctl->log) ctl->log->push_back(a);
     obs = *ts.obs;
     state = ts.state;

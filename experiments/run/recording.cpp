@@ -8,6 +8,8 @@
 #include "core/error.hpp"
 #include "core/fs.hpp"
 #include "experiments/run/results.hpp"
+#include "sim/env/checked_env.hpp"
+#include "sim/env/robot_env.hpp"
 
 namespace rlnav::exp {
 
@@ -15,10 +17,20 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr int kFormatVersion = 2;  // 2: world and robot relative to the recording's folder
+constexpr int kFormatVersion = 3;  // 2: world and robot relative to the recording's folder; 3: physics extras
 
 double round_to(double v, double q) { return std::round(v / q) * q; }
 nlohmann::json pose_json(const PlanarPose& p) { return {round_to(p.x, 1e-4), round_to(p.y, 1e-4), round_to(p.yaw, 1e-4)}; }
+// Ranges per step to 1 mm, null for no return (+inf).
+nlohmann::json ranges_json(const std::vector<std::vector<float>>& steps) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& v : steps) {
+    nlohmann::json s = nlohmann::json::array();
+    for (float f : v) s.push_back(std::isfinite(f) ? nlohmann::json(round_to(f, 1e-3)) : nlohmann::json(nullptr));
+    out.push_back(std::move(s));
+  }
+  return out;
+}
 
 }  // namespace
 
@@ -73,6 +85,22 @@ void save_record(const std::string& file, const EpisodeRecord& r) {
   }
   auto& rw = j["rewards"] = nlohmann::json::array();
   for (double v : r.rewards) rw.push_back(round_to(v, 1e-6));
+  if (!r.ekf_poses.empty()) {
+    RLNAV_CHECK(r.ekf_poses.size() == r.robot_poses.size() && r.proposed.size() == r.actions.size() &&
+                r.filtered.size() == r.actions.size() && r.sonar.size() == r.robot_poses.size());
+    nlohmann::json x;
+    auto& ep = x["ekf_poses"] = nlohmann::json::array();
+    for (const auto& p : r.ekf_poses) ep.push_back(pose_json(p));
+    auto& pr = x["proposed"] = nlohmann::json::array();
+    for (const auto& a : r.proposed) pr.push_back({round_to(a[0], 1e-6), round_to(a[1], 1e-6)});
+    x["filtered"] = r.filtered;
+    x["sonar_frames"] = r.sonar_frames;
+    x["sonar"] = ranges_json(r.sonar);
+    auto& ro = x["route"] = nlohmann::json::array();
+    for (const auto& p : r.route) ro.push_back(pose_json(p));
+    x["goal"] = pose_json(r.goal);
+    j["physics"] = std::move(x);
+  }
   if (r.has_lidar) {
     RLNAV_CHECK(r.ranges.size() == r.robot_poses.size());
     nlohmann::json l;
@@ -81,12 +109,7 @@ void save_record(const std::string& file, const EpisodeRecord& r) {
     l["angle_min"] = r.angle_min;
     l["angle_increment"] = r.angle_increment;
     l["range_max"] = r.range_max;
-    auto& rs = l["ranges"] = nlohmann::json::array();
-    for (const auto& scan : r.ranges) {
-      nlohmann::json s = nlohmann::json::array();
-      for (float v : scan) s.push_back(std::isfinite(v) ? nlohmann::json(round_to(v, 1e-3)) : nlohmann::json(nullptr));
-      rs.push_back(std::move(s));
-    }
+    l["ranges"] = ranges_json(r.ranges);
     j["lidar"] = std::move(l);
   }
   write_file_atomic(file, j.dump() + "\n");
@@ -103,7 +126,7 @@ EpisodeRecord load_record(const std::string& file) {
   try {
     if (need("format") != "rlnav-episode") throw InputError(file + ": key 'format': not an rlnav episode recording");
     const auto& version = need("version");
-    if (version != 1 && version != kFormatVersion)
+    if (!version.is_number_integer() || version.get<int>() < 1 || version.get<int>() > kFormatVersion)
       throw InputError(file + ": key 'version': recording format " + version.dump() + ", this rlnav reads 1 to " +
                        std::to_string(kFormatVersion));
     if (!parse_tier(need("tier").get<std::string>(), r.tier)) throw InputError(file + ": key 'tier': expected grid or physics");
@@ -149,6 +172,26 @@ EpisodeRecord load_record(const std::string& file) {
         r.ranges.push_back(std::move(v));
       }
     }
+    if (j.contains("physics")) {
+      const auto& x = j.at("physics");
+      for (const auto& p : x.at("ekf_poses")) r.ekf_poses.push_back(pose(p));
+      for (const auto& a : x.at("proposed")) r.proposed.push_back(a.get<std::vector<double>>());
+      for (const auto& f : x.at("filtered")) r.filtered.push_back(f.get<bool>());
+      r.sonar_frames = x.at("sonar_frames").get<std::vector<std::string>>();
+      for (const auto& s : x.at("sonar")) {
+        std::vector<float> v;
+        for (const auto& f : s) v.push_back(f.is_null() ? INFINITY : f.get<float>());
+        if (v.size() != r.sonar_frames.size()) throw InputError(file + ": key 'physics.sonar': a reading per sonar frame");
+        r.sonar.push_back(std::move(v));
+      }
+      for (const auto& p : x.at("route")) r.route.push_back(pose(p));
+      r.goal = pose(x.at("goal"));
+      for (const auto& a : r.proposed)
+        if (a.size() != 2) throw InputError(file + ": key 'physics.proposed': a command is [v, omega]");
+      if (r.ekf_poses.size() != r.robot_poses.size() || r.sonar.size() != r.robot_poses.size() ||
+          r.proposed.size() + 1 != r.robot_poses.size() || r.filtered.size() + 1 != r.robot_poses.size())
+        throw InputError(file + ": key 'physics': ekf_poses and sonar need steps + 1 entries, proposed and filtered steps");
+    }
   } catch (const nlohmann::json::exception& e) {
     throw InputError(file + ": malformed recording (" + e.what() + ")");
   }
@@ -161,10 +204,23 @@ EpisodeRecord load_record(const std::string& file) {
 
 Recorder::Recorder(bool lidar, const LidarConfig& grid_lidar) : lidar_(lidar), grid_lidar_(grid_lidar) {}
 
+namespace {
+const RobotEnv* robot_env_of(const Env& env) {
+  if (const auto* c = dynamic_cast<const CheckedEnv*>(&env)) return dynamic_cast<const RobotEnv*>(&c->inner());
+  return dynamic_cast<const RobotEnv*>(&env);
+}
+}  // namespace
+
 void Recorder::sample(const Env& env) {
   env.scene(scene_);
   rec_.robot_poses.push_back(scene_.robot);
   rec_.obstacles.push_back(scene_.obstacles);
+  if (const RobotEnv* r = robot_env_of(env)) {
+    rec_.ekf_poses.push_back(r->perception().ekf().pose());
+    std::vector<float> so;
+    for (const RangeReading& u : r->sensors().ultrasonic()) so.push_back(static_cast<float>(u.range));
+    rec_.sonar.push_back(std::move(so));
+  }
   if (raycaster_) {
     std::vector<Circle> circles;
     for (std::size_t i = 0; i < scene_.obstacles.size(); ++i)
@@ -203,11 +259,22 @@ void Recorder::begin(const Env& env, int episode, const std::string& kind) {
   }
   rec_.kind = kind;
   rec_.episode = episode;
+  if (const RobotEnv* r = robot_env_of(env)) {
+    for (const RangeReading& u : r->sensors().ultrasonic()) rec_.sonar_frames.push_back(u.frame);
+    rec_.route = r->route();
+    rec_.goal = r->goal();
+  }
   sample(env);
 }
 
-void Recorder::step(const Env& env, const TimeStep& ts) {
+void Recorder::step(const Env& env, const TimeStep& ts, const EnvAction* proposed) {
   rec_.actions.emplace_back(ts.info.executed.begin(), ts.info.executed.end());
+  if (const RobotEnv* r = robot_env_of(env)) {
+    double v = 0, omega = 0;
+    if (proposed && proposed->value.size() == 2) r->command_of(proposed->value, v, omega);
+    rec_.proposed.push_back({v, omega});
+    rec_.filtered.push_back(ts.info.filtered);
+  }
   rec_.rewards.push_back(ts.reward);
   sample(env);
   if (ts.terminated || ts.truncated) rec_.outcome = to_string(ts.info.outcome);

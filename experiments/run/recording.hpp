@@ -45,6 +45,18 @@ struct EpisodeRecord {
   double lidar_yaw = 0.0, angle_min = 0.0, angle_increment = 0.0, range_max = 0.0;
   std::vector<std::vector<float>> ranges;             // steps + 1
 
+  // Physics tier (format 3; empty in older recordings): the EKF's pose estimate (steps + 1), the
+  // commands the policy proposed before the drive's limits and the filter (steps, v and omega; the
+  // executed ones are `actions`), whether the filter replaced each, the sonars' ranges (steps + 1,
+  // in sonar_frames' order; +inf nothing in the cone), the episode's route (metres) and goal.
+  std::vector<PlanarPose> ekf_poses;
+  std::vector<std::vector<double>> proposed;
+  std::vector<bool> filtered;
+  std::vector<std::string> sonar_frames;
+  std::vector<std::vector<float>> sonar;
+  std::vector<PlanarPose> route;
+  PlanarPose goal;
+
   int steps() const { return static_cast<int>(rewards.size()); }
   double total_return() const;
 };
@@ -64,7 +76,8 @@ class Recorder {
  public:
   explicit Recorder(bool lidar, const LidarConfig& grid_lidar = {});
   void begin(const Env& env, int episode, const std::string& kind);  // after reset
-  void step(const Env& env, const TimeStep& ts);
+  // proposed: the action the learner gave for this step (physics: recorded as its command).
+  void step(const Env& env, const TimeStep& ts, const EnvAction* proposed = nullptr);
   const EpisodeRecord& record() const { return rec_; }
 
  private:

@@ -491,8 +491,8 @@ TEST(Cli, EvalAPlannerAsACheckpointIsEvaluated) {
   EXPECT_EQ(rlnav("eval").status, 2);
 }
 
-// rlnav export: the ONNX actor and the observation spec of a physics run; a tabular checkpoint,
-// a missing one and nothing asked are exit 2.
+// rlnav export: the ONNX actor, the observation spec and an episode's MCAP of a physics run; a
+// tabular checkpoint, a missing one, an episode not recorded and nothing asked are exit 2.
 TEST(Cli, ExportWritesTheOnnxActorAndTheObservationSpec) {
   const auto d = rlnav::test::temp_dir();
   const auto r = rlnav("run " + src + "/experiments/paper/physics_improved_ddpg.yaml --quiet --set train.episodes=1 "
@@ -506,6 +506,16 @@ TEST(Cli, ExportWritesTheOnnxActorAndTheObservationSpec) {
   const auto spec = nlohmann::json::parse(rlnav::read_text_file(d / "s.json"));
   EXPECT_EQ(spec["format"], "rlnav-observation-spec");
   EXPECT_EQ(spec["elements"].size(), spec["size"].get<std::size_t>());
+  // The run's last episode, recorded (record.last), as MCAP; and eval --record 1 --mcap beside its recording.
+  const auto m = rlnav("export " + (d / "p").string() + " --episode 1 --mcap " + (d / "e.mcap").string());
+  ASSERT_EQ(m.status, 0) << m.out;
+  EXPECT_EQ(rlnav::read_text_file(d / "e.mcap").substr(0, 5), "\x89MCAP");
+  const auto ev = rlnav("eval " + ck + " --episodes 1 --record 1 --mcap");
+  ASSERT_EQ(ev.status, 0) << ev.out;
+  EXPECT_TRUE(std::filesystem::exists(d / "p" / "eval_recordings" / "test_000000.mcap"));
+  EXPECT_EQ(rlnav("eval " + ck + " --episodes 1 --mcap").status, 2);
+  EXPECT_NE(rlnav("export " + (d / "p").string() + " --episode 5 --mcap x.mcap").out.find("was not recorded"), std::string::npos);
+  EXPECT_NE(rlnav("export " + (d / "p").string() + " --mcap x.mcap").out.find("needs --episode N"), std::string::npos);
   const auto g = rlnav("run " + src + "/experiments/paper/grid_q_learning.yaml --quiet --set train.episodes=2 --out " + (d / "g").string());
   ASSERT_EQ(g.status, 0) << g.out;
   for (const auto& [args, msg] : std::vector<std::pair<std::string, std::string>>{

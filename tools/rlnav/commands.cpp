@@ -36,6 +36,7 @@
 #include "sim/gen/difficulty.hpp"
 #include "sim/gen/generate.hpp"
 #include "sim/gen/mix.hpp"
+#include "experiments/export/episode_mcap.hpp"
 #include "experiments/export/policy_export.hpp"
 #include "sim/fusion/pipeline.hpp"
 #include "sim/physics/physics_sim.hpp"
@@ -466,11 +467,14 @@ int soak(const SoakArgs& a) {
   return 0;
 }
 
+static void recordings_to_mcap(const fs::path& dir);
+
 int eval(const EvalArgs& a) {
   const bool planner = !a.planner.empty();
   if (planner == !a.checkpoint.empty())
     throw InputError(planner ? "give a checkpoint or --planner, not both" : "give a checkpoint (RUN_DIR/checkpoint.bin) or --planner NAME");
   if (!planner && !a.config.empty()) throw InputError("--config: only with --planner (a checkpoint is read with its run folder's config)");
+  if (a.mcap && a.record <= 0) throw InputError("--mcap: with --record K (the recorded episodes are what it converts)");
   const std::string rec_dir =
       a.record <= 0 ? ""
       : planner     ? (fs::path("eval_recordings") / a.planner).string()
@@ -480,6 +484,7 @@ int eval(const EvalArgs& a) {
       planner ? exp::evaluate_planner(a.planner, a.config, a.worlds, a.episodes, seed, a.random_pairs, rec_dir, a.record)
               : exp::evaluate_checkpoint(a.checkpoint, a.worlds, a.episodes, seed, a.random_pairs, rec_dir, a.record);
   const std::string source = planner ? "planner " + a.planner : a.checkpoint;
+  if (a.mcap) recordings_to_mcap(rec_dir);
   if (a.json) {
     std::printf("%s\n", exp::eval_report(source, a.random_pairs, seed, e).dump().c_str());
     return 0;
@@ -882,12 +887,49 @@ int sweep_summarize(const SweepArgs& a) {
   return 0;
 }
 
+// Every recording under dir (a multi-world evaluation writes one folder per world) as MCAP beside it.
+static void recordings_to_mcap(const fs::path& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.is_regular_file() && e.path().extension() == ".json" && e.path().parent_path().filename() != "worlds") {
+      const exp::EpisodeRecord r = exp::load_record(e.path().string());
+      if (r.tier != Tier::Physics) continue;
+      fs::path out = e.path();
+      out.replace_extension(".mcap");
+      write_file_atomic(out, exp::episode_mcap(r, e.path().string()));
+    }
+}
+
 int export_policy(const ExportArgs& a) {
-  if (a.onnx.empty() && a.spec.empty()) throw InputError("export: nothing to write: give --onnx FILE and/or --observation-spec FILE");
-  const exp::LoadedRun r = exp::load_checkpoint(a.checkpoint);
+  if (a.onnx.empty() && a.spec.empty() && a.mcap.empty())
+    throw InputError("export: nothing to write: give --onnx FILE, --observation-spec FILE or --mcap FILE");
+  if (!a.mcap.empty()) {
+    if (!a.onnx.empty() || !a.spec.empty())
+      throw InputError("export: --mcap takes an episode; --onnx and --observation-spec a checkpoint: one at a time");
+    std::string file = a.source;
+    if (input_is_directory(a.source)) {
+      if (a.episode < 0) throw InputError("export " + a.source + ": a run folder needs --episode N (or give a recording .json)");
+      file = exp::RunDir(a.source).recording(a.eval ? "eval" : "train", a.episode).string();
+      if (!input_exists(file))
+        throw InputError("export " + a.source + ": episode " + std::to_string(a.episode) + (a.eval ? "'s evaluation" : "") +
+                         " was not recorded (" + file + "; record: {every: N} in the run's config)");
+    } else if (a.episode >= 0 || a.eval) {
+      throw InputError("export " + a.source + ": --episode and --eval are for a run folder");
+    } else if (!input_exists(file)) {
+      throw InputError(file + ": no such recording");
+    }
+    const exp::EpisodeRecord r = exp::load_record(file);
+    write_file_atomic(a.mcap, exp::episode_mcap(r, file));
+    std::printf("%s: %s episode %d, %d steps (%s)\n", a.mcap.c_str(), r.kind.c_str(), r.episode, r.steps(),
+                r.outcome.empty() ? "running" : r.outcome.c_str());
+    return 0;
+  }
+  if (a.episode >= 0 || a.eval) throw InputError("export: --episode and --eval are for --mcap");
+  const exp::LoadedRun r = exp::load_checkpoint(a.source);
   if (!a.onnx.empty()) {
-    write_file_atomic(a.onnx, exp::onnx_model(r, a.checkpoint));
-    std::printf("%s: the actor of %s (%s), ONNX IR %d, opset %d\n", a.onnx.c_str(), a.checkpoint.c_str(), r.policy.c_str(),
+    write_file_atomic(a.onnx, exp::onnx_model(r, a.source));
+    std::printf("%s: the actor of %s (%s), ONNX IR %d, opset %d\n", a.onnx.c_str(), a.source.c_str(), r.policy.c_str(),
                 exp::kOnnxIrVersion, exp::kOnnxOpset);
   }
   if (!a.spec.empty()) {

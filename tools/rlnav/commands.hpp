@@ -29,7 +29,7 @@ struct EvalArgs {
   std::vector<std::string> worlds;
   int episodes = 100, record = 0;
   std::string seed = "0";
-  bool random_pairs = false, json = false;
+  bool random_pairs = false, json = false, mcap = false;
 };
 int eval(const EvalArgs& a);
 struct SoakArgs {
@@ -69,9 +69,12 @@ struct ImportBarnArgs {
 };
 int import_barn(const ImportBarnArgs& a);
 struct ExportArgs {
-  std::string checkpoint, onnx, spec;
+  std::string source, onnx, spec, mcap;
+  int episode = -1;
+  bool eval = false;
 };
-// rlnav export CKPT [--onnx FILE] [--observation-spec FILE] (docs/export.md)
+// rlnav export CKPT [--onnx FILE] [--observation-spec FILE]; rlnav export RUN --episode N [--eval]
+// --mcap FILE, or RECORDING.json --mcap FILE (docs/export.md)
 int export_policy(const ExportArgs& a);  // every generator's parameters, ranges and defaults
 // rlnav plot RUN... --out FILE.png
 int plot(const std::vector<std::string>& runs, const std::string& out);

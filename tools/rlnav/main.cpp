@@ -99,6 +99,7 @@ int main(int argc, char** argv) {
   evl->add_flag("--random-pairs", ea.random_pairs, "Random start/goal pairs (physics tier)");
   evl->add_option("--record", ea.record, "Record the first K episodes into RUN_DIR/eval_recordings/ (a planner's: ./eval_recordings/NAME/)")
       ->check(CLI::Range(0, 1000000));
+  evl->add_flag("--mcap", ea.mcap, "With --record: each recorded physics episode also as an MCAP file beside it (docs/export.md)");
   evl->add_flag("--json", ea.json, "Print JSON (keys: docs/formats.md#eval-json)");
 
   cli::SoakArgs sk;
@@ -159,10 +160,13 @@ int main(int argc, char** argv) {
   ibarn->add_option("--time-factor", ib.time_factor, "Time limit over the route's time at the robot's top speed (default 3)");
 
   cli::ExportArgs ex;
-  auto* exp_cmd = app.add_subcommand("export", "A trained policy for use outside rlnav: ONNX actor, observation spec (docs/export.md)");
-  exp_cmd->add_option("checkpoint", ex.checkpoint, "RUN/checkpoint.bin of a physics-tier ddpg or td3 run")->required();
+  auto* exp_cmd = app.add_subcommand("export", "Take a policy or an episode out of rlnav: ONNX actor, observation spec, MCAP for Foxglove (docs/export.md)");
+  exp_cmd->add_option("source", ex.source, "RUN/checkpoint.bin (--onnx, --observation-spec), a run folder with --episode, or a recording .json (--mcap)")->required();
   exp_cmd->add_option("--onnx", ex.onnx, "Write the actor as an ONNX model (IR 8, opset 13) with its metadata");
   exp_cmd->add_option("--observation-spec", ex.spec, "Write what each observation element is, from which sensor, frame and unit (JSON)");
+  exp_cmd->add_option("--mcap", ex.mcap, "Write a recorded physics episode as MCAP with Foxglove's schemas");
+  exp_cmd->add_option("--episode", ex.episode, "The run folder's recorded episode (with --mcap)")->check(CLI::NonNegativeNumber);
+  exp_cmd->add_flag("--eval", ex.eval, "The greedy evaluation recorded after that episode, not the training episode");
 
   cli::SweepArgs sw;
   auto* swp = app.add_subcommand("sweep", "Run a parameter sweep (grid, variants, random search, seeds) of run configs");

@@ -116,12 +116,10 @@ TEST_F(ExportTest, TheObservationSpecDescribesEveryElement) {
 // ONNX Runtime (the npm package onnxruntime-node, tools/node) runs the exported model on 1,000
 // observations of real episodes: its actions are the C++ actor's within 1e-5.
 TEST_F(ExportTest, OnnxRuntimeGivesTheActorsActions) {
-  const fs::path node_dir = fs::path(test::source_dir()) / "tools" / "node";
-  if (!fs::exists(node_dir / "node_modules" / "onnxruntime-node")) {
-    if (fs::exists(node_dir / ".registry-unreachable"))
-      GTEST_SKIP() << "onnxruntime-node is not installed: " << read_text_file(node_dir / ".registry-unreachable");
-    FAIL() << "onnxruntime-node is not installed in " << node_dir << ": run tools/install-deps.sh";
-  }
+  const test::NodeReaders nr = test::node_readers("onnxruntime-node");
+  if (nr.skip) GTEST_SKIP() << nr.missing;
+  ASSERT_EQ(nr.missing, "");
+  const fs::path node_dir = nr.dir;
   LoadedRun r = load_checkpoint(ckpt);
   const std::string model = (d / "actor.onnx").string();
   write_file_atomic(model, onnx_model(r, ckpt));

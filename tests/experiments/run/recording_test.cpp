@@ -112,7 +112,7 @@ TEST_F(RecordingTest, PathsAreRelativeToTheRecordingAndSurviveAMove) {
   EXPECT_EQ(load_record((d / "alone" / "drive.json").string()).world, (d / "run" / "w.yaml").string());
   // Version 1: absolute paths, no fallback keys.
   std::string v1 = text;
-  const std::string rel = R"("world":"../w.yaml")", v2 = R"("version":2)";
+  const std::string rel = R"("world":"../w.yaml")", v2 = R"("version":3)";
   v1.replace(v1.find(v2), v2.size(), R"("version":1)");
   v1.replace(v1.find(rel), rel.size(), R"("world":")" + (d / "run" / "w.yaml").string() + "\"");
   const std::string f1 = test::write(d / "v1.json", v1);
