@@ -45,7 +45,8 @@ void apply_override(YAML::Node& root, const std::string& assignment) {
   }
   if (parts.back().empty()) throw InputError("--set " + key + ": empty key component");
   YAML::Node old = chain.back()[parts.back()];
-  if (old.IsDefined() && old.IsMap() && !parsed.IsMap())
+  // env.worlds is a list of files or {generate: ...}: either may replace the other.
+  if (old.IsDefined() && old.IsMap() && !parsed.IsMap() && key != "env.worlds")
     throw InputError("--set " + key + ": is a mapping; set one of its keys instead");
   chain.back()[parts.back()] = parsed;
 }

@@ -532,6 +532,11 @@ TEST_F(PhysicsRunTest, ResumeAfterKillsIsBitExactOnGeneratedWorlds) {
   for (const auto& e : fs::directory_iterator(d / "run" / "recordings" / "worlds"))
     if (e.path().extension() == ".txt") maps.insert(read_text_file(e.path()));
   EXPECT_GE(maps.size(), 2u);  // episodes 2 and 4, trained and evaluated: each episode seed its own world
+  // Evaluated on files (rlnav eval --world): the files replace the mix; without, fresh worlds.
+  const LoadedRun on_file = load_checkpoint((d / "run" / "checkpoint.bin").string(), {(d / "room.yaml").string()});
+  EXPECT_FALSE(on_file.cfg.generate);
+  EXPECT_EQ(on_file.env->scene_info().world->file, (d / "room.yaml").string());
+  EXPECT_TRUE(load_checkpoint((d / "run" / "checkpoint.bin").string()).cfg.generate);
 }
 
 TEST_F(RunTest, ResumingAFinishedRunDoesNothing) {
