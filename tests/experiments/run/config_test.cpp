@@ -277,18 +277,22 @@ TEST(RunConfig, AWorldPathTheSystemCannotLookUpNamesTheKey) {
 // every shipped config and for values that need all 17 digits.
 TEST(RunConfig, ResolvedYamlRoundTripsEveryShippedConfig) {
   int n = 0;
-  for (const auto& e : std::filesystem::directory_iterator(test::source_dir() + "/experiments/paper")) {
-    if (e.path().extension() != ".yaml") continue;
+  std::vector<std::filesystem::path> shipped;
+  for (const char* dir : {"/experiments/paper", "/experiments/generalization"})
+    for (const auto& e : std::filesystem::directory_iterator(test::source_dir() + dir))
+      if (e.path().extension() == ".yaml") shipped.push_back(e.path());
+  for (const std::filesystem::path& path : shipped) {
     for (const std::vector<std::string>& sets : {std::vector<std::string>{}, std::vector<std::string>{"seed=7"}}) {
-      const RunConfig c = load_run_config(e.path().string(), sets);
+      const RunConfig c = load_run_config(path.string(), sets);
       const std::string text = canonical_yaml(c);
       const auto d = test::temp_dir();
       const RunConfig back = load_run_config(test::write(d / "resolved.yaml", text));
-      EXPECT_EQ(canonical_yaml(back), text) << e.path();
+      EXPECT_EQ(canonical_yaml(back), text) << path;
       EXPECT_EQ(back.seed, c.seed);
       EXPECT_EQ(back.agent.ddpg.actor_lr, c.agent.ddpg.actor_lr);
       EXPECT_EQ(back.robot.task.shaping_scale, c.robot.task.shaping_scale);
       EXPECT_EQ(back.worlds, c.worlds);
+      EXPECT_EQ(back.generate, c.generate);
       ++n;
     }
   }
