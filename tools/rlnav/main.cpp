@@ -140,7 +140,7 @@ int main(int argc, char** argv) {
   auto* wgen = wld->add_subcommand("generate", "Write K navigable worlds of a kind and their difficulty to DIR/worlds.csv");
   wgen->add_option("kind", wg.kind, "cave, rooms, maze, pillars or corridor")->required();
   wgen->add_option("params", wg.params, "Generator parameters key=value (rlnav worlds kinds lists them)");
-  wgen->add_option("--seed", wg.seed, "Seed of the first world; world i has seed N + i (0..2^64-1, default 0)");
+  wgen->add_option("--seed", wg.seed, "Seed of the first world; world i has seed N + i (below 2^63, where runs' generated training worlds are; default 0)");
   wgen->add_option("--count", wg.count, "Worlds to write (default 1)")->check(CLI::Range(1, 100000));
   wgen->add_option("--out", wg.out, "Folder for KIND_SEED.yaml, KIND_SEED.txt and worlds.csv")->required();
   wgen->add_option("--size", wg.size, "Map size WxH in cells, border walls included (default 30x30)");
