@@ -1,6 +1,7 @@
 #include "experiments/export/episode_mcap.hpp"
 
 #include <cmath>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
@@ -98,7 +99,8 @@ std::string episode_mcap(const EpisodeRecord& r, const std::string& source) {
     mount = r.lidar_offset;
     mount_yaw = r.lidar_yaw;
   }
-  const Raycaster2D caster(m);
+  std::optional<Raycaster2D> caster;  // only to cast scans the recording lacks
+  if (!r.has_lidar) caster.emplace(m);
   const double dt = 1.0 / r.fps;
   auto t_of = [&](std::size_t k) { return static_cast<std::uint64_t>(std::llround(static_cast<double>(k) * dt * 1e9)); };
 
@@ -159,7 +161,7 @@ std::string episode_mcap(const EpisodeRecord& r, const std::string& source) {
       Eigen::Isometry3d X_RS = Eigen::Isometry3d::Identity();
       X_RS.translation() = mount;
       X_RS.linear() = Eigen::AngleAxisd(mount_yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-      const LaserScan s = scan_lidar(caster, lidar, planar_to_3d(g) * X_RS, circles, nullptr);
+      const LaserScan s = scan_lidar(*caster, lidar, planar_to_3d(g) * X_RS, circles, nullptr);
       ranges.assign(s.ranges.begin(), s.ranges.end());
     }
     json rs = json::array();

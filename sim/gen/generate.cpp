@@ -441,14 +441,16 @@ std::string world_yaml(const GeneratedWorld& g, const GenRequest& r, std::uint64
   o << "\n# Parameters:";
   for (const auto& [k, v] : g.params) o << " " << k << "=" << csv_number(v);
   o << "\nmap: " << map_file << "\ncell_size: " << csv_number(r.cell_m) << "\nstart: {cell: [" << g.map.start->x << ", "
-    << g.map.start->y << "], yaw: " << csv_number(g.start_yaw, "%.6f") << "}\ngoal: {cell: [" << g.map.goal->x << ", "
-    << g.map.goal->y << "]}\ngoal_radius: 0.2\nmax_steps: " << g.max_steps << "\ntime_limit_s: " << csv_number(g.time_limit_s)
+    << g.map.start->y << "], yaw: " << csv_number(g.start_yaw, kGeneratedYawFormat) << "}\ngoal: {cell: [" << g.map.goal->x
+    << ", " << g.map.goal->y << "]}\ngoal_radius: " << csv_number(kGeneratedGoalRadiusM) << "\nmax_steps: " << g.max_steps
+    << "\ntime_limit_s: " << csv_number(g.time_limit_s, kGeneratedNumberFormat)
     << "\n";
   if (!robot.empty()) o << "robot: " << robot << "\n";
   if (!g.moving.empty()) {
     o << "dynamic_obstacles:\n";
     for (const auto& d : g.moving)
-      o << "  - {radius: " << csv_number(d.radius) << ", speed_ratio: " << csv_number(d.speed_ratio) << ", waypoints: [["
+      o << "  - {radius: " << csv_number(d.radius, kGeneratedNumberFormat) << ", speed_ratio: "
+        << csv_number(d.speed_ratio, kGeneratedNumberFormat) << ", waypoints: [["
         << d.waypoints[0].x << ", " << d.waypoints[0].y << "], [" << d.waypoints[1].x << ", " << d.waypoints[1].y
         << "]], loop: true}\n";
   }

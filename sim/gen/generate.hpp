@@ -52,6 +52,12 @@ struct GeneratedWorld {
 // navigable (the parameters leave no room for the footprint).
 GeneratedWorld generate_world(const GenRequest& r, std::uint64_t seed);
 
+// What world_yaml writes that the generator does not decide: the goal disc's radius, and the
+// formats of the start's yaw and of the other numbers (csv_number's), which a world built in
+// memory must round to as well (mix_world) to be the written one.
+inline constexpr double kGeneratedGoalRadiusM = 0.2;
+inline constexpr const char* kGeneratedYawFormat = "%.6f";
+inline constexpr const char* kGeneratedNumberFormat = "%.9g";
 // The world file naming map_file (an ASCII map, ascii_map).
 std::string world_yaml(const GeneratedWorld& g, const GenRequest& r, std::uint64_t seed, const std::string& map_file,
                        const std::string& robot);

@@ -164,18 +164,18 @@ std::shared_ptr<const World> mix_world(const WorldMix& m, std::uint64_t episode_
     w->map.start.reset();  // an ASCII map without 'S' and 'G', as the world file gives them
     w->map.goal.reset();
     w->map.source = w->map_file;
-    w->start_yaw = as_written(g.start_yaw, "%.6f");
-    w->goal_radius = 0.2;
+    w->start_yaw = as_written(g.start_yaw, kGeneratedYawFormat);
+    w->goal_radius = kGeneratedGoalRadiusM;
     w->max_steps = g.max_steps;
-    w->time_limit_s = as_written(g.time_limit_s, "%.9g");
+    w->time_limit_s = as_written(g.time_limit_s, kGeneratedNumberFormat);
     w->robot = like.robot;
     w->wall_height = like.wall_height;
     w->physics_dt = like.physics_dt;
     w->control_dt = like.control_dt;
     w->substeps = like.substeps;
     for (DynamicObstacleSpec d : g.moving) {
-      d.radius = as_written(d.radius, "%.9g");
-      d.speed_ratio = as_written(d.speed_ratio, "%.9g");
+      d.radius = as_written(d.radius, kGeneratedNumberFormat);
+      d.speed_ratio = as_written(d.speed_ratio, kGeneratedNumberFormat);
       w->dynamic_obstacles.push_back(std::move(d));
     }
     return w;

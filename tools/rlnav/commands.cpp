@@ -467,7 +467,7 @@ int soak(const SoakArgs& a) {
   return 0;
 }
 
-static void recordings_to_mcap(const fs::path& dir);
+static void recordings_to_mcap(const fs::path& dir, int record);
 
 int eval(const EvalArgs& a) {
   const bool planner = !a.planner.empty();
@@ -484,7 +484,7 @@ int eval(const EvalArgs& a) {
       planner ? exp::evaluate_planner(a.planner, a.config, a.worlds, a.episodes, seed, a.random_pairs, rec_dir, a.record)
               : exp::evaluate_checkpoint(a.checkpoint, a.worlds, a.episodes, seed, a.random_pairs, rec_dir, a.record);
   const std::string source = planner ? "planner " + a.planner : a.checkpoint;
-  if (a.mcap) recordings_to_mcap(rec_dir);
+  if (a.mcap) recordings_to_mcap(rec_dir, a.record);
   if (a.json) {
     std::printf("%s\n", exp::eval_report(source, a.random_pairs, seed, e).dump().c_str());
     return 0;
@@ -887,17 +887,23 @@ int sweep_summarize(const SweepArgs& a) {
   return 0;
 }
 
-// Every recording under dir (a multi-world evaluation writes one folder per world) as MCAP beside it.
-static void recordings_to_mcap(const fs::path& dir) {
+// The recordings this evaluation wrote (the first `record` episodes, in dir or, for several
+// worlds, in one folder per world) as MCAP beside them.
+static void recordings_to_mcap(const fs::path& dir, int record) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) return;
-  for (const auto& e : fs::recursive_directory_iterator(dir))
-    if (e.is_regular_file() && e.path().extension() == ".json" && e.path().parent_path().filename() != "worlds") {
-      const exp::EpisodeRecord r = exp::load_record(e.path().string());
+  std::vector<fs::path> dirs{dir};
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.is_directory()) dirs.push_back(e.path());
+  for (const fs::path& d : dirs)
+    for (int i = 0; i < record; ++i) {
+      const fs::path f = d / exp::RunDir::test_recording_name(i);
+      if (!fs::exists(f, ec)) continue;
+      const exp::EpisodeRecord r = exp::load_record(f.string());
       if (r.tier != Tier::Physics) continue;
-      fs::path out = e.path();
+      fs::path out = f;
       out.replace_extension(".mcap");
-      write_file_atomic(out, exp::episode_mcap(r, e.path().string()));
+      write_file_atomic(out, exp::episode_mcap(r, f.string()));
     }
 }
 
