@@ -3,7 +3,7 @@ add_library(rlnav_sim STATIC
   plan/any_angle.cpp plan/astar.cpp plan/geodesic.cpp plan/costmap.cpp
   control/pure_pursuit.cpp control/dwa.cpp
   gen/generate.cpp gen/difficulty.cpp gen/barn.cpp gen/mix.cpp
-  env/obstacle_track.cpp env/checked_env.cpp env/grid_task.cpp env/grid_env.cpp env/nav_task.cpp env/safety_filter.cpp env/robot_env.cpp env/feasibility.cpp
+  env/obstacle_track.cpp env/checked_env.cpp env/grid_task.cpp env/grid_env.cpp env/nav_task.cpp env/safety_filter.cpp env/robot_env.cpp env/randomize.cpp env/feasibility.cpp
   robot/mesh.cpp robot/robot_model.cpp robot/footprint.cpp robot/urdf_text.cpp
   physics/wall_boxes.cpp physics/diff_drive.cpp physics/robot_bodies.cpp physics/obstacle_path.cpp
   physics/physics_sim.cpp

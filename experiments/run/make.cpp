@@ -89,7 +89,13 @@ Recorder make_recorder(const RunConfig& cfg) {
   return Recorder(cfg.record.lidar, lc);
 }
 
-LoadedRun load_checkpoint(const std::string& checkpoint, const std::vector<std::string>& worlds, bool random_pairs) {
+void check_perturbation(const RunConfig& cfg, const Randomization& perturb) {
+  if (perturb.any() && cfg.tier != Tier::Physics)
+    throw InputError("--perturb: only for physics-tier runs (" + cfg.file + " is the grid tier's)");
+}
+
+LoadedRun load_checkpoint(const std::string& checkpoint, const std::vector<std::string>& worlds, bool random_pairs,
+                          const Randomization& perturb) {
   const fs::path dir = fs::path(checkpoint).parent_path();
   const std::string cfg_file = (dir / "config.resolved.yaml").string();
   if (!input_exists(checkpoint)) throw InputError(checkpoint + ": checkpoint not found");
@@ -123,6 +129,8 @@ LoadedRun load_checkpoint(const std::string& checkpoint, const std::vector<std::
     throw InputError("--random-pairs: only for physics-tier runs (the grid tier has one start)");
   // The world's start and goal unless asked for pairs, whatever the run trained on.
   r.cfg.robot.starts.random = random_pairs;
+  check_perturbation(r.cfg, perturb);
+  r.cfg.robot.randomize = perturb;
   r.env = make_env(r.cfg);
   r.learner = make_learner(r.cfg, r.env->spec());
   try {
@@ -165,8 +173,9 @@ LoadedRun load_checkpoint(const std::string& checkpoint, const std::vector<std::
 }
 
 CheckpointEval evaluate_checkpoint(const std::string& checkpoint, const std::vector<std::string>& worlds, int episodes,
-                                   std::uint64_t seed, bool random_pairs, const std::string& record_dir, int record) {
-  return evaluate_runs([&](const std::vector<std::string>& ws) { return load_checkpoint(checkpoint, ws, random_pairs); }, worlds,
+                                   std::uint64_t seed, bool random_pairs, const std::string& record_dir, int record,
+                                   const Randomization& perturb) {
+  return evaluate_runs([&](const std::vector<std::string>& ws) { return load_checkpoint(checkpoint, ws, random_pairs, perturb); }, worlds,
                        episodes, seed, record_dir, record);
 }
 

@@ -29,7 +29,8 @@ Recorder make_recorder(const RunConfig& cfg);
 // A run's checkpoint with its folder's config: the env (on `worlds` instead of the run's when
 // given; the worlds' start and goal, or random start pairs when asked, whatever the run trained
 // on) and the learner with the checkpoint's state. InputError when they do not fit (the sizes
-// named).
+// named). Its episodes run under `perturb` alone: a run's own env.randomize is for training, so
+// a checkpoint is evaluated on the nominal robot unless asked (rlnav eval --perturb).
 struct LoadedRun {
   RunConfig cfg;
   std::unique_ptr<CheckedEnv> env;
@@ -41,7 +42,9 @@ struct LoadedRun {
   std::string policy = "a policy-only checkpoint's policy";
 };
 LoadedRun load_checkpoint(const std::string& checkpoint, const std::vector<std::string>& worlds = {},
-                          bool random_pairs = false);
+                          bool random_pairs = false, const Randomization& perturb = {});
+// InputError unless `perturb` is empty or the config is the physics tier's.
+void check_perturbation(const RunConfig& cfg, const Randomization& perturb);
 
 // `rlnav eval` and Python's rlnav.eval: a checkpoint on its run's world, or on each of `worlds`
 // alone (sorted, so the order they are given in changes nothing), each with the same fixed test
@@ -56,7 +59,8 @@ struct CheckpointEval {
   std::string policy;
 };
 CheckpointEval evaluate_checkpoint(const std::string& checkpoint, const std::vector<std::string>& worlds, int episodes,
-                                   std::uint64_t seed, bool random_pairs, const std::string& record_dir = {}, int record = 0);
+                                   std::uint64_t seed, bool random_pairs, const std::string& record_dir = {}, int record = 0,
+                                   const Randomization& perturb = {});
 // The same for any policy: `load` builds the env and learner for a list of worlds (empty: the
 // config's own).
 CheckpointEval evaluate_runs(const std::function<LoadedRun(const std::vector<std::string>&)>& load,

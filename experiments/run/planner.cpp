@@ -120,7 +120,8 @@ std::unique_ptr<agent::Learner> make_planner(const std::string& name, const Robo
 }
 
 CheckpointEval evaluate_planner(const std::string& name, const std::string& config, const std::vector<std::string>& worlds,
-                                int episodes, std::uint64_t seed, bool random_pairs, const std::string& record_dir, int record) {
+                                int episodes, std::uint64_t seed, bool random_pairs, const std::string& record_dir, int record,
+                                const Randomization& perturb) {
   require_planner(name);  // before any world is loaded
   const std::string cfg_file = config.empty() ? data_file("experiments/paper/physics_improved_ddpg.yaml") : config;
   auto load = [&](const std::vector<std::string>& ws) {
@@ -134,6 +135,7 @@ CheckpointEval evaluate_planner(const std::string& name, const std::string& conf
     }
     r.cfg.robot.starts.random = random_pairs;
     r.cfg.robot.filter = false;
+    r.cfg.robot.randomize = perturb;  // the config's own env.randomize is for training
     r.env = make_env(r.cfg);
     r.learner = make_planner(name, dynamic_cast<const RobotEnv&>(r.env->inner()));
     r.policy = "the " + name + " planner (docs/planners.md)";

@@ -32,6 +32,6 @@ void scan_points(const RobotEnv& env, std::vector<Eigen::Vector2d>& out);
 // priori filter off (a planner brings its own collision checks).
 CheckpointEval evaluate_planner(const std::string& name, const std::string& config, const std::vector<std::string>& worlds,
                                 int episodes, std::uint64_t seed, bool random_pairs, const std::string& record_dir = {},
-                                int record = 0);
+                                int record = 0, const Randomization& perturb = {});
 
 }  // namespace rlnav::exp

@@ -185,10 +185,15 @@ void RobotEnv::begin_episode(const PlanarPose& start, CellXY goal_cell, std::uin
   goal_cell_ = goal_cell;
   goal_x_ = w.map.center_x(goal_cell.x);
   goal_y_ = w.map.center_y(goal_cell.y);
+  R.sim->set_dynamics(pert_.dynamics);
   R.sim->reset(start);
-  R.sensors->reset(sensor_seed);
+  R.sensors->reset(sensor_seed, pert_.sensors);
   R.perception->set_goal(goal_x_, goal_y_);
-  R.perception->reset(start);
+  if (pert_.odom_radius_scale != 1 || pert_.odom_separation_scale != 1)
+    R.perception->reset(start, pert_.odom_radius_scale, pert_.odom_separation_scale);
+  else
+    R.perception->reset(start);
+  issued_.clear();
   route_m_ = R.field.at(start.x, start.y);
   bound_m_ = lower_bound(R.free_space, w, start.x, start.y, goal_x_, goal_y_);
   route_.clear();
@@ -225,6 +230,9 @@ TimeStep RobotEnv::reset(std::uint64_t episode_seed) {
     }
     R.starts.sample(rng, obstacles, R.safety->config().radius_m + 0.2, start, goal);
   }
+  pert_ = cfg_.randomize.any() ? draw_episode_perturbation(cfg_.randomize, episode_seed, w, R.sc.sensors.lidar)
+                               : EpisodePerturbation{};
+  pert_rng_ = Rng(episode_seed, "robot_env.randomize.steps");
   begin_episode(start, goal, derive_seed(episode_seed, "robot_env.sensors"));
   return observe();
 }
@@ -232,6 +240,7 @@ TimeStep RobotEnv::reset(std::uint64_t episode_seed) {
 TimeStep RobotEnv::place(const PlanarPose& pose) {
   Rig& R = *rigs_[static_cast<std::size_t>(k_)];
   RLNAV_CHECK(R.sc.world->map.free(R.sc.world->map.cell_at(pose.x, pose.y)));
+  pert_ = {};
   begin_episode(pose, goal_cell_, 0);
   return observe();
 }
@@ -276,6 +285,35 @@ void RobotEnv::update_filter_points() {
   R.safety->set_points(std::move(walls), std::move(moving));
 }
 
+void RobotEnv::actuate(double v, double omega) {
+  Rig& R = *rigs_[static_cast<std::size_t>(k_)];
+  const int S = R.sc.world->substeps;
+  StepActuation a;
+  // A command issued D physics steps ago reaches the wheels now: within this control step, the
+  // one of ceil(D / S) steps ago for the first D mod S substeps, then the one of floor(D / S).
+  issued_.emplace_back(v, omega);
+  const long long t = static_cast<long long>(issued_.size()) - 1;
+  const long long q = pert_.delay_substeps / S;
+  auto issued = [&](long long i) { return i >= 0 ? issued_[static_cast<std::size_t>(i)] : std::pair<double, double>{0, 0}; };
+  const auto late = issued(t - q), early = issued(t - q - 1);
+  a.early_substeps = pert_.delay_substeps % S;
+  a.early_v = early.first;
+  a.early_omega = early.second;
+  if (pert_.jitter_sigma_s > 0) {
+    const double dt = R.sc.world->physics_dt;
+    const long long extra = std::llround(std::clamp(pert_rng_.normal(0, pert_.jitter_sigma_s), -1.0, 1.0) / dt);
+    a.substeps = static_cast<int>(std::max<long long>(1, S + extra));
+  }
+  a.gain_left = pert_.gain_left;
+  a.gain_right = pert_.gain_right;
+  a.turn_scale = pert_.turn_scale;
+  if (pert_.wheel_noise > 0) {
+    a.gain_left *= 1 + pert_rng_.normal(0, pert_.wheel_noise);
+    a.gain_right *= 1 + pert_rng_.normal(0, pert_.wheel_noise);
+  }
+  R.sim->step(late.first, late.second, R.sensors.get(), &a);
+}
+
 bool RobotEnv::command_safe(double v, double omega) const {
   const Rig& R = *rigs_[static_cast<std::size_t>(k_)];
   return R.safety->safe(R.perception->ekf().pose(), R.sim->drive().v(), R.sim->drive().omega(), v, omega);
@@ -300,7 +338,9 @@ TimeStep RobotEnv::step(const EnvAction& a) {
     }
   }
   const PlanarPose from = R.sim->pose();
-  R.sim->step(v, omega, R.sensors.get());
+  const double t_before = R.sim->time();
+  if (pert_.actuation) actuate(v, omega);
+  else R.sim->step(v, omega, R.sensors.get());
   ++steps_;
   if (R.sim->diverged()) {
     // The last good observation stands; nothing non-finite reaches a learner.
@@ -318,7 +358,9 @@ TimeStep RobotEnv::step(const EnvAction& a) {
     return ts;
   }
   R.sensors->sense();
-  R.perception->update(v, omega);
+  // A jittered step is timed by the robot's clock (ROS stamps its messages); only the policy acts
+  // at an unsteady rate.
+  R.perception->update(v, omega, pert_.jitter_sigma_s > 0 ? R.sim->time() - t_before : 0.0);
   update_filter_points();
   const PlanarPose to = R.sim->pose();
   path_m_ += std::hypot(to.x - from.x, to.y - from.y);

@@ -12,6 +12,7 @@
 #include "core/rng.hpp"
 #include "sim/env/env.hpp"
 #include "sim/env/nav_task.hpp"
+#include "sim/env/randomize.hpp"
 #include "sim/env/safety_filter.hpp"
 #include "sim/fusion/pipeline.hpp"
 #include "sim/physics/physics_sim.hpp"
@@ -56,6 +57,8 @@ struct RobotEnvConfig {
   // The filter may replace a command by a reverse one although the action box drives forward only.
   bool filter_reverse = false;
   PhysicsOptions physics;
+  // Drawn per episode from its seed; nothing by default (docs/environments.md#domain-randomization).
+  Randomization randomize;
 };
 
 // A world per episode, built when the episode starts (generated worlds): the scenario of an episode
@@ -76,6 +79,10 @@ class RobotEnv final : public Env {
   TimeStep reset(std::uint64_t episode_seed) override;
   TimeStep step(const EnvAction& a) override;
   void set_filter(bool on) { cfg_.filter = on; }
+  // The randomizations the next resets draw from (rlnav eval --perturb).
+  void set_randomization(Randomization r) { cfg_.randomize = std::move(r); }
+  // What this episode's draw changed (nominal when nothing is randomized).
+  const EpisodePerturbation& perturbation() const { return pert_; }
   // The curriculum level the next resets draw their worlds at (drawn worlds only; -1: the whole
   // distribution, the default).
   void set_level(int level) { level_ = level; }
@@ -114,6 +121,7 @@ class RobotEnv final : public Env {
   void check_rig(const Rig& r) const;  // the same observation and control step as the first world's
   void init();
   void begin_episode(const PlanarPose& start, CellXY goal_cell, std::uint64_t sensor_seed);
+  void actuate(double v, double omega);  // one control step through the perturbed actuation
   TimeStep observe();
   bool command_safe(double v, double omega) const;
   void update_filter_points();
@@ -138,6 +146,9 @@ class RobotEnv final : public Env {
   double path_m_ = 0;
   bool done_ = true;
   RewardTerms terms_;
+  EpisodePerturbation pert_;
+  Rng pert_rng_;                                    // per-step draws (jitter, wheel noise)
+  std::vector<std::pair<double, double>> issued_;   // this episode's commands, for the delay
 };
 
 }  // namespace rlnav

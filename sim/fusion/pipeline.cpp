@@ -37,14 +37,21 @@ Perception::Perception(const SensorSuite& sensors, const PhysicsSim& sim, StateV
   reset(sim.pose());
 }
 
+void Perception::reset(PlanarPose start, double radius_scale, double separation_scale) {
+  RLNAV_CHECK(radius_scale > 0 && separation_scale > 0);
+  const DriveWheels& g = *sim_.robot().wheels;
+  odom_ = WheelOdometry(g.radius * radius_scale, g.separation * separation_scale, sensors_.config().encoders.ticks_per_rev);
+  reset(start);
+}
+
 void Perception::reset(PlanarPose start) {
   odom_.reset(start, sensors_.encoders().left, sensors_.encoders().right);
   ekf_.reset(start);
   build(0, 0);
 }
 
-void Perception::update(double prev_v, double prev_omega) {
-  const double dt = sim_.world().control_dt;
+void Perception::update(double prev_v, double prev_omega, double dt) {
+  if (dt <= 0) dt = sim_.world().control_dt;
   odom_.update(sensors_.encoders().left, sensors_.encoders().right, dt);
   ekf_.step(dt, odom_.v(), odom_.omega(), sensors_.imu_mean().angular_velocity.z());
   build(prev_v, prev_omega);

@@ -16,10 +16,14 @@ class Perception {
   // After SensorSuite::reset: the odom frame is the world frame at the start pose; the state
   // is built from the readings at rest (no filter step).
   void reset(PlanarPose start);
+  // The same, with the odometry believing wheels radius_scale x and separation_scale x the
+  // robot's (a miscalibrated robot, env.randomize); 1, 1 is reset(start).
+  void reset(PlanarPose start, double radius_scale, double separation_scale);
   void set_goal(double x, double y) { goal_x_ = x, goal_y_ = y; }
   // After SensorSuite::sense for a control step: one odometry and EKF step, then the state;
   // prev_v/prev_omega is the command just applied.
-  void update(double prev_v, double prev_omega);
+  // dt: the step's duration as the robot's clock measured it (0: the world's control period).
+  void update(double prev_v, double prev_omega, double dt = 0);
   const std::vector<double>& state() const { return state_; }
   const std::vector<std::string>& names() const { return names_; }
   const PoseEkf& ekf() const { return ekf_; }

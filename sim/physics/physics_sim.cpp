@@ -319,8 +319,8 @@ void PhysicsSim::reset(PlanarPose start) {
   const Eigen::Isometry3d X_WR = planar(start);
   const auto& bodies = I.bodies.bodies;
   const RigidBodySpec& base = bodies[0];
-  I.mb = std::make_unique<btMultiBody>(static_cast<int>(bodies.size()) - 1, base.mass, bt(base.principal_inertia),
-                                       false, false);
+  I.mb = std::make_unique<btMultiBody>(static_cast<int>(bodies.size()) - 1, base.mass * dyn_.mass_scale,
+                                       bt(Eigen::Vector3d(base.principal_inertia * dyn_.mass_scale)), false, false);
   I.mb->setBaseWorldTransform(bt(Eigen::Isometry3d(X_WR * robot_->X_RL.at(base.name) * base.X_LB)));
   I.mb->setLinearDamping(0);
   I.mb->setAngularDamping(0);
@@ -346,7 +346,7 @@ void PhysicsSim::reset(PlanarPose start) {
     btMultiBodyLinkCollider* c = I.colliders.back().get();
     c->setCollisionShape(I.body_shapes[b]);
     c->setWorldTransform(link < 0 ? I.mb->getBaseWorldTransform() : I.mb->getLink(link).m_cachedWorldTransform);
-    c->setFriction(I.is_wheel[b] ? opt_.wheel_friction : opt_.body_friction);
+    c->setFriction(I.is_wheel[b] ? opt_.wheel_friction * dyn_.friction_scale : opt_.body_friction);
     c->setUserIndex(kRobot);
     c->setActivationState(DISABLE_DEACTIVATION);
     I.dyn->addCollisionObject(c, btBroadphaseProxy::DefaultFilter, btBroadphaseProxy::AllFilter);
@@ -360,7 +360,7 @@ void PhysicsSim::reset(PlanarPose start) {
   I.dyn->addMultiBodyConstraint(I.right_motor.get());
 
   for (std::size_t o = 0; o < paths_.size(); ++o) {
-    const PlanarPose p = paths_[o].at(0.0);
+    const PlanarPose p = paths_[o].at(0.0);  // the same at any speed
     I.motion.push_back(std::make_unique<btDefaultMotionState>(bt(planar(p, world_->dynamic_obstacles[o].height / 2))));
     btRigidBody::btRigidBodyConstructionInfo info(0.0, I.motion.back().get(), I.obstacle_shapes[o]);
     I.obstacles.push_back(std::make_unique<btRigidBody>(info));
@@ -374,25 +374,41 @@ void PhysicsSim::reset(PlanarPose start) {
   drive_.reset();
   time_ = 0;
   steps_ = 0;
+  substeps_ = 0;
   contacts_ = {};
 }
 
-void PhysicsSim::step(double v, double omega, SubstepObserver* observer) {
+void PhysicsSim::set_dynamics(const EpisodeDynamics& d) {
+  RLNAV_CHECK(d.mass_scale > 0 && d.friction_scale > 0 && d.obstacle_speed_scale >= 0);
+  dyn_ = d;
+}
+
+void PhysicsSim::step(double v, double omega, SubstepObserver* observer, const StepActuation* act) {
   Impl& I = *impl_;
-  drive_.command(v, omega);
+  const StepActuation none;
+  const StepActuation& A = act ? *act : none;
+  RLNAV_CHECK(A.substeps >= 0 && A.early_substeps >= 0);
+  const int n_sub = A.substeps > 0 ? A.substeps : world_->substeps;
+  drive_.command(A.early_substeps > 0 ? A.early_v : v, A.early_substeps > 0 ? A.early_omega : omega);
   contacts_ = {};
   const double dt = world_->physics_dt;
-  for (int s = 0; s < world_->substeps; ++s) {
-    const WheelSpeeds w = drive_.step(dt);
+  for (int s = 0; s < n_sub; ++s) {
+    if (s == A.early_substeps && s > 0) drive_.command(v, omega);
+    WheelSpeeds w = drive_.step(dt);
+    if (act) {
+      const double mean = (w.left + w.right) / 2, half = (w.right - w.left) / 2 * A.turn_scale;
+      w.left = (mean - half) * A.gain_left;
+      w.right = (mean + half) * A.gain_right;
+    }
     const int ll = I.bodies.joints[I.left_joint].child - 1, rl = I.bodies.joints[I.right_joint].child - 1;
     I.left_err += (I.left_sign * w.left - I.mb->getJointVel(ll)) * dt;
     I.right_err += (I.right_sign * w.right - I.mb->getJointVel(rl)) * dt;
     I.left_motor->setVelocityTarget(I.left_sign * w.left + opt_.servo_ki * I.left_err);
     I.right_motor->setVelocityTarget(I.right_sign * w.right + opt_.servo_ki * I.right_err);
     // Kinematic bodies: Bullet derives their velocity from the motion state's new pose.
-    const double t_next = static_cast<double>(steps_ * world_->substeps + s + 1) * dt;
+    const double t_next = static_cast<double>(substeps_ + 1) * dt;
     for (std::size_t o = 0; o < paths_.size(); ++o) {
-      const PlanarPose p = paths_[o].at(t_next);
+      const PlanarPose p = paths_[o].at(t_next * dyn_.obstacle_speed_scale);
       I.obstacles[o]->getMotionState()->setWorldTransform(bt(planar(p, world_->dynamic_obstacles[o].height / 2)));
     }
     I.dyn->stepSimulation(dt, 0, dt);
@@ -405,6 +421,7 @@ void PhysicsSim::step(double v, double omega, SubstepObserver* observer) {
       for (int c = 0; c < pm->getNumContacts(); ++c)
         if (pm->getContactPoint(c).getDistance() <= 1e-3) (ta == kWall ? contacts_.wall : contacts_.obstacle) = true;
     }
+    ++substeps_;
     time_ = t_next;
     if (observer) observer->after_substep(s);
   }
@@ -461,7 +478,7 @@ double PhysicsSim::wheel_angle_right() const {
 
 std::vector<PlanarPose> PhysicsSim::obstacle_poses() const {
   std::vector<PlanarPose> out;
-  for (const ObstaclePath& p : paths_) out.push_back(p.at(time_));
+  for (const ObstaclePath& p : paths_) out.push_back(p.at(time_ * dyn_.obstacle_speed_scale));
   return out;
 }
 

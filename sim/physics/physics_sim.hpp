@@ -65,6 +65,25 @@ void check_drive_seconds(const World& world, double seconds, const std::string& 
 std::shared_ptr<const RobotModel> load_world_robot(const World& world, const std::string& override_urdf,
                                                    const std::vector<std::string>& package_path_opt);
 
+// What an episode changes of the robot's and the world's dynamics (env.randomize,
+// docs/environments.md#domain-randomization); the identity by default.
+struct EpisodeDynamics {
+  double mass_scale = 1.0;            // the base body's mass and inertia (a payload spread over it)
+  double friction_scale = 1.0;        // of the drive wheels' friction
+  double obstacle_speed_scale = 1.0;  // moving obstacles run their paths this much faster
+};
+
+// What one control step changes of the command's way to the wheels (latency, jitter, servo errors).
+struct StepActuation {
+  int substeps = 0;  // physics steps of this control step; 0: the world's
+  // The first `early_substeps` run the earlier command (a command arriving late in the step).
+  int early_substeps = 0;
+  double early_v = 0, early_omega = 0;
+  // Each wheel's servo reaches gain x its target; the software's wheel mixing turns turn_scale x
+  // as fast as the drive's geometry says (a wrong wheel separation).
+  double gain_left = 1.0, gain_right = 1.0, turn_scale = 1.0;
+};
+
 class PhysicsSim {
  public:
   PhysicsSim(std::shared_ptr<const World> world, std::shared_ptr<const RobotModel> robot, PhysicsOptions opt = {});
@@ -75,6 +94,9 @@ class PhysicsSim {
   // Rebuilds the Bullet world with the robot at rest at the world's start, or at `pose`.
   void reset();
   void reset(PlanarPose pose);
+  // The dynamics the next resets build (mass, friction) and run (obstacle speeds).
+  void set_dynamics(const EpisodeDynamics& d);
+  const EpisodeDynamics& dynamics() const { return dyn_; }
   // What runs after every physics substep (sensors sampling faster than the control rate). The
   // caller of step() passes it, so nothing is installed in the sim for a second user to replace.
   struct SubstepObserver {
@@ -83,7 +105,7 @@ class PhysicsSim {
   };
   // One control step: the command (limited by the diff drive) through the controller for
   // world.substeps physics steps. contacts() then holds what touched the robot during it.
-  void step(double v, double omega, SubstepObserver* observer = nullptr);
+  void step(double v, double omega, SubstepObserver* observer = nullptr, const StepActuation* act = nullptr);
   // Any non-finite state of the robot's body (a diverged solver); checked after each step.
   bool diverged() const;
 
@@ -121,8 +143,10 @@ class PhysicsSim {
   DiffDrive drive_;
   std::vector<ObstaclePath> paths_;
   std::unique_ptr<Impl> impl_;
+  EpisodeDynamics dyn_;
   double time_ = 0;
   long long steps_ = 0;
+  long long substeps_ = 0;  // physics steps since reset
   Contacts contacts_;
 };
 

@@ -178,7 +178,23 @@ void SensorSuite::after_substep(int s) {
   if ((s + 1) % imu_every_ == 0) sample_imu(imu_every_ * sim_.world().physics_dt);
 }
 
-void SensorSuite::reset(std::uint64_t seed) {
+// Constant biases are the sensor's, noise or not.
+static void add_constant_bias(ImuReading& m, const SensorPerturbation& p) {
+  m.angular_velocity += p.gyro_bias;
+  m.linear_acceleration += p.accel_bias;
+}
+
+bool SensorPerturbation::active() const {
+  return lidar_beams != 0 || lidar_range_offset != 0 || lidar_range_scale != 1 || lidar_burst_prob != 0 ||
+         lidar_yaw_offset != 0 || !gyro_bias.isZero(0) || !accel_bias.isZero(0);
+}
+
+void SensorSuite::reset(std::uint64_t seed, const SensorPerturbation& perturb) {
+  RLNAV_CHECK(perturb.lidar_beams >= 0 && perturb.lidar_range_scale > 0 && perturb.lidar_burst_prob >= 0 &&
+              perturb.lidar_burst_prob <= 1 && perturb.lidar_burst_min <= perturb.lidar_burst_max);
+  perturb_ = perturb;
+  perturbed_ = perturb.active();
+  burst_rng_ = Rng(seed, "sensor.lidar.bursts");
   lidar_rng_ = Rng(seed, "sensor.lidar");
   imu_rng_ = Rng(seed, "sensor.imu");
   sonar_rng_ = Rng(seed, "sensor.ultrasonic");
@@ -194,6 +210,7 @@ void SensorSuite::reset(std::uint64_t seed) {
   imu_.angular_velocity = R.transpose() * sim_.angular_velocity(cfg_.imu.frame);
   imu_.linear_acceleration = R.transpose() * (-kGravity);
   add_imu_noise(imu_, 0.0);
+  if (perturbed_) add_constant_bias(imu_, perturb_);
   imu_mean_ = imu_;
   imu_samples_.clear();
   sense();
@@ -207,6 +224,7 @@ void SensorSuite::sample_imu(double dt) {
   m.linear_acceleration = R.transpose() * ((v - imu_v_prev_) / dt - kGravity);
   imu_v_prev_ = v;
   add_imu_noise(m, dt);
+  if (perturbed_) add_constant_bias(m, perturb_);
   imu_samples_.push_back(m);
 }
 
@@ -221,6 +239,7 @@ void SensorSuite::add_imu_noise(ImuReading& m, double dt) {
   }
 }
 
+
 std::vector<Circle> SensorSuite::obstacle_circles() const {
   std::vector<Circle> out;
   const auto poses = sim_.obstacle_poses();
@@ -231,7 +250,45 @@ std::vector<Circle> SensorSuite::obstacle_circles() const {
 void SensorSuite::sense() {
   const auto circles = obstacle_circles();
   Rng* lr = cfg_.noise ? &lidar_rng_ : nullptr;
-  scan_ = scan_lidar(rc_, cfg_.lidar, sim_.link_pose(cfg_.lidar.frame), circles, lr);
+  if (!perturbed_) {
+    scan_ = scan_lidar(rc_, cfg_.lidar, sim_.link_pose(cfg_.lidar.frame), circles, lr);
+  } else {
+    // Another lidar, cast from its true mount out to where a scaled or offset return can still
+    // fall in range; then the miscalibration, the range limits and the bursts.
+    const SensorPerturbation& P = perturb_;
+    LidarConfig c = cfg_.lidar;
+    if (P.lidar_beams > 0) {
+      c.beams = P.lidar_beams;
+      c.fov = P.lidar_fov;
+      c.angle_min = P.lidar_angle_min;
+    }
+    c.range_min = 0;
+    c.range_max = std::max(cfg_.lidar.range_max, (cfg_.lidar.range_max - P.lidar_range_offset) / P.lidar_range_scale);
+    c.no_return_zero = false;
+    const Eigen::Isometry3d X_WS =
+        sim_.link_pose(cfg_.lidar.frame) * Eigen::AngleAxisd(P.lidar_yaw_offset, Eigen::Vector3d::UnitZ());
+    scan_ = scan_lidar(rc_, c, X_WS, circles, lr);
+    const LidarConfig& n = cfg_.lidar;
+    const double none = n.no_return_zero ? 0.0 : kInf;
+    scan_.range_min = n.range_min;
+    scan_.range_max = n.range_max;
+    for (double& r : scan_.ranges) {
+      if (!std::isfinite(r)) {
+        r = none;
+        continue;
+      }
+      r = r * P.lidar_range_scale + P.lidar_range_offset;
+      if (!(r >= n.range_min && r <= n.range_max)) r = none;
+    }
+    if (P.lidar_burst_prob > 0 && burst_rng_.bernoulli(P.lidar_burst_prob)) {
+      const std::size_t N = scan_.ranges.size();
+      const std::size_t len = std::min<std::size_t>(
+          N, static_cast<std::size_t>(P.lidar_burst_min) +
+                 burst_rng_.below(static_cast<std::uint64_t>(P.lidar_burst_max - P.lidar_burst_min + 1)));
+      const std::size_t at = burst_rng_.below(N);
+      for (std::size_t i = 0; i < len; ++i) scan_.ranges[(at + i) % N] = none;
+    }
+  }
   if (!imu_samples_.empty()) {
     imu_ = imu_samples_.back();
     imu_mean_ = {};

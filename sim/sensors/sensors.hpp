@@ -96,6 +96,21 @@ LaserScan scan_lidar(const Raycaster2D& rc, const LidarConfig& c, const Eigen::I
 double range_ultrasonic(const Raycaster2D& rc, const UltrasonicConfig& c, const Eigen::Isometry3d& X_WS,
                         const std::vector<Circle>& circles, Rng* rng);
 
+// What an episode changes of the sensors (env.randomize, docs/environments.md#domain-randomization):
+// another lidar, miscalibrated; IMU biases. The identity by default.
+struct SensorPerturbation {
+  int lidar_beams = 0;           // 0: the configured lidar's beams, fov and angle_min
+  double lidar_fov = 0, lidar_angle_min = 0;
+  double lidar_range_offset = 0;  // m, added to every return
+  double lidar_range_scale = 1;   // every return x this (before the offset)
+  double lidar_burst_prob = 0;    // per scan: a run of beams returns nothing
+  int lidar_burst_min = 0, lidar_burst_max = 0;  // its length, beams
+  double lidar_yaw_offset = 0;    // rad: the lidar's true mount turned from the URDF's
+  Eigen::Vector3d gyro_bias = Eigen::Vector3d::Zero();   // rad/s, in the IMU frame
+  Eigen::Vector3d accel_bias = Eigen::Vector3d::Zero();  // m/s^2
+  bool active() const;
+};
+
 // Pass the suite to every PhysicsSim::step (it samples the IMU after each substep), then call
 // sense(). The sim must outlive the suite.
 class SensorSuite final : public PhysicsSim::SubstepObserver {
@@ -106,7 +121,8 @@ class SensorSuite final : public PhysicsSim::SubstepObserver {
   SensorSuite& operator=(const SensorSuite&) = delete;
 
   // After sim.reset(): fresh noise streams and biases, encoders zeroed, the IMU at rest.
-  void reset(std::uint64_t seed);
+  void reset(std::uint64_t seed, const SensorPerturbation& perturb = {});
+  const SensorPerturbation& perturbation() const { return perturb_; }
   void after_substep(int index) override;
   // After sim.step(v, omega, this) (or a reset): reads every sensor.
   void sense();
@@ -131,7 +147,9 @@ class SensorSuite final : public PhysicsSim::SubstepObserver {
   SensorConfig cfg_;
   Raycaster2D rc_;
   int imu_every_ = 1;  // substeps per IMU sample
-  Rng lidar_rng_, imu_rng_, sonar_rng_, enc_rng_;
+  Rng lidar_rng_, imu_rng_, sonar_rng_, enc_rng_, burst_rng_;
+  SensorPerturbation perturb_;
+  bool perturbed_ = false;
   Eigen::Vector3d gyro_bias_ = Eigen::Vector3d::Zero(), accel_bias_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d imu_v_prev_ = Eigen::Vector3d::Zero();
   double wheel_prev_[2] = {0, 0}, wheel_meas_[2] = {0, 0};

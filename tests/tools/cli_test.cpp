@@ -528,6 +528,48 @@ TEST(Cli, ExportWritesTheOnnxActorAndTheObservationSpec) {
   }
 }
 
+// --perturb evaluates under a fixed perturbation: reported, applied (a late robot drives another
+// episode), and refused when malformed or on the grid tier.
+TEST(Cli, EvalPerturbEvaluatesUnderAPerturbation) {
+  const auto d = rlnav::test::temp_dir();
+  const auto r = rlnav("run " + src + "/experiments/paper/physics_improved_ddpg.yaml --quiet --set train.episodes=1 "
+                       "--set prior.demonstrations=0 --set agent.warmup=50 --out " + (d / "p").string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  const std::string ck = (d / "p" / "checkpoint.bin").string();
+  const auto nominal = rlnav("eval " + ck + " --episodes 2 --json");
+  const auto late = rlnav("eval " + ck + " --episodes 2 --json --perturb action_delay_steps=3 --perturb lidar_models=720x270");
+  ASSERT_EQ(nominal.status, 0) << nominal.out;
+  ASSERT_EQ(late.status, 0) << late.out;
+  const auto jn = nlohmann::json::parse(nominal.out), jl = nlohmann::json::parse(late.out);
+  EXPECT_TRUE(jn["perturb"].empty());
+  EXPECT_EQ(jl["perturb"]["action_delay_steps"], 3);
+  EXPECT_EQ(jl["perturb"]["lidar_models"][0], "720x270");
+  // Recorded: three steps late, the robot stands for three steps where the nominal one drives off.
+  for (int delay : {0, 3}) {
+    const auto x = rlnav("eval " + ck + " --episodes 1 --record 1 --perturb action_delay_steps=" + std::to_string(delay));
+    ASSERT_EQ(x.status, 0) << x.out;
+    const auto rec = nlohmann::json::parse(rlnav::read_text_file(d / "p" / "eval_recordings" / "test_000000.json"));
+    const auto& p = rec["robot_poses"];
+    EXPECT_EQ(p[1] == p[0], delay == 3);
+    EXPECT_EQ(p[3] == p[0], delay == 3);
+    EXPECT_NE(p[4], p[0]);
+  }
+  const auto planner = rlnav("eval --planner dwa --episodes 1 --perturb latency_s=0.1");
+  ASSERT_EQ(planner.status, 0) << planner.out;
+  EXPECT_NE(planner.out.find("perturbed: latency_s=0.1"), std::string::npos) << planner.out;
+  const auto g = rlnav("run " + src + "/experiments/paper/grid_q_learning.yaml --quiet --set train.episodes=2 --out " + (d / "g").string());
+  ASSERT_EQ(g.status, 0) << g.out;
+  for (const auto& [args, msg] : std::vector<std::pair<std::string, std::string>>{
+           {ck + " --perturb latency_s", "expected key=value"},
+           {ck + " --perturb latency=0.1", "unknown randomization 'latency'"},
+           {ck + " --perturb latency_s=[0.2,0.1]", "lo must not exceed hi"},
+           {(d / "g" / "checkpoint.bin").string() + " --perturb latency_s=0.1", "only for physics-tier runs"}}) {
+    const auto x = rlnav("eval " + args + " --episodes 1");
+    EXPECT_EQ(x.status, 2) << args << ": " << x.out;
+    EXPECT_NE(x.out.find(msg), std::string::npos) << args << ": " << x.out;
+  }
+}
+
 bool have_ffmpeg() { return std::system("command -v ffmpeg > /dev/null 2>&1 && command -v ffprobe > /dev/null 2>&1") == 0; }
 
 TEST(Cli, RenderADriveToMp4AndFrames) {

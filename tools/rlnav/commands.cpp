@@ -480,15 +480,19 @@ int eval(const EvalArgs& a) {
       : planner     ? (fs::path("eval_recordings") / a.planner).string()
                     : exp::RunDir(fs::path(a.checkpoint).parent_path()).eval_recordings().string();
   const std::uint64_t seed = seed_arg(a.seed);
+  Randomization perturb;
+  for (const auto& p : a.perturb) apply_perturbation(p, "--perturb", perturb);
   const exp::CheckpointEval e =
-      planner ? exp::evaluate_planner(a.planner, a.config, a.worlds, a.episodes, seed, a.random_pairs, rec_dir, a.record)
-              : exp::evaluate_checkpoint(a.checkpoint, a.worlds, a.episodes, seed, a.random_pairs, rec_dir, a.record);
+      planner ? exp::evaluate_planner(a.planner, a.config, a.worlds, a.episodes, seed, a.random_pairs, rec_dir, a.record, perturb)
+              : exp::evaluate_checkpoint(a.checkpoint, a.worlds, a.episodes, seed, a.random_pairs, rec_dir, a.record, perturb);
   const std::string source = planner ? "planner " + a.planner : a.checkpoint;
   if (a.mcap) recordings_to_mcap(rec_dir, a.record);
   if (a.json) {
-    std::printf("%s\n", exp::eval_report(source, a.random_pairs, seed, e).dump().c_str());
+    const nlohmann::json j = exp::eval_report(source, a.random_pairs, seed, e);
+    std::printf("%s\n", j.dump().c_str());
     return 0;
   }
+  if (perturb.any()) std::printf("perturbed: %s\n", randomization_text(perturb).c_str());
   auto line = [&](const char* what, const exp::EvalSummary& s) {
     std::printf("%s%d episodes (%s tier%s): success %.3f [95%% CI %.3f, %.3f], wall %.3f, obstacle %.3f, time limit %.3f, "
                 "diverged %.3f\n  SPL %.3f, mean path %s m, mean time to goal %s s\n",

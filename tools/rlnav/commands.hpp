@@ -30,6 +30,7 @@ struct EvalArgs {
   int episodes = 100, record = 0;
   std::string seed = "0";
   bool random_pairs = false, json = false, mcap = false;
+  std::vector<std::string> perturb;  // key=value of env.randomize, fixed
 };
 int eval(const EvalArgs& a);
 struct SoakArgs {

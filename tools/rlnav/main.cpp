@@ -100,6 +100,9 @@ int main(int argc, char** argv) {
   evl->add_option("--record", ea.record, "Record the first K episodes into RUN_DIR/eval_recordings/ (a planner's: ./eval_recordings/NAME/)")
       ->check(CLI::Range(0, 1000000));
   evl->add_flag("--mcap", ea.mcap, "With --record: each recorded physics episode also as an MCAP file beside it (docs/export.md)");
+  evl->add_option("--perturb", ea.perturb,
+                  "Evaluate under a perturbation: an env.randomize key=value (a number or [lo,hi]; repeatable; "
+                  "docs/environments.md#domain-randomization)");
   evl->add_flag("--json", ea.json, "Print JSON (keys: docs/formats.md#eval-json)");
 
   cli::SoakArgs sk;

@@ -189,6 +189,30 @@ TEST(RunConfig, GeneratedWorldsAreAMixOfGenerators) {
   }
 }
 
+TEST(RunConfig, RandomizationIsAPhysicsKeyThatRoundTrips) {
+  const std::string f = test::source_dir() + "/experiments/robustness/physics_improved_ddpg_randomized.yaml";
+  const auto c = load_run_config(f);
+  const Randomization& r = c.robot.randomize;
+  ASSERT_TRUE(r.any());
+  EXPECT_EQ(*r[Knob::LatencyS], (Span{0, 0.06}));
+  EXPECT_EQ(*r[Knob::ControlJitterS], (Span{0.005, 0.005}));
+  EXPECT_EQ(r.lidar_models.size(), 2u);
+  const RunConfig back = parse_run_config(to_yaml(c), f);
+  EXPECT_EQ(back.robot.randomize, r);
+  EXPECT_EQ(canonical_yaml(back), canonical_yaml(c));
+  // Off by default: the paper's config randomizes nothing and writes no randomize key.
+  const auto plain = load_run_config(paper("physics_improved_ddpg.yaml"));
+  EXPECT_FALSE(plain.robot.randomize.any());
+  EXPECT_FALSE(to_yaml(plain)["env"]["randomize"]);
+  EXPECT_NE(error_of(paper("grid_improved_ddpg.yaml"), {"env.randomize={latency_s: 0.1}"}).find("only for the physics tier"),
+            std::string::npos);
+  EXPECT_NE(error_of(paper("physics_improved_ddpg.yaml"), {"env.randomize={latency_s: -1}"})
+                .find("key 'env.randomize.latency_s': must be within [0, 10] s"),
+            std::string::npos);
+  EXPECT_NE(error_of(paper("physics_improved_ddpg.yaml"), {"env.randomize.mass_scal=2"}).find("unknown randomization 'mass_scal'"),
+            std::string::npos);
+}
+
 // A changed agent.type is named as the mistake (it was "unknown key 'agent.hidden'"), and an
 // unknown key gets the known key it is closest to.
 TEST(RunConfig, AChangedAgentTypeAndTyposAreNamedForWhatTheyAre) {

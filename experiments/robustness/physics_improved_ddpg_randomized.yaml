@@ -1,0 +1,57 @@
+# The paper's improved DDPG (experiments/paper/physics_improved_ddpg.yaml, everything else the same)
+# trained under domain randomization (docs/environments.md#domain-randomization): each episode draws
+# a late, jittered, miscalibrated robot with another lidar, so the policy meets the real one's
+# differences in training.
+world: ../../worlds/paper30.yaml
+seed: 0
+env:
+  tier: physics
+  # Ranges around a real TurtleBot3 over Wi-Fi: ROS 2 commands 0-100 ms late, a 50 Hz loop that
+  # slips a physics step now and then, servos and wheels within a few percent of the URDF, payloads
+  # to +50 %, a gyro bias left after the OpenCR firmware's calibration at boot.
+  randomize:
+    action_delay_steps: [0, 1]
+    latency_s: [0, 0.06]
+    control_jitter_s: 0.005
+    wheel_speed_noise: 0.03
+    wheel_gain_error: [-0.05, 0.05]
+    wheel_radius_error: [-0.03, 0.03]
+    wheel_separation_error: [-0.05, 0.05]
+    mass_scale: [0.8, 1.5]
+    friction_scale: [0.6, 1.2]
+    lidar_models: [360x360, 720x270]   # the Burger's LDS-01, or a Hokuyo-like 270-degree lidar
+    lidar_range_offset_m: [-0.03, 0.03]
+    lidar_range_scale_error: [-0.02, 0.02]
+    lidar_burst_prob: 0.2
+    lidar_yaw_offset_deg: [-3, 3]
+    imu_gyro_bias: [-0.002, 0.002]
+    imu_accel_bias: [-0.1, 0.1]
+    obstacle_speed_scale: [0.7, 1.5]
+agent:
+  type: ddpg
+  hidden: 64
+  actor_lr: 0.0001
+  critic_lr: 0.0005
+  gamma: 0.99                 # 10 s of look-ahead at 0.1 s steps
+  tau: 0.005
+  batch: 64
+  buffer: 200000
+  # No updates until the learner's own episodes are in the buffer: updating on the 20
+  # demonstrations alone let the critic extrapolate to actions they never took (Q grew to 600
+  # against returns of 30) and the policy never recovered.
+  warmup: 20000
+  action_l2: 0.01             # 0.1 held the actor near a0 = 0, half speed
+  replay: {kind: prioritized, alpha: 0.6, beta0: 0.4, beta_steps: 100000}
+  noise: {kind: ou, sigma: 0.15, theta: 0.15}
+  epsilon: {schedule: adaptive, min: 0.0, max: 0.1, adapt_rate: 0.1}
+# progress 0: the geodesic progress signal comes from the shaping prior, Phi = 2 (D - d).
+reward: {goal: 10, collision: -10, progress: 0.0, time: -0.1, shaping: true, shaping_scale: 2.0}
+# The filter gives unmapped lidar points (the moving obstacle) 1 s of worst-case motion (0.11 m
+# at 0.11 m/s) and may back the robot out of their way; without (lead 0, forward only) the
+# obstacle pinned waiting policies against the barrier's tip (docs/results/physics.md).
+prior: {filter_illegal: true, filter_lead_s: 1.0, filter_reverse: true, demonstrations: 20}
+# keep_best: the policy of one episode is often not that of the next (greedy success flips between
+# evaluations): the run ends with the policy of its best test (20 episodes every 40, seeds apart
+# from rlnav eval's).
+train: {episodes: 400, eval_every: 10, test_every: 40, test_episodes: 20, keep_best: true}
+record: {every: 0, last: true, eval: true, lidar: true}
