@@ -1,7 +1,7 @@
 # The paper's improved DDPG (experiments/paper/physics_improved_ddpg.yaml, everything else the same)
 # trained under domain randomization (docs/environments.md#domain-randomization): each episode draws
 # a late, jittered, miscalibrated robot with another lidar, so the policy meets the real one's
-# differences in training.
+# differences in training (docs/results/robustness.md).
 world: ../../worlds/paper30.yaml
 seed: 0
 env:
