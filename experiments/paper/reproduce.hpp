@@ -18,7 +18,8 @@ struct ReproduceOptions {
   int seeds = 0;       // 0: the spec's seeds
   int jobs = 0;        // 0: the core count
   int episodes = 0;    // 0: each config's own budget
-  int eval_episodes = 100;  // physics: test episodes per run and start kind
+  int eval_episodes = 0;    // physics: test episodes per run and start kind (0: 100); robustness: per cell (0: the grid's)
+  std::string perturbations;  // robustness: the grid (default experiments/robustness/perturbations.yaml)
   std::vector<std::string> only;
   std::string rlnav_exe;    // the rlnav binary Slurm's array tasks run (absolute path)
   std::string spec;         // the sweep spec (default experiments/sweeps/paper_{grid,physics}.yaml)
@@ -33,6 +34,36 @@ int reproduce_paper(const ReproduceOptions& o);
 // `rlnav reproduce physics`: the sweep experiments/sweeps/paper_physics.yaml, each final checkpoint
 // then evaluated on 100 episodes of the world's start and goal and 100 random pairs.
 int reproduce_physics(const ReproduceOptions& o);
+
+// The perturbations a robustness study crosses its policies with (docs/results/robustness.md):
+// each env.randomize key with one to five strengths, weakest first (acceptance looks at the
+// middle one), the tasks (world sets, own starts or random pairs) and the planners beside.
+struct PerturbationGrid {
+  std::string file;
+  int episodes = 50;
+  std::vector<std::string> planners;
+  struct Task {
+    std::string name;
+    std::vector<std::string> worlds;  // absolute
+    bool random_pairs = false;
+  };
+  std::vector<Task> tasks;
+  struct Cell {
+    std::string key, value;  // value as a report shows it
+    int strength = 1, strengths = 1;
+    Randomization perturb;
+  };
+  std::vector<Cell> cells;
+};
+using Task = PerturbationGrid::Task;
+using Cell = PerturbationGrid::Cell;
+PerturbationGrid load_perturbation_grid(const std::string& file);
+// `rlnav reproduce robustness`: the sweep experiments/sweeps/robustness.yaml (its variants are the
+// policies), then every final checkpoint and each planner evaluated on every task, unperturbed and
+// under each cell, in child processes (an interrupted study resumes); report.md, robustness.csv
+// (per policy, task and cell: mean success over seeds, interval, the share kept),
+// robustness_runs.csv (every evaluation) and robustness.png.
+int reproduce_robustness(const ReproduceOptions& o);
 
 // A comparison sweep (experiments/sweeps/paper_*.yaml) with the command's --only (names checked),
 // --seeds and --episodes applied and its variants' configs loaded (errors name the spec and the

@@ -81,7 +81,7 @@ int reproduce_physics(const ReproduceOptions& o) {
   }
   const double train_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // Each final checkpoint on 100 episodes of the world's start and goal, and 100 random pairs.
-  const int n_eval = o.eval_episodes;
+  const int n_eval = o.eval_episodes > 0 ? o.eval_episodes : 100;
   std::vector<Job> evals;
   for (const auto& r : runs)
     for (const char* kind : {"paper", "random"}) {

@@ -528,8 +528,14 @@ int reproduce(const ReproduceArgs& a, const std::string& self_exe) {
   o.jobs = a.jobs;
   o.episodes = a.episodes;
   o.eval_episodes = a.eval_episodes;
+  o.perturbations = a.perturbations;
   o.only = a.only;
   o.rlnav_exe = executable_path(self_exe);
+  if (!a.perturbations.empty() && a.what != "robustness") throw InputError("--perturbations: only for reproduce robustness");
+  if (a.what == "robustness") {
+    if (a.out.empty()) o.out = "reproduce/robustness";
+    return exp::reproduce_robustness(o);
+  }
   return phys ? exp::reproduce_physics(o) : exp::reproduce_paper(o);
 }
 

@@ -43,7 +43,8 @@ struct SoakArgs {
 int soak(const SoakArgs& a);
 struct ReproduceArgs {
   std::string what = "paper", out, backend = "local", spec;
-  int seeds = 0, jobs = 0, episodes = 0, eval_episodes = 100;
+  int seeds = 0, jobs = 0, episodes = 0, eval_episodes = 0;
+  std::string perturbations;
   std::vector<std::string> only;
 };
 int reproduce(const ReproduceArgs& a, const std::string& self_exe);

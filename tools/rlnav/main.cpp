@@ -116,9 +116,9 @@ int main(int argc, char** argv) {
 
   cli::ReproduceArgs rp;
   auto* repro = app.add_subcommand("reproduce", "Regenerate a published comparison (report, table, plots)");
-  repro->add_option("what", rp.what, "Which comparison: paper (the grid tier) or physics")
-      ->check(CLI::IsMember({"paper", "physics"}));
-  repro->add_option("--out", rp.out, "Report folder (default reproduce/paper, reproduce/physics)");
+  repro->add_option("what", rp.what, "Which comparison: paper (the grid tier), physics, or robustness (docs/results/robustness.md)")
+      ->check(CLI::IsMember({"paper", "physics", "robustness"}));
+  repro->add_option("--out", rp.out, "Report folder (default reproduce/paper, reproduce/physics, reproduce/robustness)");
   repro->add_option("--backend", rp.backend, "paper: local (a process pool) or slurm (submits the sweep, waits, writes the report)")
       ->check(CLI::IsMember({"local", "slurm"}));
   repro->add_option("--spec", rp.spec, "paper: the sweep spec (default experiments/sweeps/paper_grid.yaml)");
@@ -128,8 +128,12 @@ int main(int argc, char** argv) {
   repro->add_option("--episodes", rp.episodes, "Override every config's train.episodes (quick looks)")
       ->check(CLI::Range(1, 100000000));
   repro->add_option("--only", rp.only, "Run only these algorithms (repeatable)");
-  repro->add_option("--eval-episodes", rp.eval_episodes, "physics: test episodes per run, paper start and random pairs (default 100)")
+  repro->add_option("--eval-episodes", rp.eval_episodes,
+                    "physics: test episodes per run, paper start and random pairs (default 100); robustness: per cell "
+                    "(default the grid's)")
       ->check(CLI::Range(1, 100000));
+  repro->add_option("--perturbations", rp.perturbations,
+                    "robustness: the perturbation grid (default experiments/robustness/perturbations.yaml)");
 
   std::vector<std::string> plot_runs;
   std::string plot_out = "curves.png";

@@ -305,6 +305,8 @@ TEST(RunConfig, ResolvedYamlRoundTripsEveryShippedConfig) {
   for (const char* dir : {"/experiments/paper", "/experiments/generalization"})
     for (const auto& e : std::filesystem::directory_iterator(test::source_dir() + dir))
       if (e.path().extension() == ".yaml") shipped.push_back(e.path());
+  // experiments/robustness also holds the perturbation grid, which is no run config.
+  shipped.push_back(test::source_dir() + "/experiments/robustness/physics_improved_ddpg_randomized.yaml");
   for (const std::filesystem::path& path : shipped) {
     for (const std::vector<std::string>& sets : {std::vector<std::string>{}, std::vector<std::string>{"seed=7"}}) {
       const RunConfig c = load_run_config(path.string(), sets);
@@ -317,6 +319,7 @@ TEST(RunConfig, ResolvedYamlRoundTripsEveryShippedConfig) {
       EXPECT_EQ(back.robot.task.shaping_scale, c.robot.task.shaping_scale);
       EXPECT_EQ(back.worlds, c.worlds);
       EXPECT_EQ(back.generate, c.generate);
+      EXPECT_EQ(back.robot.randomize, c.robot.randomize);
       ++n;
     }
   }
