@@ -367,6 +367,26 @@ def test_out_of_range_integers_are_input_errors(tmp_path):
         rlnav.eval(os.path.join(s["run_dir"], "checkpoint.bin"), episodes=2, seed=-1)
     with pytest.raises(rlnav.InputError, match="episodes"):
         rlnav.eval(os.path.join(s["run_dir"], "checkpoint.bin"), episodes=0)
+    with pytest.raises(rlnav.InputError, match="only for physics-tier runs"):
+        rlnav.eval(os.path.join(s["run_dir"], "checkpoint.bin"), episodes=1, perturb={"latency_s": 0.1})
+    with pytest.raises(rlnav.InputError, match="expected a dict"):
+        rlnav.eval(os.path.join(s["run_dir"], "checkpoint.bin"), episodes=1, perturb=["latency_s=0.1"])
+
+
+def test_eval_under_a_perturbation_as_the_cli(tmp_path):
+    cfg = os.path.join(SRC, "experiments", "paper", "physics_improved_ddpg.yaml")
+    s = rlnav.run(cfg, overrides={"train.episodes": 1, "prior.demonstrations": 0, "agent.warmup": 50}, out=tmp_path / "run")
+    ck = os.path.join(s["run_dir"], "checkpoint.bin")
+    e = rlnav.eval(ck, episodes=1, perturb={"action_delay_steps": 2, "mass_scale": [1.2, 1.4]})
+    assert e["perturb"]["action_delay_steps"] == 2 and list(e["perturb"]["mass_scale"]) == [1.2, 1.4]
+    with pytest.raises(rlnav.InputError, match="unknown randomization 'speed'"):
+        rlnav.eval(ck, episodes=1, perturb={"speed": 2})
+    if RLNAV is None:
+        pytest.skip("no rlnav executable (set RLNAV_BIN)")
+    cli = json.loads(subprocess.run([RLNAV, "eval", ck, "--episodes", "1", "--json", "--perturb", "action_delay_steps=2",
+                                     "--perturb", "mass_scale=[1.2, 1.4]"], check=True, capture_output=True, text=True).stdout)
+    assert cli["perturb"] == {k: (v.tolist() if hasattr(v, "tolist") else v) for k, v in e["perturb"].items()}
+    assert cli["steps"] == e["steps"]
 
 
 def test_threads_are_ranged_and_never_hang():

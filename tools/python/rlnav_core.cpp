@@ -627,15 +627,18 @@ PYBIND11_MODULE(_core, m) {
   m.def(
       "eval",
       [](const std::string& checkpoint, const std::vector<std::string>& worlds, int episodes, std::uint64_t seed,
-         bool random_pairs) {
+         bool random_pairs, const std::vector<std::string>& perturb) {
         if (episodes < 1 || episodes > 1000000) throw InputError("episodes " + std::to_string(episodes) + ": must be in 1..1000000");
+        Randomization pr;
+        for (const auto& p : perturb) apply_perturbation(p, "perturb", pr);
         exp::CheckpointEval e;
         {
           py::gil_scoped_release nogil;
-          e = exp::evaluate_checkpoint(checkpoint, worlds, episodes, seed, random_pairs);
+          e = exp::evaluate_checkpoint(checkpoint, worlds, episodes, seed, random_pairs, {}, 0, pr);
         }
         const py::object d = to_py(exp::eval_report(checkpoint, random_pairs, seed, e));
         return d;
       },
-      py::arg("checkpoint"), py::arg("worlds"), py::arg("episodes"), py::arg("seed"), py::arg("random_pairs"));
+      py::arg("checkpoint"), py::arg("worlds"), py::arg("episodes"), py::arg("seed"), py::arg("random_pairs"),
+      py::arg("perturb"));
 }

@@ -437,13 +437,22 @@ def load_run(run_dir):
     return out
 
 
-def eval(checkpoint, episodes=100, seed=0, worlds=None, random_pairs=False):  # noqa: A001 - as the CLI's
+def eval(checkpoint, episodes=100, seed=0, worlds=None, random_pairs=False, perturb=None):  # noqa: A001 - as the CLI's
     """Greedy episodes of a checkpoint on a fixed seeded test set: the keys and values of
-    `rlnav eval --json` (docs/formats.md#eval-json)."""
+    `rlnav eval --json` (docs/formats.md#eval-json). perturb: {key: value} of env.randomize
+    keys, as `--perturb key=value` (docs/environments.md#domain-randomization)."""
+    if perturb is None:
+        perturb = {}
+    if not isinstance(perturb, dict):
+        raise InputError(f"perturb {perturb!r}: expected a dict of env.randomize keys to values")
+    pairs = []
+    for k, v in perturb.items():
+        text = "[" + ", ".join(str(x) for x in v) + "]" if isinstance(v, (list, tuple)) else str(v)
+        pairs.append(f"{k}={text}")
     ws = [] if worlds is None else [_path(w) for w in ([worlds] if isinstance(worlds, (str, os.PathLike)) else worlds)]
     if isinstance(episodes, bool) or not isinstance(episodes, (int, np.integer)) or not 1 <= int(episodes) <= 1000000:
         raise InputError(f"episodes {episodes!r}: must be an int in 1..1000000")
-    return _core.eval(_path(checkpoint), ws, int(episodes), _uint64(seed, "seed"), bool(random_pairs))
+    return _core.eval(_path(checkpoint), ws, int(episodes), _uint64(seed, "seed"), bool(random_pairs), pairs)
 
 
 def _register():
