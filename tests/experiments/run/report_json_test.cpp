@@ -21,7 +21,14 @@ TEST(ReportJson, TheEvalReportIsTheSummaryWithWhatWasEvaluated) {
   EXPECT_EQ(j.at("seed"), 7);
   EXPECT_EQ(j.at("episodes"), 10);
   EXPECT_EQ(j.at("wall_time_s"), 1.5);
-  EXPECT_EQ(j.size(), to_json(s).size() + 6);
+  EXPECT_TRUE(j.at("perturb").empty());  // the nominal robot
+  EXPECT_EQ(j.size(), to_json(s).size() + 7);
+  // Under a perturbation: each key as given, integers as integers, ranges as [lo, hi].
+  apply_perturbation("action_delay_steps=2", "--perturb", cfg.robot.randomize);
+  apply_perturbation("mass_scale=[1.2, 1.5]", "--perturb", cfg.robot.randomize);
+  apply_perturbation("lidar_models=720x270", "--perturb", cfg.robot.randomize);
+  const nlohmann::json p = eval_report("run/checkpoint.bin", cfg, true, 7, s, 1.5).at("perturb");
+  EXPECT_EQ(p.dump(), R"({"action_delay_steps":2,"lidar_models":["720x270"],"mass_scale":[1.2,1.5]})");
 }
 
 TEST(ReportJson, TheSensorReadingNamesEverySensor) {
