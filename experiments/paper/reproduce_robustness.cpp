@@ -106,11 +106,19 @@ namespace {
 // A cell's file name: the key and its strength, which are unique in a grid.
 std::string cell_id(const PerturbationGrid::Cell* c) { return c ? c->key + "_" + std::to_string(c->strength) : "nominal"; }
 
-bool finished_eval(const std::string& file, int episodes) {
+// An evaluation of an earlier run of the study that finished with what this one asks (a changed
+// grid file or episode count is evaluated again, not taken for the old).
+bool finished_eval(const std::string& file, int episodes, const Task& task, const Randomization& perturb) {
   std::error_code ec;
   if (!fs::exists(file, ec)) return false;
   try {
-    return parse_json_input(read_text_file(file), file, "an evaluation").value("episodes", -1) == episodes;
+    const auto j = parse_json_input(read_text_file(file), file, "an evaluation");
+    std::vector<std::string> worlds;
+    for (const auto& w : j.at("per_world")) worlds.push_back(w.at("world").get<std::string>());
+    std::vector<std::string> want = task.worlds;
+    std::sort(want.begin(), want.end());
+    return j.value("episodes", -1) == episodes * static_cast<int>(want.size()) && j.at("perturb") == perturb_json(perturb) &&
+           j.at("random_pairs") == task.random_pairs && worlds == want;
   } catch (const std::exception&) {
     return false;
   }
@@ -181,8 +189,8 @@ int reproduce_robustness(const ReproduceOptions& o) {
         const std::string result = p.dir + "/" + task.name + "__" + cell_id(c) + ".json";
         j.dir = p.dir + "/" + task.name + "__" + cell_id(c);
         j.truncate_log = true;
-        j.skip = finished_eval(result, episodes);
         const Randomization perturb = c ? c->perturb : Randomization{};
+        j.skip = finished_eval(result, episodes, task, perturb);
         j.body = [p, task, perturb, result, episodes, planner_cfg](const volatile std::sig_atomic_t*) {
           fs::create_directories(fs::path(result).parent_path());
           const CheckpointEval e =

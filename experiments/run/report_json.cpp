@@ -21,17 +21,7 @@ nlohmann::json eval_report(const std::string& checkpoint, const RunConfig& cfg, 
   }
   j["random_pairs"] = random_pairs;
   j["seed"] = seed;
-  // The perturbation the episodes ran under (rlnav eval --perturb): a number, [lo, hi], or the lidar models.
-  nlohmann::json pj = nlohmann::json::object();
-  const Randomization& r = cfg.robot.randomize;
-  for (std::size_t k = 0; k < kKnobs; ++k)
-    if (const auto& v = r.knobs[k]) {
-      const KnobInfo& info = knob_info(static_cast<Knob>(k));
-      auto num = [&](double x) { return info.integer ? nlohmann::json(static_cast<long long>(x)) : nlohmann::json(x); };
-      pj[info.key] = v->lo == v->hi ? num(v->lo) : nlohmann::json{num(v->lo), num(v->hi)};
-    }
-  for (const auto& m : r.lidar_models) pj["lidar_models"].push_back(std::to_string(m.beams) + "x" + shortest_text(m.fov_deg));
-  j["perturb"] = pj;
+  j["perturb"] = perturb_json(cfg.robot.randomize);  // what the episodes ran under (rlnav eval --perturb)
   j.update(to_json(s));
   j["wall_time_s"] = wall_time_s;
   return j;
@@ -50,6 +40,18 @@ nlohmann::json eval_report(const std::string& checkpoint, bool random_pairs, std
     }
   }
   return j;
+}
+
+nlohmann::json perturb_json(const Randomization& r) {
+  nlohmann::json pj = nlohmann::json::object();
+  for (std::size_t k = 0; k < kKnobs; ++k)
+    if (const auto& v = r.knobs[k]) {
+      const KnobInfo& info = knob_info(static_cast<Knob>(k));
+      auto num = [&](double x) { return info.integer ? nlohmann::json(static_cast<long long>(x)) : nlohmann::json(x); };
+      pj[info.key] = v->lo == v->hi ? num(v->lo) : nlohmann::json{num(v->lo), num(v->hi)};
+    }
+  for (const auto& m : r.lidar_models) pj["lidar_models"].push_back(std::to_string(m.beams) + "x" + shortest_text(m.fov_deg));
+  return pj;
 }
 
 nlohmann::json sensor_reading(const SensorSuite& sensors, const PlanarPose& p, const Perception& perception) {

@@ -25,6 +25,8 @@ nlohmann::json eval_report(const std::string& checkpoint, const RunConfig& cfg, 
 // `per_world` list of {world, the summary's fields}.
 struct CheckpointEval;
 nlohmann::json eval_report(const std::string& checkpoint, bool random_pairs, std::uint64_t seed, const CheckpointEval& e);
+// The eval JSON's `perturb`: each key set, a number or [lo, hi] (integers as integers), and the lidar models.
+nlohmann::json perturb_json(const Randomization& r);
 
 // `rlnav sense --json` and Python's Env.sense(): every sensor's reading, the true pose and the
 // state vector. Non-finite ranges are null (no return; a sonar's too_close says which).

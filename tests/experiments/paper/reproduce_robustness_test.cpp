@@ -86,6 +86,12 @@ TEST(ReproduceRobustness, PoliciesAndAPlannerAreEvaluatedUnderEachCell) {
   const auto before = fs::last_write_time(d / "rob" / "planners" / "pure_pursuit" / "paper__nominal.json");
   ASSERT_EQ(reproduce_robustness(o), 0);
   EXPECT_EQ(fs::last_write_time(d / "rob" / "planners" / "pure_pursuit" / "paper__nominal.json"), before);
+  // A changed strength is evaluated again, not taken for the old one's result.
+  test::write(o.perturbations, grid_text("  action_delay_steps: [1, 2]\n  lidar_range_offset_m: [0.05]\n"));
+  ASSERT_EQ(reproduce_robustness(o), 0);
+  EXPECT_EQ(fs::last_write_time(d / "rob" / "planners" / "pure_pursuit" / "paper__nominal.json"), before);
+  const auto again = nlohmann::json::parse(read_text_file(d / "rob" / "planners" / "pure_pursuit" / "paper__action_delay_steps_2.json"));
+  EXPECT_EQ(again.at("perturb").at("action_delay_steps"), 2);
 }
 
 }  // namespace rlnav::exp
