@@ -55,8 +55,6 @@ struct PerturbationGrid {
   };
   std::vector<Cell> cells;
 };
-using Task = PerturbationGrid::Task;
-using Cell = PerturbationGrid::Cell;
 PerturbationGrid load_perturbation_grid(const std::string& file);
 // `rlnav reproduce robustness`: the sweep experiments/sweeps/robustness.yaml (its variants are the
 // policies), then every final checkpoint and each planner evaluated on every task, unperturbed and

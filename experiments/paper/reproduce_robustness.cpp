@@ -64,7 +64,7 @@ PerturbationGrid load_perturbation_grid(const std::string& file) {
   for (const auto& kv : tasks) {
     const std::string name = kv.first.as<std::string>();
     const YamlReader t = tr.child(name);
-    Task task;
+    PerturbationGrid::Task task;
     task.name = name;
     const YAML::Node ws = t.raw("worlds");
     if (!ws.IsSequence() || ws.size() == 0) t.fail("worlds", "expected a non-empty list of world files");
@@ -88,7 +88,7 @@ PerturbationGrid load_perturbation_grid(const std::string& file) {
     if (!kv.second.IsSequence() || kv.second.size() < 1 || kv.second.size() > 5)
       throw InputError(where + ": expected a list of 1 to 5 strengths, weakest first");
     for (std::size_t i = 0; i < kv.second.size(); ++i) {
-      Cell c;
+      PerturbationGrid::Cell c;
       c.key = key;
       c.strength = static_cast<int>(i) + 1;
       c.strengths = static_cast<int>(kv.second.size());
@@ -108,7 +108,7 @@ std::string cell_id(const PerturbationGrid::Cell* c) { return c ? c->key + "_" +
 
 // An evaluation of an earlier run of the study that finished with what this one asks (a changed
 // grid file or episode count is evaluated again, not taken for the old).
-bool finished_eval(const std::string& file, int episodes, const Task& task, const Randomization& perturb) {
+bool finished_eval(const std::string& file, int episodes, const PerturbationGrid::Task& task, const Randomization& perturb) {
   std::error_code ec;
   if (!fs::exists(file, ec)) return false;
   try {
@@ -180,7 +180,8 @@ int reproduce_robustness(const ReproduceOptions& o) {
   std::vector<const PerturbationGrid::Cell*> cells{nullptr};
   for (const auto& c : grid.cells) cells.push_back(&c);
   std::vector<Job> evals;
-  for (const Policy& p : policies)
+  for (const Policy& p : policies) {
+    fs::create_directories(p.dir);
     for (const auto& task : grid.tasks)
       for (const auto* c : cells) {
         Job j;
@@ -192,7 +193,6 @@ int reproduce_robustness(const ReproduceOptions& o) {
         const Randomization perturb = c ? c->perturb : Randomization{};
         j.skip = finished_eval(result, episodes, task, perturb);
         j.body = [p, task, perturb, result, episodes, planner_cfg](const volatile std::sig_atomic_t*) {
-          fs::create_directories(fs::path(result).parent_path());
           const CheckpointEval e =
               p.checkpoint.empty()
                   ? evaluate_planner(p.name, planner_cfg, task.worlds, episodes, 0, task.random_pairs, {}, 0, perturb)
@@ -201,9 +201,9 @@ int reproduce_robustness(const ReproduceOptions& o) {
                                         .dump() + "\n");
           return 0;
         };
-        fs::create_directories(p.dir);
         evals.push_back(std::move(j));
       }
+  }
   const auto failed = run_jobs(evals, par, "evaluations");
   if (!failed.empty()) {
     std::string msg = "evaluations failed:";

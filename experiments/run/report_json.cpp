@@ -50,7 +50,7 @@ nlohmann::json perturb_json(const Randomization& r) {
       auto num = [&](double x) { return info.integer ? nlohmann::json(static_cast<long long>(x)) : nlohmann::json(x); };
       pj[info.key] = v->lo == v->hi ? num(v->lo) : nlohmann::json{num(v->lo), num(v->hi)};
     }
-  for (const auto& m : r.lidar_models) pj["lidar_models"].push_back(std::to_string(m.beams) + "x" + shortest_text(m.fov_deg));
+  for (const auto& m : r.lidar_models) pj["lidar_models"].push_back(lidar_model_text(m));
   return pj;
 }
 

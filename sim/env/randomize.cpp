@@ -63,9 +63,9 @@ LidarModel parse_model(const YAML::Node& n, const std::string& where) {
   return m;
 }
 
-std::string model_text(const LidarModel& m) { return std::to_string(m.beams) + "x" + shortest_text(m.fov_deg); }
-
 }  // namespace
+
+std::string lidar_model_text(const LidarModel& m) { return std::to_string(m.beams) + "x" + shortest_text(m.fov_deg); }
 
 const KnobInfo& knob_info(Knob k) {
   RLNAV_CHECK(k != Knob::Count);
@@ -153,7 +153,7 @@ YAML::Node randomization_yaml(const Randomization& r) {
   }
   if (!r.lidar_models.empty()) {
     YAML::Node l(YAML::NodeType::Sequence);
-    for (const auto& m : r.lidar_models) l.push_back(model_text(m));
+    for (const auto& m : r.lidar_models) l.push_back(lidar_model_text(m));
     l.SetStyle(YAML::EmitterStyle::Flow);
     y[kModels] = l;
   }
@@ -180,7 +180,7 @@ std::string randomization_text(const Randomization& r) {
   }
   if (!r.lidar_models.empty()) {
     std::string m;
-    for (const auto& l : r.lidar_models) m += (m.empty() ? "" : ",") + model_text(l);
+    for (const auto& l : r.lidar_models) m += (m.empty() ? "" : ",") + lidar_model_text(l);
     add(std::string(kModels) + "=" + m);
   }
   return out;
@@ -190,13 +190,13 @@ EpisodePerturbation draw_episode_perturbation(const Randomization& r, std::uint6
                                               const LidarConfig& lidar) {
   EpisodePerturbation p;
   // One stream per knob: turning one knob on changes no other knob's draws.
+  auto stream = [&](Knob k) { return Rng(episode_seed, std::string("randomize.") + knob_info(k).key); };
   auto value = [&](Knob k, double fallback) {
     const auto& s = r[k];
     if (!s) return fallback;
-    Rng rng(episode_seed, std::string("randomize.") + knob_info(k).key);
+    Rng rng = stream(k);
     return draw(*s, knob_info(k).integer, rng);
   };
-  auto stream = [&](Knob k) { return Rng(episode_seed, std::string("randomize.") + knob_info(k).key); };
   const int delay_steps = static_cast<int>(value(Knob::ActionDelaySteps, 0));
   const double latency = value(Knob::LatencyS, 0);
   p.delay_substeps = delay_steps * w.substeps + static_cast<int>(std::lround(latency / w.physics_dt));

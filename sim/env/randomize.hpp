@@ -49,6 +49,7 @@ struct LidarModel {
   double fov_deg = 0;
   bool operator==(const LidarModel&) const = default;
 };
+std::string lidar_model_text(const LidarModel& m);  // "720x270"
 
 struct Randomization {
   std::array<std::optional<Span>, kKnobs> knobs{};

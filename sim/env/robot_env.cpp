@@ -189,10 +189,7 @@ void RobotEnv::begin_episode(const PlanarPose& start, CellXY goal_cell, std::uin
   R.sim->reset(start);
   R.sensors->reset(sensor_seed, pert_.sensors);
   R.perception->set_goal(goal_x_, goal_y_);
-  if (pert_.odom_radius_scale != 1 || pert_.odom_separation_scale != 1)
-    R.perception->reset(start, pert_.odom_radius_scale, pert_.odom_separation_scale);
-  else
-    R.perception->reset(start);
+  R.perception->reset(start, pert_.odom_radius_scale, pert_.odom_separation_scale);
   issued_.clear();
   route_m_ = R.field.at(start.x, start.y);
   bound_m_ = lower_bound(R.free_space, w, start.x, start.y, goal_x_, goal_y_);

@@ -96,7 +96,6 @@ class PhysicsSim {
   void reset(PlanarPose pose);
   // The dynamics the next resets build (mass, friction) and run (obstacle speeds).
   void set_dynamics(const EpisodeDynamics& d);
-  const EpisodeDynamics& dynamics() const { return dyn_; }
   // What runs after every physics substep (sensors sampling faster than the control rate). The
   // caller of step() passes it, so nothing is installed in the sim for a second user to replace.
   struct SubstepObserver {

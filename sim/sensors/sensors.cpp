@@ -239,7 +239,6 @@ void SensorSuite::add_imu_noise(ImuReading& m, double dt) {
   }
 }
 
-
 std::vector<Circle> SensorSuite::obstacle_circles() const {
   std::vector<Circle> out;
   const auto poses = sim_.obstacle_poses();

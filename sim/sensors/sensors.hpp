@@ -122,7 +122,6 @@ class SensorSuite final : public PhysicsSim::SubstepObserver {
 
   // After sim.reset(): fresh noise streams and biases, encoders zeroed, the IMU at rest.
   void reset(std::uint64_t seed, const SensorPerturbation& perturb = {});
-  const SensorPerturbation& perturbation() const { return perturb_; }
   void after_substep(int index) override;
   // After sim.step(v, omega, this) (or a reset): reads every sensor.
   void sense();

@@ -491,12 +491,17 @@ TEST(Cli, EvalAPlannerAsACheckpointIsEvaluated) {
   EXPECT_EQ(rlnav("eval").status, 2);
 }
 
+// One episode of the paper's physics config, no demonstrations: a checkpoint in seconds.
+static Result tiny_physics_run(const std::filesystem::path& out) {
+  return rlnav("run " + src + "/experiments/paper/physics_improved_ddpg.yaml --quiet --set train.episodes=1 "
+               "--set prior.demonstrations=0 --set agent.warmup=50 --out " + out.string());
+}
+
 // rlnav export: the ONNX actor, the observation spec and an episode's MCAP of a physics run; a
 // tabular checkpoint, a missing one, an episode not recorded and nothing asked are exit 2.
 TEST(Cli, ExportWritesTheOnnxActorAndTheObservationSpec) {
   const auto d = rlnav::test::temp_dir();
-  const auto r = rlnav("run " + src + "/experiments/paper/physics_improved_ddpg.yaml --quiet --set train.episodes=1 "
-                       "--set prior.demonstrations=0 --set agent.warmup=50 --out " + (d / "p").string());
+  const auto r = tiny_physics_run(d / "p");
   ASSERT_EQ(r.status, 0) << r.out;
   const std::string ck = (d / "p" / "checkpoint.bin").string();
   const auto e = rlnav("export " + ck + " --onnx " + (d / "a.onnx").string() + " --observation-spec " + (d / "s.json").string());
@@ -532,8 +537,7 @@ TEST(Cli, ExportWritesTheOnnxActorAndTheObservationSpec) {
 // episode), and refused when malformed or on the grid tier.
 TEST(Cli, EvalPerturbEvaluatesUnderAPerturbation) {
   const auto d = rlnav::test::temp_dir();
-  const auto r = rlnav("run " + src + "/experiments/paper/physics_improved_ddpg.yaml --quiet --set train.episodes=1 "
-                       "--set prior.demonstrations=0 --set agent.warmup=50 --out " + (d / "p").string());
+  const auto r = tiny_physics_run(d / "p");
   ASSERT_EQ(r.status, 0) << r.out;
   const std::string ck = (d / "p" / "checkpoint.bin").string();
   const auto nominal = rlnav("eval " + ck + " --episodes 2 --json");

@@ -488,8 +488,7 @@ int eval(const EvalArgs& a) {
   const std::string source = planner ? "planner " + a.planner : a.checkpoint;
   if (a.mcap) recordings_to_mcap(rec_dir, a.record);
   if (a.json) {
-    const nlohmann::json j = exp::eval_report(source, a.random_pairs, seed, e);
-    std::printf("%s\n", j.dump().c_str());
+    std::printf("%s\n", exp::eval_report(source, a.random_pairs, seed, e).dump().c_str());
     return 0;
   }
   if (perturb.any()) std::printf("perturbed: %s\n", randomization_text(perturb).c_str());
