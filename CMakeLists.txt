@@ -90,7 +90,8 @@ endforeach()
 install(DIRECTORY experiments/ DESTINATION share/rlnav/experiments FILES_MATCHING PATTERN "*.yaml")
 install(DIRECTORY worlds/ DESTINATION share/rlnav/worlds)
 install(DIRECTORY robots/ DESTINATION share/rlnav/robots)
-install(FILES tools/plot_sweep.py tools/plot_physics.py tools/plot_runs.py tools/plot_robustness.py DESTINATION share/rlnav/tools)
+install(FILES tools/plot_sweep.py tools/plot_physics.py tools/plot_runs.py tools/plot_robustness.py tools/plot_generalization.py
+        DESTINATION share/rlnav/tools)
 
 add_subdirectory(core)
 add_subdirectory(agent)

@@ -20,6 +20,8 @@ struct ReproduceOptions {
   int episodes = 0;    // 0: each config's own budget
   int eval_episodes = 0;    // physics: test episodes per run and start kind (0: 100); robustness: per cell (0: the grid's)
   std::string perturbations;  // robustness: the grid (default experiments/robustness/perturbations.yaml)
+  std::string suites;         // generalization: the held-out suites (default experiments/generalization/suites.yaml)
+  std::string barn;           // generalization: BARN's folder (default: the suites file's `barn`)
   std::vector<std::string> only;
   std::string rlnav_exe;    // the rlnav binary Slurm's array tasks run (absolute path)
   std::string spec;         // the sweep spec (default experiments/sweeps/paper_{grid,physics}.yaml)
@@ -62,6 +64,40 @@ PerturbationGrid load_perturbation_grid(const std::string& file);
 // (per policy, task and cell: mean success over seeds, interval, the share kept),
 // robustness_runs.csv (every evaluation) and robustness.png.
 int reproduce_robustness(const ReproduceOptions& o);
+
+// The held-out suites of a generalization study (docs/results/generalization.md): world files,
+// a BARN split imported for a robot, or worlds generated from evaluation seeds; the planners
+// beside the policies and the published numbers quoted beside BARN's suites.
+struct GeneralizationSuites {
+  std::string file;
+  std::vector<std::string> planners;
+  std::string barn;  // BARN's folder (absolute; empty: none given)
+  struct Suite {
+    std::string name, what;
+    int episodes = 10;  // per world
+    bool random_pairs = false;
+    std::vector<std::string> worlds;  // given files (absolute)
+    std::string barn_split, robot;    // or a BARN split imported for `robot` (absolute URDF; empty: the Burger)
+    std::vector<std::string> kinds;   // or generated: kinds, each with seeds gen_seed.., gen_count of them
+    std::uint64_t gen_seed = 0;
+    int gen_count = 0;
+    std::vector<std::string> gen_params;  // key=value, every kind
+  };
+  std::vector<Suite> suites;
+  struct Anchor {
+    std::string method, on;
+    double success = 0;
+  };
+  std::vector<Anchor> anchors;
+};
+GeneralizationSuites load_generalization_suites(const std::string& file);
+// `rlnav reproduce generalization`: the sweep experiments/sweeps/generalization.yaml, then every
+// final checkpoint and each planner evaluated on every suite in child processes (resumable);
+// report.md (a table per suite: success with intervals over seeds x worlds, collisions, time-outs,
+// SPL, time ratio; the published BARN numbers; training cost), generalization.csv,
+// generalization_worlds.csv (every world's success and difficulty), barn_difficulty.png and a
+// film of the first variant on the hardest BARN world it solved.
+int reproduce_generalization(const ReproduceOptions& o);
 
 // A comparison sweep (experiments/sweeps/paper_*.yaml) with the command's --only (names checked),
 // --seeds and --episodes applied and its variants' configs loaded (errors name the spec and the

@@ -20,7 +20,7 @@ namespace fs = std::filesystem;
 namespace {
 // The rates, interval and means of a summary from its counts and sums (SPL over every episode,
 // path and time over every success).
-void close_summary(EvalSummary& s, double spl_sum, double path_sum, double time_sum) {
+void close_summary(EvalSummary& s, double spl_sum, double path_sum, double time_sum, double ratio_sum) {
   s.success_rate = s.rate(s.successes);
   s.wall_rate = s.rate(s.wall);
   s.obstacle_rate = s.rate(s.obstacle);
@@ -30,12 +30,13 @@ void close_summary(EvalSummary& s, double spl_sum, double path_sum, double time_
   s.spl = s.episodes ? spl_sum / s.episodes : 0.0;
   s.mean_path_m = s.successes ? path_sum / s.successes : std::nan("");
   s.mean_time_to_goal_s = s.successes ? time_sum / s.successes : std::nan("");
+  s.mean_time_ratio = s.successes ? ratio_sum / s.successes : std::nan("");
 }
 }  // namespace
 
 EvalSummary pool(const std::vector<EvalSummary>& parts) {
   EvalSummary s;
-  double spl_sum = 0, path = 0, time = 0;
+  double spl_sum = 0, path = 0, time = 0, ratio = 0;
   for (const EvalSummary& p : parts) {
     s.episodes += p.episodes;
     s.successes += p.successes;
@@ -48,9 +49,10 @@ EvalSummary pool(const std::vector<EvalSummary>& parts) {
     if (p.successes > 0) {
       path += p.mean_path_m * p.successes;
       time += p.mean_time_to_goal_s * p.successes;
+      ratio += p.mean_time_ratio * p.successes;
     }
   }
-  close_summary(s, spl_sum, path, time);
+  close_summary(s, spl_sum, path, time, ratio);
   return s;
 }
 
@@ -154,7 +156,7 @@ EvalSummary evaluate(Env& env, agent::Learner& learner, int episodes, std::uint6
     rec.emplace(make_recorder(cfg));
     fs::create_directories(record_dir);
   }
-  double path = 0, time = 0, spl_sum = 0;
+  double path = 0, time = 0, spl_sum = 0, ratio = 0;
   for (int i = 0; i < episodes; ++i) {
     const bool keep = rec && i < record;
     const EpisodeStats e = run_episode(env, learner, EpisodeMode::Eval, base + static_cast<std::uint64_t>(i),
@@ -172,6 +174,8 @@ EvalSummary evaluate(Env& env, agent::Learner& learner, int episodes, std::uint6
         ++s.successes;
         path += e.path_m;
         time += e.time_s;
+        // A start inside the goal disk has no reference time; its episode counts as at top speed.
+        ratio += env.reference_time_s() > 0 ? e.time_s / env.reference_time_s() : 1.0;
         break;
       case Outcome::Wall: ++s.wall; break;
       case Outcome::Obstacle: ++s.obstacle; break;
@@ -181,7 +185,7 @@ EvalSummary evaluate(Env& env, agent::Learner& learner, int episodes, std::uint6
     }
     spl_sum += spl(e.success(), env.reference_length_m(), e.path_m);
   }
-  close_summary(s, spl_sum, path, time);
+  close_summary(s, spl_sum, path, time, ratio);
   return s;
 }
 

@@ -112,6 +112,7 @@ struct EvalSummary {
   double spl = 0;                 // mean over all episodes
   double mean_path_m = 0;         // successful episodes; NaN when none
   double mean_time_to_goal_s = 0; // successful episodes; NaN when none
+  double mean_time_ratio = 0;     // successful episodes' time over the reference at top speed; NaN when none
   double rate(int k) const { return episodes ? static_cast<double>(k) / episodes : 0.0; }
   bool interrupted = false;
 };
@@ -129,6 +130,7 @@ void visit_fields_summary(V& v, S& s) {
   v("spl", s.spl, kField);
   v("mean_path_m", s.mean_path_m, kField);
   v("mean_time_to_goal_s", s.mean_time_to_goal_s, kField);
+  v("mean_time_ratio", s.mean_time_ratio, kField);
   v("steps", s.steps, kField);
 }
 

@@ -20,6 +20,7 @@ class CheckedEnv final : public Env {
   bool expert_action(EnvAction& out) override { return inner_->expert_action(out); }
   void scene(SceneState& out) const override { inner_->scene(out); }
   double reference_length_m() const override { return inner_->reference_length_m(); }
+  double reference_time_s() const override { return inner_->reference_time_s(); }
   bool done() const override { return inner_->done(); }
   const SceneInfo& scene_info() const override { return inner_->scene_info(); }
 

@@ -102,6 +102,9 @@ class Env {
   // the reference of SPL and the path ratio (docs/metrics.md#spl). The grid: the 8-connected optimum
   // it moves on; the physics tier: a point's shortest path through the free cells to the goal disk.
   virtual double reference_length_m() const = 0;
+  // That path at the robot's top speed, seconds: the reference of the time ratio (docs/metrics.md).
+  // The grid: one move per control step; the physics tier: reference_length_m() / v_max.
+  virtual double reference_time_s() const = 0;
   virtual bool done() const = 0;
   // The current episode's world (before the first reset: the first world's).
   virtual const SceneInfo& scene_info() const = 0;

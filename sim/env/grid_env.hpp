@@ -40,6 +40,9 @@ class GridEnv final : public Env {
   // Cell centres; the robot's yaw is the heading of its last move (the world's start yaw first).
   void scene(SceneState& out) const override;
   double reference_length_m() const override { return opt_path_.length * world_->map.resolution; }
+  double reference_time_s() const override {
+    return opt_path_.cells.empty() ? 0.0 : static_cast<double>(opt_path_.cells.size() - 1) * world_->control_dt;
+  }
   bool done() const override { return done_; }
   const World& world() const { return *world_; }
   const SceneInfo& scene_info() const override { return info_; }

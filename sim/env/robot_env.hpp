@@ -91,6 +91,7 @@ class RobotEnv final : public Env {
   void scene(SceneState& out) const override;
   // The free space's shortest path to the goal disk (AnyAngle), not the route: SPL's reference.
   double reference_length_m() const override { return bound_m_; }
+  double reference_time_s() const override { return bound_m_ / limits().v_max; }
   double route_length_m() const { return route_m_; }  // the planning map's route to the goal cell
   bool done() const override { return done_; }
   const World& world() const;

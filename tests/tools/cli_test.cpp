@@ -469,7 +469,7 @@ TEST(Cli, EvalAPlannerAsACheckpointIsEvaluated) {
   ASSERT_EQ(r.status, 0) << r.out;
   auto j = nlohmann::json::parse(r.out);
   for (const char* k : {"episodes", "success_rate", "success_ci95", "wall_rate", "obstacle_rate", "time_limit_rate",
-                        "diverged_rate", "spl", "mean_path_m", "mean_time_to_goal_s", "steps", "tier", "worlds", "policy",
+                        "diverged_rate", "spl", "mean_path_m", "mean_time_to_goal_s", "mean_time_ratio", "steps", "tier", "worlds", "policy",
                         "policy_episode", "per_world", "checkpoint", "random_pairs", "seed"})
     EXPECT_TRUE(j.contains(k)) << k;
   EXPECT_EQ(j["checkpoint"], "planner pure_pursuit");

@@ -494,6 +494,7 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("world", [](const CoreEnv& e) { return e.config().world; })
       .def_property_readonly("done", &CoreEnv::done)
       .def_property_readonly("reference_length_m", [](CoreEnv& e) { return e.env().reference_length_m(); })
+      .def_property_readonly("reference_time_s", [](CoreEnv& e) { return e.env().reference_time_s(); })
       .def("reset",
            [](CoreEnv& e, std::optional<std::uint64_t> seed) {
              const TimeStep& ts = e.reset_stream(seed);

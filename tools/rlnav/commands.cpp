@@ -494,10 +494,11 @@ int eval(const EvalArgs& a) {
   if (perturb.any()) std::printf("perturbed: %s\n", randomization_text(perturb).c_str());
   auto line = [&](const char* what, const exp::EvalSummary& s) {
     std::printf("%s%d episodes (%s tier%s): success %.3f [95%% CI %.3f, %.3f], wall %.3f, obstacle %.3f, time limit %.3f, "
-                "diverged %.3f\n  SPL %.3f, mean path %s m, mean time to goal %s s\n",
+                "diverged %.3f\n  SPL %.3f, mean path %s m, mean time to goal %s s (%s x the reference at top speed)\n",
                 what, s.episodes, to_string(e.cfg.tier), a.random_pairs ? ", random pairs" : "", s.success_rate, s.success_lo,
                 s.success_hi, s.wall_rate, s.obstacle_rate, s.time_limit_rate, s.diverged_rate, s.spl,
-                md_number(s.mean_path_m, "%.2f").c_str(), md_number(s.mean_time_to_goal_s, "%.1f").c_str());
+                md_number(s.mean_path_m, "%.2f").c_str(), md_number(s.mean_time_to_goal_s, "%.1f").c_str(),
+                md_number(s.mean_time_ratio, "%.2f").c_str());
   };
   std::printf("%s: %s\n", source.c_str(), e.policy.c_str());
   if (e.worlds.size() > 1)
@@ -530,7 +531,15 @@ int reproduce(const ReproduceArgs& a, const std::string& self_exe) {
   o.perturbations = a.perturbations;
   o.only = a.only;
   o.rlnav_exe = executable_path(self_exe);
+  o.suites = a.suites;
+  o.barn = a.barn;
   if (!a.perturbations.empty() && a.what != "robustness") throw InputError("--perturbations: only for reproduce robustness");
+  if ((!a.suites.empty() || !a.barn.empty()) && a.what != "generalization")
+    throw InputError(std::string(a.suites.empty() ? "--barn" : "--suites") + ": only for reproduce generalization");
+  if (a.what == "generalization") {
+    if (a.out.empty()) o.out = "reproduce/generalization";
+    return exp::reproduce_generalization(o);
+  }
   if (a.what == "robustness") {
     if (a.out.empty()) o.out = "reproduce/robustness";
     return exp::reproduce_robustness(o);

@@ -44,7 +44,7 @@ int soak(const SoakArgs& a);
 struct ReproduceArgs {
   std::string what = "paper", out, backend = "local", spec;
   int seeds = 0, jobs = 0, episodes = 0, eval_episodes = 0;
-  std::string perturbations;
+  std::string perturbations, suites, barn;
   std::vector<std::string> only;
 };
 int reproduce(const ReproduceArgs& a, const std::string& self_exe);

@@ -116,9 +116,10 @@ int main(int argc, char** argv) {
 
   cli::ReproduceArgs rp;
   auto* repro = app.add_subcommand("reproduce", "Regenerate a published comparison (report, table, plots)");
-  repro->add_option("what", rp.what, "Which comparison: paper (the grid tier), physics, or robustness (docs/results/robustness.md)")
-      ->check(CLI::IsMember({"paper", "physics", "robustness"}));
-  repro->add_option("--out", rp.out, "Report folder (default reproduce/paper, reproduce/physics, reproduce/robustness)");
+  repro->add_option("what", rp.what, "Which comparison: paper (the grid tier), physics, robustness (docs/results/robustness.md) or "
+                 "generalization (docs/results/generalization.md)")
+      ->check(CLI::IsMember({"paper", "physics", "robustness", "generalization"}));
+  repro->add_option("--out", rp.out, "Report folder (default reproduce/WHAT)");
   repro->add_option("--backend", rp.backend, "paper: local (a process pool) or slurm (submits the sweep, waits, writes the report)")
       ->check(CLI::IsMember({"local", "slurm"}));
   repro->add_option("--spec", rp.spec, "paper: the sweep spec (default experiments/sweeps/paper_grid.yaml)");
@@ -132,6 +133,9 @@ int main(int argc, char** argv) {
                     "physics: test episodes per run, paper start and random pairs (default 100); robustness: per cell "
                     "(default the grid's)")
       ->check(CLI::Range(1, 100000));
+  repro->add_option("--suites", rp.suites,
+                    "generalization: the held-out suites (default experiments/generalization/suites.yaml)");
+  repro->add_option("--barn", rp.barn, "generalization: BARN's folder as published (default: the suites file's barn:)");
   repro->add_option("--perturbations", rp.perturbations,
                     "robustness: the perturbation grid (default experiments/robustness/perturbations.yaml)");
 

@@ -66,7 +66,9 @@ TEST(Episode, EvaluationCountsEveryOutcomeAndIsSeeded) {
 TEST(Episode, PoolingAddsCountsAndWeighsMeans) {
   EvalSummary a, b;
   a.episodes = 10, a.successes = 5, a.wall = 5, a.steps = 100, a.spl = 0.4, a.mean_path_m = 2.0, a.mean_time_to_goal_s = 10;
+  a.mean_time_ratio = 2.0;
   b.episodes = 30, b.successes = 30, b.steps = 300, b.spl = 0.8, b.mean_path_m = 4.0, b.mean_time_to_goal_s = 20;
+  b.mean_time_ratio = 1.5;
   const EvalSummary p = pool({a, b});
   EXPECT_EQ(p.episodes, 40);
   EXPECT_EQ(p.successes, 35);
@@ -75,6 +77,7 @@ TEST(Episode, PoolingAddsCountsAndWeighsMeans) {
   EXPECT_DOUBLE_EQ(p.wall_rate, 5.0 / 40);
   EXPECT_DOUBLE_EQ(p.spl, (0.4 * 10 + 0.8 * 30) / 40);
   EXPECT_DOUBLE_EQ(p.mean_path_m, (2.0 * 5 + 4.0 * 30) / 35);
+  EXPECT_DOUBLE_EQ(p.mean_time_ratio, (2.0 * 5 + 1.5 * 30) / 35);
   EXPECT_LT(p.success_lo, p.success_rate);
   EvalSummary none;
   none.episodes = 4;

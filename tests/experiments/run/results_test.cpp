@@ -129,9 +129,9 @@ TEST(Results, TheEvalSummaryHasOneSchema) {
   s.mean_path_m = NAN;
   const nlohmann::json j = to_json(s);
   for (const char* k : {"episodes", "successes", "success_rate", "success_ci95", "wall_rate", "obstacle_rate",
-                        "time_limit_rate", "diverged_rate", "spl", "mean_path_m", "mean_time_to_goal_s", "steps"})
+                        "time_limit_rate", "diverged_rate", "spl", "mean_path_m", "mean_time_to_goal_s", "mean_time_ratio", "steps"})
     EXPECT_TRUE(j.contains(k)) << k;
-  EXPECT_EQ(j.size(), 12u);
+  EXPECT_EQ(j.size(), 13u);
   EXPECT_EQ(j.at("success_ci95"), nlohmann::json({0.3, 0.95}));
   EXPECT_TRUE(j.at("mean_path_m").is_null());
   const std::string row = csv_row(EvalRow{5, s});

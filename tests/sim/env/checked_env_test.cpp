@@ -29,6 +29,7 @@ class Faulty final : public Env {
   bool expert_action(EnvAction& out) override { return grid_.expert_action(out); }
   void scene(SceneState& out) const override { grid_.scene(out); }
   double reference_length_m() const override { return grid_.reference_length_m(); }
+  double reference_time_s() const override { return grid_.reference_time_s(); }
   bool done() const override { return grid_.done(); }
   const SceneInfo& scene_info() const override { return grid_.scene_info(); }
 

@@ -186,7 +186,10 @@ TEST_F(GridEnvTest, ExpertFollowsTheOptimalPath) {
   // The obstacle may block the gap; where it does not, the expert arrives on the optimum.
   if (ts.info.outcome == Outcome::Goal) {
     EXPECT_NEAR(ts.info.path_m, env.reference_length_m(), 1e-9);
+    // ... one move per step: the time ratio's reference is the expert's time.
+    EXPECT_NEAR(ts.info.time_s, env.reference_time_s(), 1e-9);
   }
+  EXPECT_NEAR(env.reference_time_s(), static_cast<double>(env.optimal_path().cells.size() - 1) * w->control_dt, 1e-12);
   EXPECT_EQ(n, ts.info.steps);
 }
 

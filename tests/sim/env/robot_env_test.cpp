@@ -140,6 +140,9 @@ TEST(RobotEnv, ExpertReachesTheGoalOfPaper30WithoutTheObstacle) {
   EXPECT_LT(ts.info.path_m, 1.15 * env.route_length_m());
   // A lower bound: not even the expert, which cuts the route's corners, drives shorter.
   EXPECT_GT(ts.info.path_m, env.reference_length_m());
+  // ... or faster than the bound at the Burger's 0.22 m/s.
+  EXPECT_NEAR(env.reference_time_s(), env.reference_length_m() / 0.22, 1e-9);
+  EXPECT_GT(ts.info.time_s, env.reference_time_s());
 }
 
 // Worlds naming one robot share its model through the cache: a pool of worlds loads it once.

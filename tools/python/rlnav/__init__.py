@@ -294,6 +294,11 @@ class Env(_EnvBase):
         """The episode's shortest path in metres, SPL's reference (docs/metrics.md#spl)."""
         return self._core.reference_length_m
 
+    @property
+    def reference_time_s(self):
+        """That path at the robot's top speed in seconds, the time ratio's reference (docs/metrics.md#time-ratio)."""
+        return self._core.reference_time_s
+
     def close(self):
         self._core = _Closed("env")
 
