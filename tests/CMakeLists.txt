@@ -110,6 +110,7 @@ if(RLNAV_RENDER)
   rlnav_test(experiments/paper/reproduce_grid_test rlnav::paper)
   rlnav_test(experiments/paper/reproduce_physics_test rlnav::paper)
   rlnav_test(experiments/paper/reproduce_robustness_test rlnav::paper)
+  rlnav_test(experiments/paper/reproduce_generalization_test rlnav::paper)
   # Learning on the paper's world with the shipped configs: seconds in Release, far longer under
   # the sanitizers, which skip the label "slow".
   rlnav_test(experiments/paper/paper_configs_test rlnav::paper LABEL slow)

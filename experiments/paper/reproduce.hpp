@@ -75,6 +75,7 @@ struct GeneralizationSuites {
   struct Suite {
     std::string name, what;
     int episodes = 10;  // per world
+    int limit = 0;      // > 0: only the first `limit` worlds of the list (quick looks)
     bool random_pairs = false;
     std::vector<std::string> worlds;  // given files (absolute)
     std::string barn_split, robot;    // or a BARN split imported for `robot` (absolute URDF; empty: the Burger)

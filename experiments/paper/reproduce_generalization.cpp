@@ -87,6 +87,9 @@ GeneralizationSuites load_generalization_suites(const std::string& file) {
     if (episodes < 1 || episodes > 100000) t.fail("episodes", "must be in 1..100000");
     s.episodes = static_cast<int>(episodes);
     s.random_pairs = t.get_bool("random_pairs", false);
+    const long long limit = t.get_int("limit", 0);
+    if (limit < 0 || limit > static_cast<long long>(kMaxWorldList)) t.fail("limit", "must be in 0.." + std::to_string(kMaxWorldList));
+    s.limit = static_cast<int>(limit);
     const int given = static_cast<int>(t.has("worlds")) + static_cast<int>(t.has("barn")) + static_cast<int>(t.has("generate"));
     if (given != 1) throw InputError(sr.where(name) + ": give exactly one of worlds, barn or generate");
     if (t.has("worlds")) {
@@ -161,7 +164,7 @@ GeneralizationSuites load_generalization_suites(const std::string& file) {
     for (std::size_t i = 0; i < as.size(); ++i) {
       const std::string where = y.where("anchors", i);
       if (!as[i].IsMap()) throw InputError(where + ": expected {method, on, success}");
-      const YamlReader a(as[i], file, where);
+      const YamlReader a(as[i], file, "anchors[" + std::to_string(i) + "]");
       GeneralizationSuites::Anchor an;
       an.method = a.get_string("method", "");
       an.on = a.get_string("on", "");
@@ -254,11 +257,6 @@ std::string pct(double x) { return md_fixed(100 * x, 1); }
 
 int reproduce_generalization(const ReproduceOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
-  const std::string python = find_python();
-  if (python.empty())
-    throw std::runtime_error("no python3 with matplotlib found (install Debian's python3-matplotlib, or set RLNAV_PYTHON)");
-  if (find_ffmpeg().empty())
-    throw InputError("ffmpeg not found (install Debian's ffmpeg, or point RLNAV_FFMPEG at one): the report's film needs it");
   const std::string spec_file = o.spec.empty() ? data_file("experiments/sweeps/generalization.yaml") : o.spec;
   const std::string suites_file = o.suites.empty() ? data_file("experiments/generalization/suites.yaml") : o.suites;
   const GeneralizationSuites gs = load_generalization_suites(suites_file);  // before any training
@@ -267,6 +265,11 @@ int reproduce_generalization(const ReproduceOptions& o) {
   if (needs_barn && (barn.empty() || !input_is_directory(fs::path(barn) / "worlds")))
     throw InputError(suites_file + ": its BARN suites need BARN's files (worlds/, path_files/) at " +
                      (barn.empty() ? std::string("(none given)") : barn) + "; give --barn DIR or drop those suites");
+  const std::string python = find_python();
+  if (python.empty())
+    throw std::runtime_error("no python3 with matplotlib found (install Debian's python3-matplotlib, or set RLNAV_PYTHON)");
+  if (find_ffmpeg().empty())
+    throw InputError("ffmpeg not found (install Debian's ffmpeg, or point RLNAV_FFMPEG at one): the report's film needs it");
   const Comparison cmp = load_comparison(spec_file, o);
   if (cmp.spec.variants.empty()) throw InputError(spec_file + ": a generalization study names its policies as variants");
   for (const auto& [name, cfg] : cmp.cfgs)
@@ -337,6 +340,8 @@ int reproduce_generalization(const ReproduceOptions& o) {
         suite_worlds[s.name] = s.worlds;
       }
       if (!dir.empty() && csv_read.insert(dir.string()).second) read_worlds_csv(dir, info);
+      auto& ws = suite_worlds[s.name];
+      if (s.limit > 0 && ws.size() > static_cast<std::size_t>(s.limit)) ws.resize(static_cast<std::size_t>(s.limit));
     }
   }
 
