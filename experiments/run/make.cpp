@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <optional>
 #include <sstream>
 
 #include "core/error.hpp"
@@ -95,7 +96,7 @@ void check_perturbation(const RunConfig& cfg, const Randomization& perturb) {
 }
 
 LoadedRun load_checkpoint(const std::string& checkpoint, const std::vector<std::string>& worlds, bool random_pairs,
-                          const Randomization& perturb) {
+                          const Randomization& perturb, const std::pair<const LoadedRun*, EnvSpec>* same_policy) {
   const fs::path dir = fs::path(checkpoint).parent_path();
   const std::string cfg_file = (dir / "config.resolved.yaml").string();
   if (!input_exists(checkpoint)) throw InputError(checkpoint + ": checkpoint not found");
@@ -132,6 +133,22 @@ LoadedRun load_checkpoint(const std::string& checkpoint, const std::vector<std::
   check_perturbation(r.cfg, perturb);
   r.cfg.robot.randomize = perturb;
   r.env = make_env(r.cfg);
+  if (same_policy) {
+    const EnvSpec &a = r.env->spec(), &b = same_policy->second;
+    const LoadedRun& p = *same_policy->first;
+    const bool same = a.observation.names == b.observation.names && a.observation.low == b.observation.low &&
+                      a.observation.high == b.observation.high && a.action.names == b.action.names &&
+                      a.action.low == b.action.low && a.action.high == b.action.high && a.num_actions == b.num_actions &&
+                      a.num_states == b.num_states;
+    if (!same)
+      throw InputError(r.cfg.world + ": its observation or action differs from " + p.cfg.world +
+                       "'s (another robot or sensor?): one evaluation's worlds share one policy");
+    r.learner = p.learner;
+    r.policy_episode = p.policy_episode;
+    r.kept = p.kept;
+    r.policy = p.policy;
+    return r;
+  }
   r.learner = make_learner(r.cfg, r.env->spec());
   try {
     if (is_full_checkpoint(checkpoint)) {
@@ -175,8 +192,22 @@ LoadedRun load_checkpoint(const std::string& checkpoint, const std::vector<std::
 CheckpointEval evaluate_checkpoint(const std::string& checkpoint, const std::vector<std::string>& worlds, int episodes,
                                    std::uint64_t seed, bool random_pairs, const std::string& record_dir, int record,
                                    const Randomization& perturb) {
-  return evaluate_runs([&](const std::vector<std::string>& ws) { return load_checkpoint(checkpoint, ws, random_pairs, perturb); }, worlds,
-                       episodes, seed, record_dir, record);
+  // The file is read once: every further world shares the first's learner (a greedy policy holds
+  // no state between episodes, so each world's episodes are what a fresh load gives).
+  LoadedRun first;  // its learner, config and policy (not its env)
+  std::optional<std::pair<const LoadedRun*, EnvSpec>> shared;
+  auto load = [&](const std::vector<std::string>& ws) {
+    if (shared) return load_checkpoint(checkpoint, ws, random_pairs, perturb, &*shared);
+    LoadedRun r = load_checkpoint(checkpoint, ws, random_pairs, perturb);
+    first.cfg = r.cfg;
+    first.learner = r.learner;
+    first.policy_episode = r.policy_episode;
+    first.kept = r.kept;
+    first.policy = r.policy;
+    shared.emplace(&first, r.env->spec());
+    return r;
+  };
+  return evaluate_runs(load, worlds, episodes, seed, record_dir, record);
 }
 
 CheckpointEval evaluate_runs(const std::function<LoadedRun(const std::vector<std::string>&)>& load,

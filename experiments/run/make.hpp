@@ -34,15 +34,19 @@ Recorder make_recorder(const RunConfig& cfg);
 struct LoadedRun {
   RunConfig cfg;
   std::unique_ptr<CheckedEnv> env;
-  std::unique_ptr<agent::Learner> learner;
+  std::shared_ptr<agent::Learner> learner;  // shared by the worlds of one evaluation (evaluate_checkpoint)
   // Which policy the checkpoint holds: the kept one of a finished train.keep_best run, else that
   // after the last episode done (0 and "a policy-only checkpoint's policy" when not known).
   int policy_episode = 0;
   bool kept = false;
   std::string policy = "a policy-only checkpoint's policy";
 };
+// With `same_policy` (an earlier load of the same checkpoint, its env's spec and world), its
+// learner is shared instead of reading the file again: the env alone is built for `worlds`,
+// whose observation and action must have the earlier's names and bounds.
 LoadedRun load_checkpoint(const std::string& checkpoint, const std::vector<std::string>& worlds = {},
-                          bool random_pairs = false, const Randomization& perturb = {});
+                          bool random_pairs = false, const Randomization& perturb = {},
+                          const std::pair<const LoadedRun*, EnvSpec>* same_policy = nullptr);
 // InputError unless `perturb` is empty or the config is the physics tier's.
 void check_perturbation(const RunConfig& cfg, const Randomization& perturb);
 

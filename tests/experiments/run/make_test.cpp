@@ -60,6 +60,36 @@ TEST(Make, ACheckpointLoadsWithItsFolderAndOtherWorlds) {
   EXPECT_EQ(r.policy, "the policy after episode 5");
 }
 
+// An evaluation on several worlds reads the checkpoint once and shares its policy: each world's
+// episodes are what evaluating it alone gives; a world the policy does not fit is named.
+TEST(Make, WorldsOfOneEvaluationShareThePolicyAndGiveWhatEachAloneGives) {
+  const auto d = maze_dir();
+  RunOptions o;
+  o.out_dir = (d / "run").string();
+  o.quiet = true;
+  run_training(load_run_config(test::write(d / "c.yaml", "world: maze.yaml\nseed: 3\nagent: {type: q_learning, epsilon: {schedule: fixed, value: 0.2}}\n"
+                                                           "train: {episodes: 30}\n")),
+               o);
+  const std::string ck = (d / "run" / "checkpoint.bin").string();
+  const std::string maze = fs::absolute(d / "maze.yaml").lexically_normal().string();
+  const std::string other = fs::absolute(d / "other.yaml").lexically_normal().string();
+  const CheckpointEval both = evaluate_checkpoint(ck, {other, maze}, 7, 4, false);
+  ASSERT_EQ(both.worlds.size(), 2u);
+  for (const auto& [w, s] : both.worlds) {
+    const CheckpointEval alone = evaluate_checkpoint(ck, {w}, 7, 4, false);
+    EXPECT_EQ(to_json(s), to_json(alone.pooled)) << w;
+  }
+  EXPECT_EQ(both.policy, "the policy after episode 30");
+  test::write(d / "small.txt", "S.\n.G\n");
+  test::write(d / "small.yaml", "map: small.txt\ncell_size: 0.25\nmax_steps: 60\n");
+  try {
+    evaluate_checkpoint(ck, {maze, (d / "small.yaml").string()}, 1, 0, false);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("small.yaml: its observation or action differs from"), std::string::npos) << e.what();
+  }
+}
+
 // train.keep_best: the checkpoint holds the kept policy, and what evaluates or films it says so
 // (the film was numbered as the last episode, and eval said nothing of which policy it was).
 TEST(Make, AKeptPolicyIsNamedByTheEpisodeItComesFrom) {
