@@ -35,7 +35,7 @@ if(RLNAV_RENDER)
   target_link_libraries(rlnav_media PUBLIC rlnav::run rlnav::render)
 
   add_library(rlnav_paper STATIC paper/comparison.cpp paper/reproduce_grid.cpp paper/reproduce_physics.cpp paper/reproduce_robustness.cpp
-              paper/reproduce_generalization.cpp)
+              paper/reproduce_generalization.cpp paper/study_eval.cpp)
   add_library(rlnav::paper ALIAS rlnav_paper)
   target_link_libraries(rlnav_paper PUBLIC rlnav::study rlnav::media)
 endif()

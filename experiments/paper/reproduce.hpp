@@ -9,7 +9,9 @@
 
 #include "experiments/run/config.hpp"
 #include "experiments/run/metrics.hpp"
+#include "experiments/study/jobs.hpp"
 #include "experiments/study/spec.hpp"
+#include "sim/world/yaml_reader.hpp"
 
 namespace rlnav::exp {
 
@@ -99,6 +101,28 @@ GeneralizationSuites load_generalization_suites(const std::string& file);
 // generalization_worlds.csv (every world's success and difficulty), barn_difficulty.png and a
 // film of the first variant on the hardest BARN world it solved.
 int reproduce_generalization(const ReproduceOptions& o);
+
+// A policy a study evaluates: a finished run's final checkpoint, or a planner (empty checkpoint).
+struct StudyPolicy {
+  std::string name;  // the run's variant (its group) or the planner
+  std::uint64_t seed = 0;
+  std::string checkpoint;
+  std::string run_dir;  // the run's folder (empty for a planner)
+  std::string dir;      // where its evaluations go
+};
+// Every trial of the sweep in `out` (each must be finished: a runtime_error says to run the command
+// again), evaluated into <trial>/<sub>; then each planner, into out/planners/<name>.
+std::vector<StudyPolicy> study_policies(const std::string& out, const std::string& sub, const std::vector<std::string>& planners);
+// The planners a study file lists under `planners` (InputError naming the entry).
+std::vector<std::string> read_planner_list(const YamlReader& y);
+// One evaluation of a study as a job: `p` on `worlds` (episodes each, start kind, perturbation)
+// into the eval JSON `result` (`rlnav eval --json`'s), skipped when an earlier run of the study
+// left one there with the same worlds, episodes, start kind and perturbation. Planners drive the
+// env of `planner_config` (empty: their default).
+Job evaluation_job(const StudyPolicy& p, const std::string& label, const std::string& result, const std::vector<std::string>& worlds,
+                   int episodes, bool random_pairs, const Randomization& perturb, const std::string& planner_config);
+// run_jobs over the evaluations; a runtime_error naming every failure.
+void run_evaluations(std::vector<Job>& jobs, int parallel);
 
 // A comparison sweep (experiments/sweeps/paper_*.yaml) with the command's --only (names checked),
 // --seeds and --episodes applied and its variants' configs loaded (errors name the spec and the

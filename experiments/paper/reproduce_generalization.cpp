@@ -56,20 +56,7 @@ GeneralizationSuites load_generalization_suites(const std::string& file) {
   GeneralizationSuites g;
   g.file = file;
   const fs::path base = fs::absolute(file).parent_path();
-  if (y.has("planners")) {
-    const YAML::Node p = y.raw("planners");
-    if (!p.IsSequence()) y.fail("planners", "expected a list of planners");
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      const std::string n = p[i].IsScalar() ? p[i].Scalar() : "";
-      const auto& known = planner_names();
-      if (std::find(known.begin(), known.end(), n) == known.end()) {
-        std::string list;
-        for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
-        throw InputError(y.where("planners", i) + ": expected one of the planners (" + list + ")");
-      }
-      g.planners.push_back(n);
-    }
-  }
+  g.planners = read_planner_list(y);
   // Through symlinks (a build tree's share/rlnav links the sources): the path is outside the tree.
   if (y.has("barn")) g.barn = fs::weakly_canonical(fs::absolute(base) / y.get_string("barn", "")).string();
   const YAML::Node suites = y.raw("suites");
@@ -180,32 +167,6 @@ GeneralizationSuites load_generalization_suites(const std::string& file) {
 }
 
 namespace {
-
-// A suite's evaluation of an earlier run of the study that finished with what this one asks.
-bool finished_eval(const std::string& file, const GeneralizationSuites::Suite& s, const std::vector<std::string>& worlds) {
-  std::error_code ec;
-  if (!fs::exists(file, ec)) return false;
-  try {
-    const auto j = parse_json_input(read_text_file(file), file, "an evaluation");
-    std::vector<std::string> got;
-    for (const auto& w : j.at("per_world")) got.push_back(w.at("world").get<std::string>());
-    std::vector<std::string> want = worlds;
-    for (auto& w : want) w = fs::absolute(w).lexically_normal().string();
-    std::sort(want.begin(), want.end());
-    std::sort(got.begin(), got.end());
-    return j.value("episodes", -1) == s.episodes * static_cast<int>(want.size()) && j.at("random_pairs") == s.random_pairs &&
-           j.at("perturb").empty() && got == want;
-  } catch (const std::exception&) {
-    return false;
-  }
-}
-
-struct Policy {
-  std::string name;  // a variant or a planner
-  std::uint64_t seed = 0;
-  std::string checkpoint;  // empty: a planner
-  std::string dir;         // where its evaluations go
-};
 
 // BARN's five difficulty metrics of a world (worlds.csv, docs/worlds.md#difficulty).
 constexpr const char* kMetrics[] = {"closest_wall_m", "visibility_m", "dispersion", "characteristic_dimension_m", "tortuosity"};
@@ -346,59 +307,32 @@ int reproduce_generalization(const ReproduceOptions& o) {
   }
 
 
-  std::vector<Policy> policies;
+  const std::vector<StudyPolicy> policies = study_policies(o.out, "generalization", gs.planners);
   std::vector<std::string> names;
   struct Training {
     std::vector<double> cpu, wall, steps, episodes;
   };
   std::map<std::string, Training> training;
-  for (const Trial& t : read_sweep_trials(o.out)) {
-    const std::string dir = (out / t.dir).string();
-    if (RunDir(dir).state() != RunDir::State::Finished)
-      throw std::runtime_error(dir + ": unfinished (no summary.json); run the same command again to continue it");
-    policies.push_back({t.group, t.seed, RunDir(dir).checkpoint().string(), dir + "/generalization"});
-    if (std::find(names.begin(), names.end(), t.group) == names.end()) names.push_back(t.group);
-    const auto sum = RunDir(dir).read().summary;
-    Training& tr = training[t.group];
+  for (const StudyPolicy& p : policies) {
+    if (std::find(names.begin(), names.end(), p.name) == names.end()) names.push_back(p.name);
+    if (p.run_dir.empty()) continue;
+    const auto sum = RunDir(p.run_dir).read().summary;
+    Training& tr = training[p.name];
     tr.cpu.push_back(sum.at("cpu_time_s").get<double>());
     tr.wall.push_back(sum.at("wall_time_s").get<double>());
     tr.steps.push_back(sum.at("env_steps").get<double>());
     tr.episodes.push_back(sum.at("episodes").get<double>());
   }
-  for (const auto& p : gs.planners) {
-    policies.push_back({p, 0, "", (out / "planners" / p).string()});
-    names.push_back(p);
-  }
 
+  // The planners drive their default env (docs/planners.md) with the worlds' own robot.
   std::vector<Job> evals;
-  for (const Policy& p : policies) {
+  for (const StudyPolicy& p : policies) {
     fs::create_directories(p.dir);
-    for (const auto& s : gs.suites) {
-      Job j;
-      j.label = p.name + " seed " + std::to_string(p.seed) + " " + s.name;
-      j.seed = p.seed;
-      const std::string result = p.dir + "/" + s.name + ".json";
-      j.dir = p.dir + "/" + s.name;
-      j.truncate_log = true;
-      const std::vector<std::string> worlds = suite_worlds.at(s.name);
-      j.skip = finished_eval(result, s, worlds);
-      j.body = [p, s, worlds, result](const volatile std::sig_atomic_t*) {
-        // The planners drive their default env (docs/planners.md), the worlds' own robot.
-        const CheckpointEval e = p.checkpoint.empty() ? evaluate_planner(p.name, "", worlds, s.episodes, 0, s.random_pairs)
-                                                      : evaluate_checkpoint(p.checkpoint, worlds, s.episodes, 0, s.random_pairs);
-        write_file_atomic(result, eval_report(p.checkpoint.empty() ? "planner " + p.name : p.checkpoint, s.random_pairs, 0, e)
-                                      .dump() + "\n");
-        return 0;
-      };
-      evals.push_back(std::move(j));
-    }
+    for (const auto& s : gs.suites)
+      evals.push_back(evaluation_job(p, p.name + " seed " + std::to_string(p.seed) + " " + s.name, p.dir + "/" + s.name + ".json",
+                                     suite_worlds.at(s.name), s.episodes, s.random_pairs, {}, ""));
   }
-  const auto failed = run_jobs(evals, par, "evaluations");
-  if (!failed.empty()) {
-    std::string msg = "evaluations failed:";
-    for (const auto& f : failed) msg += "\n  " + f;
-    throw std::runtime_error(msg);
-  }
+  run_evaluations(evals, par);
 
   // Every evaluation read back: pooled per suite and method; every world's row for the plot.
   std::map<std::string, Pooled> pooled;  // suite|method
@@ -409,7 +343,7 @@ int reproduce_generalization(const ReproduceOptions& o) {
   std::map<std::string, std::string> suite_group;  // BARN suites: the robot's name, for the plot's rows
   for (const auto& s : gs.suites)
     if (!s.barn_split.empty()) suite_group[s.name] = s.robot.empty() ? "burger" : fs::path(s.robot).stem().string();
-  for (const Policy& p : policies)
+  for (const StudyPolicy& p : policies)
     for (const auto& s : gs.suites) {
       const std::string f = p.dir + "/" + s.name + ".json";
       const auto j = parse_json_input(read_text_file(f), f, "an evaluation");
@@ -510,8 +444,8 @@ int reproduce_generalization(const ReproduceOptions& o) {
   // passage, closest_wall_m; then the most tortuous), the Burger's suites first.
   std::string film_md;
   {
-    const Policy* gp = nullptr;
-    for (const Policy& p : policies)
+    const StudyPolicy* gp = nullptr;
+    for (const StudyPolicy& p : policies)
       if (!p.checkpoint.empty() && p.name == names.front()) {
         gp = &p;
         break;

@@ -47,17 +47,7 @@ PerturbationGrid load_perturbation_grid(const std::string& file) {
   if (episodes < 1 || episodes > 100000) y.fail("episodes", "must be in 1..100000");
   g.episodes = static_cast<int>(episodes);
   const fs::path base = fs::path(file).parent_path();
-  if (y.has("planners")) {
-    const YAML::Node p = y.raw("planners");
-    if (!p.IsSequence()) y.fail("planners", "expected a list of planners");
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      const std::string n = p[i].IsScalar() ? p[i].Scalar() : "";
-      const auto& known = planner_names();
-      if (std::find(known.begin(), known.end(), n) == known.end())
-        throw InputError(y.where("planners", i) + ": expected one of the planners (" + join(known, ", ") + ")");
-      g.planners.push_back(n);
-    }
-  }
+  g.planners = read_planner_list(y);
   const YAML::Node tasks = y.raw("tasks");
   if (!tasks.IsMap() || tasks.size() == 0) y.fail("tasks", "expected a mapping of task names to {worlds, random_pairs}");
   const YamlReader tr = y.child("tasks");
@@ -106,31 +96,6 @@ namespace {
 // A cell's file name: the key and its strength, which are unique in a grid.
 std::string cell_id(const PerturbationGrid::Cell* c) { return c ? c->key + "_" + std::to_string(c->strength) : "nominal"; }
 
-// An evaluation of an earlier run of the study that finished with what this one asks (a changed
-// grid file or episode count is evaluated again, not taken for the old).
-bool finished_eval(const std::string& file, int episodes, const PerturbationGrid::Task& task, const Randomization& perturb) {
-  std::error_code ec;
-  if (!fs::exists(file, ec)) return false;
-  try {
-    const auto j = parse_json_input(read_text_file(file), file, "an evaluation");
-    std::vector<std::string> worlds;
-    for (const auto& w : j.at("per_world")) worlds.push_back(w.at("world").get<std::string>());
-    std::vector<std::string> want = task.worlds;
-    std::sort(want.begin(), want.end());
-    return j.value("episodes", -1) == episodes * static_cast<int>(want.size()) && j.at("perturb") == perturb_json(perturb) &&
-           j.at("random_pairs") == task.random_pairs && worlds == want;
-  } catch (const std::exception&) {
-    return false;
-  }
-}
-
-struct Policy {
-  std::string name;  // a variant or a planner
-  std::uint64_t seed = 0;
-  std::string checkpoint;  // empty: a planner
-  std::string dir;         // where its evaluations go
-};
-
 struct Score {
   int successes = 0, episodes = 0;
   std::vector<double> per_seed;
@@ -157,65 +122,36 @@ int reproduce_robustness(const ReproduceOptions& o) {
   run_comparison(cmp, o);
   const double train_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  std::vector<Policy> policies;
-  std::vector<std::string> names;
-  std::map<std::string, std::vector<double>> train_cpu;
-  for (const Trial& t : read_sweep_trials(o.out)) {
-    const std::string dir = (out / t.dir).string();
-    if (RunDir(dir).state() != RunDir::State::Finished)
-      throw std::runtime_error(dir + ": unfinished (no summary.json); run the same command again to continue it");
-    policies.push_back({t.group, t.seed, RunDir(dir).checkpoint().string(), dir + "/robustness"});
-    if (std::find(names.begin(), names.end(), t.group) == names.end()) names.push_back(t.group);
-    train_cpu[t.group].push_back(RunDir(dir).read().summary.at("cpu_time_s").get<double>());
-  }
   // Planners drive the first variant's env (its robot, sensors and filter settings off).
   const std::string planner_cfg = cmp.spec.variants.front().config;
   if (planner_cfg.empty() && !grid.planners.empty())
     throw InputError(spec_file + ": the planners drive the first variant's env, and it names no config of its own");
-  for (const auto& p : grid.planners) {
-    policies.push_back({p, 0, "", (out / "planners" / p).string()});
-    names.push_back(p);
+  const std::vector<StudyPolicy> policies = study_policies(o.out, "robustness", grid.planners);
+  std::vector<std::string> names;
+  std::map<std::string, std::vector<double>> train_cpu;
+  for (const StudyPolicy& p : policies) {
+    if (std::find(names.begin(), names.end(), p.name) == names.end()) names.push_back(p.name);
+    if (!p.run_dir.empty()) train_cpu[p.name].push_back(RunDir(p.run_dir).read().summary.at("cpu_time_s").get<double>());
   }
 
   std::vector<const PerturbationGrid::Cell*> cells{nullptr};
   for (const auto& c : grid.cells) cells.push_back(&c);
   std::vector<Job> evals;
-  for (const Policy& p : policies) {
+  for (const StudyPolicy& p : policies) {
     fs::create_directories(p.dir);
     for (const auto& task : grid.tasks)
-      for (const auto* c : cells) {
-        Job j;
-        j.label = p.name + " seed " + std::to_string(p.seed) + " " + task.name + " " + cell_id(c);
-        j.seed = p.seed;
-        const std::string result = p.dir + "/" + task.name + "__" + cell_id(c) + ".json";
-        j.dir = p.dir + "/" + task.name + "__" + cell_id(c);
-        j.truncate_log = true;
-        const Randomization perturb = c ? c->perturb : Randomization{};
-        j.skip = finished_eval(result, episodes, task, perturb);
-        j.body = [p, task, perturb, result, episodes, planner_cfg](const volatile std::sig_atomic_t*) {
-          const CheckpointEval e =
-              p.checkpoint.empty()
-                  ? evaluate_planner(p.name, planner_cfg, task.worlds, episodes, 0, task.random_pairs, {}, 0, perturb)
-                  : evaluate_checkpoint(p.checkpoint, task.worlds, episodes, 0, task.random_pairs, {}, 0, perturb);
-          write_file_atomic(result, eval_report(p.checkpoint.empty() ? "planner " + p.name : p.checkpoint, task.random_pairs, 0, e)
-                                        .dump() + "\n");
-          return 0;
-        };
-        evals.push_back(std::move(j));
-      }
+      for (const auto* c : cells)
+        evals.push_back(evaluation_job(p, p.name + " seed " + std::to_string(p.seed) + " " + task.name + " " + cell_id(c),
+                                       p.dir + "/" + task.name + "__" + cell_id(c) + ".json", task.worlds, episodes,
+                                       task.random_pairs, c ? c->perturb : Randomization{}, planner_cfg));
   }
-  const auto failed = run_jobs(evals, par, "evaluations");
-  if (!failed.empty()) {
-    std::string msg = "evaluations failed:";
-    for (const auto& f : failed) msg += "\n  " + f;
-    throw std::runtime_error(msg);
-  }
+  run_evaluations(evals, par);
 
   // Every evaluation read back; scores pooled per policy, task and cell.
   std::ostringstream raw;
   raw << "task,policy,seed,perturbation,strength,value,successes,episodes,success_rate\n";
   std::map<std::string, Score> score;  // task|policy|cell
-  for (const Policy& p : policies)
+  for (const StudyPolicy& p : policies)
     for (const auto& task : grid.tasks)
       for (const auto* c : cells) {
         const std::string f = p.dir + "/" + task.name + "__" + cell_id(c) + ".json";
