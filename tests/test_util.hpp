@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -105,6 +106,11 @@ inline bool under_sanitizer() {
 #endif
 }
 inline std::string testdata_dir() { return std::string(RLNAV_SOURCE_DIR) + "/../shared/testdata"; }
+// Whether a python3 with matplotlib is there: the reports' plots need it.
+inline bool have_matplotlib() {
+  return std::system("/usr/bin/python3 -c 'import matplotlib' > /dev/null 2>&1") == 0 ||
+         std::system("python3 -c 'import matplotlib' > /dev/null 2>&1") == 0;
+}
 
 // The npm readers of tools/node (docs/testing.md#readers): "" when installed; else why not, and
 // whether that is a reason to skip (tools/install-deps.sh found the registry unreachable) or a failure.

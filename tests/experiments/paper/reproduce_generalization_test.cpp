@@ -13,11 +13,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-bool have_matplotlib() {
-  return std::system("/usr/bin/python3 -c 'import matplotlib' > /dev/null 2>&1") == 0 ||
-         std::system("python3 -c 'import matplotlib' > /dev/null 2>&1") == 0;
-}
-
 std::string suites_text(const std::string& suites) {
   return "planners: [pure_pursuit]\nsuites:\n  paper30: {worlds: [" + test::source_dir() + "/worlds/paper30.yaml], episodes: 1}\n" +
          suites;
@@ -79,7 +74,7 @@ TEST(ReproduceGeneralization, TheShippedSuitesLoadAndMistakesAreNamed) {
 
 TEST(ReproduceGeneralization, PoliciesAndAPlannerAreEvaluatedOnEverySuite) {
   if (test::under_sanitizer()) GTEST_SKIP() << "physics runs in child processes: in the Release pass only";
-  if (!have_matplotlib()) GTEST_SKIP() << "python3-matplotlib not installed";
+  if (!test::have_matplotlib()) GTEST_SKIP() << "python3-matplotlib not installed";
   const std::string barn = test::testdata_dir() + "/barn";
   const bool have_barn = fs::is_directory(barn + "/worlds");
   const auto d = test::temp_dir();

@@ -14,13 +14,8 @@ namespace rlnav::exp {
 
 namespace fs = std::filesystem;
 
-static bool have_matplotlib() {
-  return std::system("/usr/bin/python3 -c 'import matplotlib' > /dev/null 2>&1") == 0 ||
-         std::system("python3 -c 'import matplotlib' > /dev/null 2>&1") == 0;
-}
-
 TEST(Reproduce, SmallComparisonWritesTableReportAndPlot) {
-  if (!have_matplotlib()) GTEST_SKIP() << "python3-matplotlib not installed";
+  if (!test::have_matplotlib()) GTEST_SKIP() << "python3-matplotlib not installed";
   const auto d = test::temp_dir() / "it's a folder; echo oops";  // quotes and shell words reach no shell
   ReproduceOptions o;
   o.out = (d / "rep").string();
@@ -76,7 +71,7 @@ static std::string without_cpu(const std::string& csv) {
 
 TEST(Reproduce, AnInterruptedStudyResumesItsRunsToTheSameReport) {
   if (test::under_sanitizer()) GTEST_SKIP() << "two whole studies: in the Release pass only";
-  if (!have_matplotlib()) GTEST_SKIP() << "python3-matplotlib not installed";
+  if (!test::have_matplotlib()) GTEST_SKIP() << "python3-matplotlib not installed";
   const auto d = test::temp_dir();
   ReproduceOptions o;
   o.seeds = 2;
@@ -105,7 +100,7 @@ TEST(Reproduce, AnInterruptedStudyResumesItsRunsToTheSameReport) {
 // numbers with the full command).
 TEST(Reproduce, ASliceOfThePaperComparisonMatchesItsGoldenTable) {
   if (test::under_sanitizer()) GTEST_SKIP() << "30 runs: in the Release pass only";
-  if (!have_matplotlib()) GTEST_SKIP() << "python3-matplotlib not installed";
+  if (!test::have_matplotlib()) GTEST_SKIP() << "python3-matplotlib not installed";
 #ifndef RLNAV_X86_64_V3
   GTEST_SKIP() << "the golden table is for the default x86-64-v3 build (docs/determinism.md)";
 #endif
@@ -132,7 +127,7 @@ TEST(Reproduce, RefusesAForeignFolderAndUnknownAlgorithms) {
   ReproduceOptions o;
   o.out = (d / "rep").string();
   o.seeds = 1;
-  if (!have_matplotlib()) GTEST_SKIP() << "python3-matplotlib not installed";
+  if (!test::have_matplotlib()) GTEST_SKIP() << "python3-matplotlib not installed";
   o.only = {"q_learning"};
   EXPECT_THROW(reproduce_paper(o), InputError);
   o.only = {"dqn"};

@@ -14,14 +14,9 @@ namespace rlnav::exp {
 
 namespace fs = std::filesystem;
 
-static bool have_matplotlib() {
-  return std::system("/usr/bin/python3 -c 'import matplotlib' > /dev/null 2>&1") == 0 ||
-         std::system("python3 -c 'import matplotlib' > /dev/null 2>&1") == 0;
-}
-
 TEST(ReproducePhysics, TheComparisonRunsAsASweepWithEvaluationsInChildren) {
   if (test::under_sanitizer()) GTEST_SKIP() << "physics runs in child processes: in the Release pass only";
-  if (!have_matplotlib()) GTEST_SKIP() << "python3-matplotlib not installed";
+  if (!test::have_matplotlib()) GTEST_SKIP() << "python3-matplotlib not installed";
   const auto d = test::temp_dir();
   ReproduceOptions o;
   o.seeds = 1;

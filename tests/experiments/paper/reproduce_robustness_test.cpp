@@ -13,11 +13,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-bool have_matplotlib() {
-  return std::system("/usr/bin/python3 -c 'import matplotlib' > /dev/null 2>&1") == 0 ||
-         std::system("python3 -c 'import matplotlib' > /dev/null 2>&1") == 0;
-}
-
 std::string grid_text(const std::string& perturbations) {
   const std::string w = test::source_dir() + "/worlds/paper30.yaml";
   return "episodes: 2\nplanners: [pure_pursuit]\ntasks:\n  paper: {worlds: [" + w + "]}\nperturbations:\n" + perturbations;
@@ -57,7 +52,7 @@ TEST(ReproduceRobustness, TheShippedGridLoadsAndMistakesAreNamed) {
 
 TEST(ReproduceRobustness, PoliciesAndAPlannerAreEvaluatedUnderEachCell) {
   if (test::under_sanitizer()) GTEST_SKIP() << "physics runs in child processes: in the Release pass only";
-  if (!have_matplotlib()) GTEST_SKIP() << "python3-matplotlib not installed";
+  if (!test::have_matplotlib()) GTEST_SKIP() << "python3-matplotlib not installed";
   const auto d = test::temp_dir();
   ReproduceOptions o;
   o.seeds = 1;
