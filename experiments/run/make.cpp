@@ -95,6 +95,15 @@ void check_perturbation(const RunConfig& cfg, const Randomization& perturb) {
     throw InputError("--perturb: only for physics-tier runs (" + cfg.file + " is the grid tier's)");
 }
 
+namespace {
+// Whether a learner made for one env fits another: the same observation, actions and states.
+bool same_spaces(const EnvSpec& a, const EnvSpec& b) {
+  return a.observation.names == b.observation.names && a.observation.low == b.observation.low &&
+         a.observation.high == b.observation.high && a.action.names == b.action.names && a.action.low == b.action.low &&
+         a.action.high == b.action.high && a.num_actions == b.num_actions && a.num_states == b.num_states;
+}
+}  // namespace
+
 LoadedRun load_checkpoint(const std::string& checkpoint, const std::vector<std::string>& worlds, bool random_pairs,
                           const Randomization& perturb, const std::pair<const LoadedRun*, EnvSpec>* same_policy) {
   const fs::path dir = fs::path(checkpoint).parent_path();
@@ -133,16 +142,8 @@ LoadedRun load_checkpoint(const std::string& checkpoint, const std::vector<std::
   check_perturbation(r.cfg, perturb);
   r.cfg.robot.randomize = perturb;
   r.env = make_env(r.cfg);
-  if (same_policy) {
-    const EnvSpec &a = r.env->spec(), &b = same_policy->second;
+  if (same_policy && same_spaces(r.env->spec(), same_policy->second)) {
     const LoadedRun& p = *same_policy->first;
-    const bool same = a.observation.names == b.observation.names && a.observation.low == b.observation.low &&
-                      a.observation.high == b.observation.high && a.action.names == b.action.names &&
-                      a.action.low == b.action.low && a.action.high == b.action.high && a.num_actions == b.num_actions &&
-                      a.num_states == b.num_states;
-    if (!same)
-      throw InputError(r.cfg.world + ": its observation or action differs from " + p.cfg.world +
-                       "'s (another robot or sensor?): one evaluation's worlds share one policy");
     r.learner = p.learner;
     r.policy_episode = p.policy_episode;
     r.kept = p.kept;

@@ -41,9 +41,9 @@ struct LoadedRun {
   bool kept = false;
   std::string policy = "a policy-only checkpoint's policy";
 };
-// With `same_policy` (an earlier load of the same checkpoint, its env's spec and world), its
-// learner is shared instead of reading the file again: the env alone is built for `worlds`,
-// whose observation and action must have the earlier's names and bounds.
+// With `same_policy` (an earlier load of the same checkpoint and its env's spec), its learner is
+// shared instead of reading the file again when the env built for `worlds` has the same
+// observation, actions and states; else the file is read as without it.
 LoadedRun load_checkpoint(const std::string& checkpoint, const std::vector<std::string>& worlds = {},
                           bool random_pairs = false, const Randomization& perturb = {},
                           const std::pair<const LoadedRun*, EnvSpec>* same_policy = nullptr);

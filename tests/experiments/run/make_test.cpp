@@ -61,7 +61,8 @@ TEST(Make, ACheckpointLoadsWithItsFolderAndOtherWorlds) {
 }
 
 // An evaluation on several worlds reads the checkpoint once and shares its policy: each world's
-// episodes are what evaluating it alone gives; a world the policy does not fit is named.
+// episodes are what evaluating it alone gives; a world of another size is loaded on its own, and
+// refused as the Q-table does not fit it.
 TEST(Make, WorldsOfOneEvaluationShareThePolicyAndGiveWhatEachAloneGives) {
   const auto d = maze_dir();
   RunOptions o;
@@ -82,12 +83,8 @@ TEST(Make, WorldsOfOneEvaluationShareThePolicyAndGiveWhatEachAloneGives) {
   EXPECT_EQ(both.policy, "the policy after episode 30");
   test::write(d / "small.txt", "S.\n.G\n");
   test::write(d / "small.yaml", "map: small.txt\ncell_size: 0.25\nmax_steps: 60\n");
-  try {
-    evaluate_checkpoint(ck, {maze, (d / "small.yaml").string()}, 1, 0, false);
-    FAIL() << "expected an InputError";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("small.yaml: its observation or action differs from"), std::string::npos) << e.what();
-  }
+  EXPECT_THROW(load_checkpoint(ck, {(d / "small.yaml").string()}), InputError);
+  EXPECT_THROW(evaluate_checkpoint(ck, {maze, (d / "small.yaml").string()}, 1, 0, false), InputError);
 }
 
 // train.keep_best: the checkpoint holds the kept policy, and what evaluates or films it says so
