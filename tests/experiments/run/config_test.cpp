@@ -304,8 +304,9 @@ TEST(RunConfig, ResolvedYamlRoundTripsEveryShippedConfig) {
   std::vector<std::filesystem::path> shipped;
   for (const char* dir : {"/experiments/paper", "/experiments/generalization"})
     for (const auto& e : std::filesystem::directory_iterator(test::source_dir() + dir))
-      if (e.path().extension() == ".yaml") shipped.push_back(e.path());
-  // experiments/robustness also holds the perturbation grid, which is no run config.
+      if (e.path().extension() == ".yaml" && e.path().filename() != "suites.yaml") shipped.push_back(e.path());
+  // experiments/robustness also holds the perturbation grid, and experiments/generalization the
+  // held-out suites, which are no run configs.
   shipped.push_back(test::source_dir() + "/experiments/robustness/physics_improved_ddpg_randomized.yaml");
   for (const std::filesystem::path& path : shipped) {
     for (const std::vector<std::string>& sets : {std::vector<std::string>{}, std::vector<std::string>{"seed=7"}}) {
