@@ -2,6 +2,7 @@
 // `rlnav reproduce paper|physics` (docs/results/): the paper's comparison as a shipped sweep
 // (experiments/sweeps/paper_*.yaml) run on either backend, then its report.
 #include <csignal>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -115,6 +116,9 @@ struct StudyPolicy {
 std::vector<StudyPolicy> study_policies(const std::string& out, const std::string& sub, const std::vector<std::string>& planners);
 // The planners a study file lists under `planners` (InputError naming the entry).
 std::vector<std::string> read_planner_list(const YamlReader& y);
+// A study file's non-empty list of world files under `key`, relative to `base` (the file's
+// folder), each checked to exist; absolute and normal.
+std::vector<std::string> read_world_files(const YamlReader& y, const std::string& key, const std::filesystem::path& base);
 // One evaluation of a study as a job: `p` on `worlds` (episodes each, start kind, perturbation)
 // into the eval JSON `result` (`rlnav eval --json`'s), skipped when an earlier run of the study
 // left one there with the same worlds, episodes, start kind and perturbation. Planners drive the

@@ -25,6 +25,7 @@
 #include "experiments/run/trainer.hpp"
 #include "experiments/study/jobs.hpp"
 #include "experiments/study/manifest.hpp"
+#include "sim/gen/barn.hpp"
 #include "sim/gen/generate.hpp"
 #include "sim/gen/mix.hpp"
 #include "sim/render/video.hpp"
@@ -35,8 +36,6 @@ namespace rlnav::exp {
 namespace fs = std::filesystem;
 
 namespace {
-const char* const kBarnSplits[] = {"challenge_50", "ros_jackal_test_50", "ros_jackal_train_250"};
-
 std::vector<std::string> split(const std::string& s, char sep) {
   std::vector<std::string> out(1);
   for (char c : s) {
@@ -46,9 +45,6 @@ std::vector<std::string> split(const std::string& s, char sep) {
   return out;
 }
 
-fs::path relative_to(const fs::path& base, const std::string& p) {
-  return fs::absolute(fs::path(p).is_absolute() ? fs::path(p) : base / p).lexically_normal();
-}
 }  // namespace
 
 GeneralizationSuites load_generalization_suites(const std::string& file) {
@@ -58,7 +54,7 @@ GeneralizationSuites load_generalization_suites(const std::string& file) {
   const fs::path base = fs::absolute(file).parent_path();
   g.planners = read_planner_list(y);
   // Through symlinks (a build tree's share/rlnav links the sources): the path is outside the tree.
-  if (y.has("barn")) g.barn = fs::weakly_canonical(fs::absolute(base) / y.get_string("barn", "")).string();
+  if (y.has("barn")) g.barn = fs::weakly_canonical(base / y.get_string("barn", "")).string();
   const YAML::Node suites = y.raw("suites");
   if (!suites.IsMap() || suites.size() == 0) y.fail("suites", "expected a mapping of suite names to {worlds | barn | generate, ...}");
   const YamlReader sr = y.child("suites");
@@ -80,22 +76,15 @@ GeneralizationSuites load_generalization_suites(const std::string& file) {
     const int given = static_cast<int>(t.has("worlds")) + static_cast<int>(t.has("barn")) + static_cast<int>(t.has("generate"));
     if (given != 1) throw InputError(sr.where(name) + ": give exactly one of worlds, barn or generate");
     if (t.has("worlds")) {
-      const YAML::Node ws = t.raw("worlds");
-      if (!ws.IsSequence() || ws.size() == 0) t.fail("worlds", "expected a non-empty list of world files");
-      for (std::size_t i = 0; i < ws.size(); ++i) {
-        if (!ws[i].IsScalar()) throw InputError(t.where("worlds", i) + ": expected a world file");
-        const fs::path w = relative_to(base, ws[i].Scalar());
-        if (!input_exists(w.string())) throw InputError(t.where("worlds", i) + ": file not found: " + w.string());
-        s.worlds.push_back(w.string());
-      }
+      s.worlds = read_world_files(t, "worlds", base);
     } else if (t.has("barn")) {
       const YamlReader b = t.child("barn");
       s.barn_split = b.get_string("split", "");
-      if (std::find_if(std::begin(kBarnSplits), std::end(kBarnSplits), [&](const char* x) { return s.barn_split == x; }) ==
-          std::end(kBarnSplits))
+      const auto& splits = barn_splits();
+      if (std::none_of(splits.begin(), splits.end(), [&](const auto& x) { return x.first == s.barn_split; }))
         b.fail("split", "expected challenge_50, ros_jackal_test_50 or ros_jackal_train_250");
       if (b.has("robot")) {
-        s.robot = relative_to(base, b.get_string("robot", "")).string();
+        s.robot = (base / b.get_string("robot", "")).lexically_normal().string();
         if (!input_exists(s.robot)) b.fail("robot", "file not found: " + s.robot);
       }
       b.finish();
@@ -214,6 +203,9 @@ struct Pooled {
 
 std::string pct(double x) { return md_fixed(100 * x, 1); }
 
+// The robot a BARN suite imports for, as its folder and the plot's rows name it.
+std::string barn_robot(const GeneralizationSuites::Suite& s) { return s.robot.empty() ? "burger" : fs::path(s.robot).stem().string(); }
+
 }  // namespace
 
 int reproduce_generalization(const ReproduceOptions& o) {
@@ -251,14 +243,16 @@ int reproduce_generalization(const ReproduceOptions& o) {
     std::map<std::string, fs::path> barn_dirs;  // by robot file ("" the Burger)
     for (const auto& s : gs.suites) {
       if (!s.barn_split.empty() && !barn_dirs.count(s.robot)) {
-        const std::string stem = s.robot.empty() ? "burger" : fs::path(s.robot).stem().string();
+        const std::string stem = barn_robot(s);
         const fs::path dir = out / "worlds" / ("barn_" + stem);
         barn_dirs[s.robot] = dir;
         Job j;
         j.label = "import BARN for " + stem;
         j.dir = (out / "worlds" / ("import_barn_" + stem)).string();
         j.truncate_log = true;
-        j.skip = input_exists((dir / "splits" / "ros_jackal_train_250.txt").string()) && input_exists((dir / "worlds.csv").string());
+        // The import writes worlds.csv, then the splits: a folder with its last split is whole.
+        j.skip = input_exists((dir / "splits" / (barn_splits().back().first + ".txt")).string()) &&
+                 input_exists((dir / "worlds.csv").string());
         j.argv = {o.rlnav_exe, "import", "barn", barn, "--out", dir.string()};
         if (!s.robot.empty()) j.argv.insert(j.argv.end(), {"--robot", s.robot});
         prep.push_back(std::move(j));
@@ -342,7 +336,17 @@ int reproduce_generalization(const ReproduceOptions& o) {
   rows << "\n";
   std::map<std::string, std::string> suite_group;  // BARN suites: the robot's name, for the plot's rows
   for (const auto& s : gs.suites)
-    if (!s.barn_split.empty()) suite_group[s.name] = s.robot.empty() ? "burger" : fs::path(s.robot).stem().string();
+    if (!s.barn_split.empty()) suite_group[s.name] = barn_robot(s);
+  // The film's policy: the first variant's first seed; its world: the hardest BARN world it solved
+  // with the Burger (the narrowest passage, closest_wall_m; then the most tortuous).
+  const StudyPolicy* film_policy = nullptr;
+  for (const StudyPolicy& p : policies)
+    if (!p.checkpoint.empty() && p.name == names.front()) {
+      film_policy = &p;
+      break;
+    }
+  std::string best_world;
+  double best_wall = INFINITY, best_tort = -INFINITY;
   for (const StudyPolicy& p : policies)
     for (const auto& s : gs.suites) {
       const std::string f = p.dir + "/" + s.name + ".json";
@@ -364,6 +368,14 @@ int reproduce_generalization(const ReproduceOptions& o) {
         pl.units.push_back(static_cast<double>(wk) / wn);
         const auto it = info.find(world);
         const std::string kind = it != info.end() ? it->second.kind : "";
+        if (&p == film_policy && !s.barn_split.empty() && s.robot.empty() && wk > 0 && it != info.end()) {
+          const double cw = it->second.metric[0], to = it->second.metric[4];
+          if (cw < best_wall || (cw == best_wall && to > best_tort)) {
+            best_wall = cw;
+            best_tort = to;
+            best_world = world;
+          }
+        }
         if (!s.kinds.empty()) {
           pl.by_kind[kind].first += wk;
           pl.by_kind[kind].second += wn;
@@ -440,34 +452,10 @@ int reproduce_generalization(const ReproduceOptions& o) {
               "and robot: `generalization_worlds.csv` has every world.\n\n![success against difficulty](barn_difficulty.png)\n\n";
   }
 
-  // The film: the first variant's first seed on the hardest BARN world it solved (the narrowest
-  // passage, closest_wall_m; then the most tortuous), the Burger's suites first.
+  // The film of the hardest BARN world solved (found as the evaluations were read).
   std::string film_md;
   {
-    const StudyPolicy* gp = nullptr;
-    for (const StudyPolicy& p : policies)
-      if (!p.checkpoint.empty() && p.name == names.front()) {
-        gp = &p;
-        break;
-      }
-    std::string best_world;
-    double best_wall = INFINITY, best_tort = -INFINITY;
-    for (const auto& s : gs.suites) {
-      if (s.barn_split.empty() || !s.robot.empty() || !gp) continue;
-      const std::string f = gp->dir + "/" + s.name + ".json";
-      const auto j = parse_json_input(read_text_file(f), f, "an evaluation");
-      for (const auto& w : j.at("per_world")) {
-        const std::string world = w.at("world").get<std::string>();
-        const auto it = info.find(world);
-        if (w.at("successes").get<int>() == 0 || it == info.end()) continue;
-        const double cw = it->second.metric[0], to = it->second.metric[4];
-        if (cw < best_wall || (cw == best_wall && to > best_tort)) {
-          best_wall = cw;
-          best_tort = to;
-          best_world = world;
-        }
-      }
-    }
+    const StudyPolicy* gp = film_policy;
     if (!best_world.empty()) {
       const int episodes = 10;
       const fs::path rec_dir = out / "film";

@@ -56,14 +56,7 @@ PerturbationGrid load_perturbation_grid(const std::string& file) {
     const YamlReader t = tr.child(name);
     PerturbationGrid::Task task;
     task.name = name;
-    const YAML::Node ws = t.raw("worlds");
-    if (!ws.IsSequence() || ws.size() == 0) t.fail("worlds", "expected a non-empty list of world files");
-    for (std::size_t i = 0; i < ws.size(); ++i) {
-      if (!ws[i].IsScalar()) throw InputError(t.where("worlds", i) + ": expected a world file");
-      const fs::path w = fs::path(ws[i].Scalar()).is_absolute() ? fs::path(ws[i].Scalar()) : base / ws[i].Scalar();
-      if (!input_exists(w.string())) throw InputError(t.where("worlds", i) + ": file not found: " + w.lexically_normal().string());
-      task.worlds.push_back(fs::absolute(w).lexically_normal().string());
-    }
+    task.worlds = read_world_files(t, "worlds", base);
     task.random_pairs = t.get_bool("random_pairs", false);
     t.finish();
     g.tasks.push_back(std::move(task));

@@ -47,6 +47,19 @@ std::vector<std::string> read_planner_list(const YamlReader& y) {
   return out;
 }
 
+std::vector<std::string> read_world_files(const YamlReader& y, const std::string& key, const fs::path& base) {
+  const YAML::Node ws = y.raw(key);
+  if (!ws.IsSequence() || ws.size() == 0) y.fail(key, "expected a non-empty list of world files");
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < ws.size(); ++i) {
+    if (!ws[i].IsScalar()) throw InputError(y.where(key, i) + ": expected a world file");
+    const fs::path w = fs::path(ws[i].Scalar()).is_absolute() ? fs::path(ws[i].Scalar()) : base / ws[i].Scalar();
+    if (!input_exists(w.string())) throw InputError(y.where(key, i) + ": file not found: " + w.lexically_normal().string());
+    out.push_back(fs::absolute(w).lexically_normal().string());
+  }
+  return out;
+}
+
 namespace {
 // An evaluation an earlier run of the study finished with what this one asks (a changed world
 // list, episode count, start kind or perturbation is evaluated again, not taken for the old).

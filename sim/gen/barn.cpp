@@ -217,4 +217,12 @@ std::vector<int> barn_ros_jackal_train_250() {
   return v;
 }
 
+const std::vector<std::pair<std::string, std::vector<int>>>& barn_splits() {
+  static const std::vector<std::pair<std::string, std::vector<int>>> splits = {
+      {"challenge_50", barn_challenge_50()},
+      {"ros_jackal_test_50", barn_ros_jackal_test_50()},
+      {"ros_jackal_train_250", barn_ros_jackal_train_250()}};
+  return splits;
+}
+
 }  // namespace rlnav

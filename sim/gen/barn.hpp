@@ -3,6 +3,7 @@
 // generator's path file, on BARN's 0.15 m lattice in BARN's own world frame (map_server maps with
 // their origin), either the whole benchmark arena or the 30 x 30 obstacle field alone.
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sim/world/grid_map.hpp"
@@ -62,5 +63,8 @@ std::string pgm_image(const GridMap& m);
 std::vector<int> barn_challenge_50();
 std::vector<int> barn_ros_jackal_test_50();
 std::vector<int> barn_ros_jackal_train_250();
+// The three by name (challenge_50, ros_jackal_test_50, ros_jackal_train_250), in that order:
+// rlnav import barn writes splits/NAME.txt for each.
+const std::vector<std::pair<std::string, std::vector<int>>>& barn_splits();
 
 }  // namespace rlnav

@@ -881,13 +881,10 @@ int import_barn(const ImportBarnArgs& a) {
     csv += d.row + "\n";
   }
   write_file_atomic(out / "worlds.csv", csv);
-  const std::pair<const char*, std::vector<int>> splits[] = {{"challenge_50", barn_challenge_50()},
-                                                             {"ros_jackal_test_50", barn_ros_jackal_test_50()},
-                                                             {"ros_jackal_train_250", barn_ros_jackal_train_250()}};
-  for (const auto& [name, ids] : splits) {
+  for (const auto& [name, ids] : barn_splits()) {
     std::string text;
     for (int i : ids) text += "../world_" + std::to_string(i) + ".yaml\n";
-    write_file_atomic(out / "splits" / (std::string(name) + ".txt"), text);
+    write_file_atomic(out / "splits" / (name + ".txt"), text);
   }
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("%s: %d BARN worlds (%s layout) for %s in %.1f s; %d cells the BARN writer left out filled in %d worlds; "
