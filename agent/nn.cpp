@@ -1,6 +1,9 @@
 #include "agent/nn.hpp"
 
 #include <cmath>
+#if defined(__AVX__)
+#include <immintrin.h>
+#endif
 #include <istream>
 #include <ostream>
 #include <stdexcept>
@@ -73,6 +76,24 @@ void Mlp::forward_one(const Eigen::Ref<const Vec>& x, Eigen::Ref<Vec> y) const {
   y = one_.back();
 }
 
+// d <- (a > 0 ? d : +0), bit for bit what Eigen's select gives. Eigen 3.4 runs that select as a
+// scalar loop with a branch, which mispredicts on about every other unit and was 30 % of an update.
+static void relu_mask(Mat& d, const Mat& a) {
+  RLNAV_CHECK(d.size() == a.size());
+  float* x = d.data();
+  const float* m = a.data();
+  const Eigen::Index n = d.size();
+  Eigen::Index i = 0;
+#if defined(__AVX__)
+  const __m256 zero = _mm256_setzero_ps();
+  for (; i + 8 <= n; i += 8) {
+    const __m256 keep = _mm256_cmp_ps(_mm256_loadu_ps(m + i), zero, _CMP_GT_OQ);
+    _mm256_storeu_ps(x + i, _mm256_and_ps(_mm256_loadu_ps(x + i), keep));
+  }
+#endif
+  for (; i < n; ++i) x[i] = m[i] > 0.0f ? x[i] : 0.0f;
+}
+
 const Mat& Mlp::backward(const Eigen::Ref<const Mat>& dY, bool params, bool want_input) {
   const int L = num_layers();
   RLNAV_CHECK(dY.rows() == out() && dY.cols() == act_.back().cols());
@@ -82,7 +103,7 @@ const Mat& Mlp::backward(const Eigen::Ref<const Mat>& dY, bool params, bool want
     if (l == L - 1) d = dY;
     else d.noalias() = W(l + 1).transpose() * delta_[l + 1];
     const Activation f = act_of(l);
-    if (f == Activation::Relu) d = (a.array() > 0.0f).select(d, 0.0f);
+    if (f == Activation::Relu) relu_mask(d, a);
     else if (f == Activation::Tanh) d.array() *= 1.0f - a.array().square();
     if (params) {
       const Mat& prev = l == 0 ? input_ : act_[l - 1];

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <sstream>
 
 namespace rlnav::agent {
@@ -47,6 +48,37 @@ static void gradient_check(Activation hidden, Activation out) {
 TEST(Mlp, GradientsReluTanhMatchFiniteDifferences) { gradient_check(Activation::Relu, Activation::Tanh); }
 TEST(Mlp, GradientsReluLinearMatchFiniteDifferences) { gradient_check(Activation::Relu, Activation::Linear); }
 TEST(Mlp, GradientsTanhTanhMatchFiniteDifferences) { gradient_check(Activation::Tanh, Activation::Tanh); }
+
+// The ReLU's backward keeps the gradient where the unit is on and writes +0 elsewhere, bit for
+// bit what Eigen's select gives (the masked loop must not change a single training result). 13 x 5
+// units: full 8-wide blocks and a tail.
+TEST(Mlp, ReluBackwardIsEigensSelectBitForBit) {
+  Rng rng(5);
+  Mlp net({3, 13, 1}, Activation::Relu, Activation::Linear);
+  net.init(rng, 0.5f);
+  Mat X(3, 5), dY(1, 5);
+  for (Eigen::Index i = 0; i < X.size(); ++i) X(i) = static_cast<float>(rng.uniform(-1, 1));
+  for (Eigen::Index i = 0; i < dY.size(); ++i) dY(i) = static_cast<float>(rng.uniform(-1, 1));
+  dY(2) = -0.0f;
+  net.forward(X);
+  net.backward(dY);
+  Mat a(13, 5);
+  a.noalias() = net.W(0) * X;
+  a.colwise() += net.b(0);
+  a = a.cwiseMax(0.0f);
+  Mat d(13, 5);
+  d.noalias() = net.W(1).transpose() * dY;
+  d = (a.array() > 0.0f).select(d, 0.0f);
+  Mat dW0(13, 3);
+  dW0.noalias() = d * X.transpose();
+  const Vec db0 = d.rowwise().sum();
+  int on = 0;
+  for (Eigen::Index i = 0; i < a.size(); ++i) on += a(i) > 0;
+  EXPECT_GT(on, 10);
+  EXPECT_LT(on, 55);
+  EXPECT_EQ(0, std::memcmp(net.dW(0).data(), dW0.data(), sizeof(float) * 39));
+  EXPECT_EQ(0, std::memcmp(net.db(0).data(), db0.data(), sizeof(float) * 13));
+}
 
 TEST(Mlp, ForwardOneEqualsBatchColumn) {
   Rng rng(3);

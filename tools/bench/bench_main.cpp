@@ -5,6 +5,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#if defined(__AVX2__)
+#include <immintrin.h>
+#endif
 
 #include "agent/ddpg_learner.hpp"
 #include "agent/replay.hpp"
@@ -242,9 +245,9 @@ struct PhysicsAgent {
   EnvAction a;
   std::uint64_t ep = 1;
   // One agent step; with learn, exploration and the transition (and its update) too.
-  void step(bool learn) {
+  void step(bool learn, bool explore = false) {
     const agent::Observation o{-1, obs.data(), static_cast<int>(obs.size())};
-    const agent::Action act = learner->act(o, learn);
+    const agent::Action act = learner->act(o, learn || explore);
     a.value.assign(act.value.data(), act.value.data() + act.value.size());
     const TimeStep ts = env->step(a);
     if (learn)
@@ -394,6 +397,95 @@ void BM_TrainStep(benchmark::State& st) {
   st.counters["steps/s"] = benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_TrainStep)->Unit(benchmark::kMicrosecond);
+
+// One core's peak single-precision FMA rate: 10 independent chains of 8-wide FMAs (AVX2), the
+// ceiling the networks' updates are measured against (counter GFLOP/s; 2 FLOP per lane and FMA).
+void BM_FmaPeak(benchmark::State& st) {
+#if defined(__FMA__) && defined(__AVX2__)
+  // Ten named accumulators stay in registers (an array's would round-trip through memory).
+  constexpr int kChains = 10, kRounds = 4096;
+  __m256 c0 = _mm256_set1_ps(0.0f), c1 = _mm256_set1_ps(0.1f), c2 = _mm256_set1_ps(0.2f), c3 = _mm256_set1_ps(0.3f),
+         c4 = _mm256_set1_ps(0.4f), c5 = _mm256_set1_ps(0.5f), c6 = _mm256_set1_ps(0.6f), c7 = _mm256_set1_ps(0.7f),
+         c8 = _mm256_set1_ps(0.8f), c9 = _mm256_set1_ps(0.9f);
+  const __m256 m = _mm256_set1_ps(0.999999f), a = _mm256_set1_ps(1e-7f);
+  for (auto _ : st) {
+    for (int r = 0; r < kRounds; ++r) {
+      c0 = _mm256_fmadd_ps(c0, m, a), c1 = _mm256_fmadd_ps(c1, m, a), c2 = _mm256_fmadd_ps(c2, m, a);
+      c3 = _mm256_fmadd_ps(c3, m, a), c4 = _mm256_fmadd_ps(c4, m, a), c5 = _mm256_fmadd_ps(c5, m, a);
+      c6 = _mm256_fmadd_ps(c6, m, a), c7 = _mm256_fmadd_ps(c7, m, a), c8 = _mm256_fmadd_ps(c8, m, a);
+      c9 = _mm256_fmadd_ps(c9, m, a);
+    }
+    benchmark::DoNotOptimize(c0), benchmark::DoNotOptimize(c1), benchmark::DoNotOptimize(c2);
+    benchmark::DoNotOptimize(c3), benchmark::DoNotOptimize(c4), benchmark::DoNotOptimize(c5);
+    benchmark::DoNotOptimize(c6), benchmark::DoNotOptimize(c7), benchmark::DoNotOptimize(c8);
+    benchmark::DoNotOptimize(c9);
+  }
+  st.counters["GFLOP/s"] = benchmark::Counter(2.0 * 8 * kChains * kRounds * static_cast<double>(st.iterations()) / 1e9,
+                                              benchmark::Counter::kIsRate);
+#else
+  st.SkipWithError("built without AVX2 and FMA (RLNAV_AVX2=OFF)");
+  for (auto _ : st) {
+  }
+#endif
+}
+BENCHMARK(BM_FmaPeak)->Unit(benchmark::kMicrosecond);
+
+// Multiply-adds of one DDPG update (DdpgLearner::update_on, no TD3) per sample, for an actor
+// obs-h-h-act and a critic (obs+act)-h-h-1: target actor and critic forward (A + C), critic forward
+// and backward with its weights' gradients (2C + h^2 + h), actor forward, critic forward, critic
+// backward to its input (A + 2C), actor backward (A + h^2 + h act).
+double ddpg_update_flops(int obs, int act, int h, int batch) {
+  const double A = static_cast<double>(obs) * h + h * h + h * act, C = static_cast<double>(obs + act) * h + h * h + h;
+  return 2.0 * batch * (3 * A + 5 * C + 2.0 * h * h + h + static_cast<double>(h) * act);
+}
+
+// One DDPG update of the shipped physics config's learner (hidden 64, batch 64, prioritized replay
+// at its full capacity, the env's 37 observations and 2 actions): the batch's prioritized sample,
+// the networks' update and the priorities' update. Counters: the FLOP rate of the networks' part
+// (compare BM_FmaPeak), and the update's FLOPs. Arg 1: update_on alone, on one batch.
+void BM_DdpgUpdateShipped(benchmark::State& st) {
+  const exp::RunConfig cfg = exp::load_run_config(src("experiments/paper/physics_improved_ddpg.yaml"));
+  const EnvSpec spec = exp::make_env(cfg)->spec();
+  std::unique_ptr<agent::Learner> owner = exp::make_learner(cfg, spec);
+  auto& l = dynamic_cast<agent::DdpgLearner&>(*owner);
+  const int obs = spec.observation.size(), act = spec.action.size(), cap = l.replay().capacity();
+  Rng rng(2);
+  agent::Vec s(obs), a(act), s2(obs);
+  for (int i = 0; i < cap; ++i) {
+    for (int k = 0; k < obs; ++k) s[k] = static_cast<float>(rng.uniform(-1, 1)), s2[k] = static_cast<float>(rng.uniform(-1, 1));
+    for (int k = 0; k < act; ++k) a[k] = static_cast<float>(rng.uniform(-1, 1));
+    l.replay().add(s, a, static_cast<float>(rng.normal()), s2, i % 200 == 0, false);
+  }
+  agent::Batch batch;
+  l.replay().sample(cfg.agent.ddpg.batch, rng, batch);
+  const bool alone = st.range(0) == 1;
+  st.SetLabel(alone ? "update_on" : "sample + update_on + priorities");
+  for (auto _ : st) {
+    if (alone) l.update_on(batch);
+    else l.update();
+  }
+  const double flops = ddpg_update_flops(obs, act, cfg.agent.ddpg.hidden, cfg.agent.ddpg.batch);
+  st.counters["MFLOP"] = flops / 1e6;
+  st.counters["GFLOP/s"] = benchmark::Counter(flops / 1e9 * static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_DdpgUpdateShipped)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+// BM_EnvStep with the exploring actions of training (the untrained actor plus OU noise and random
+// actions while the replay warms up), without storing transitions or updating: BM_TrainStep's env
+// part, whose actions drive the robot into walls and the filter far more than greedy ones do.
+void BM_EnvStepExplore(benchmark::State& st) {
+  PhysicsAgent p;
+  for (auto _ : st) {
+    p.step(false, true);
+    if (p.env->done()) {
+      st.PauseTiming();
+      p.reset_if_done();
+      st.ResumeTiming();
+    }
+  }
+  st.counters["steps/s"] = benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_EnvStepExplore)->Unit(benchmark::kMicrosecond);
 
 // A full checkpoint of a learner whose prioritized replay is full of physics transitions (the
 // shipped observation: 37 floats, 2 actions): header, loop state, networks, Adam moments,
