@@ -92,6 +92,18 @@ std::vector<std::string> run_jobs(std::vector<Job>& todo, int jobs, const std::s
   std::vector<std::string> failed;
   std::size_t next = 0, done = 0, ran = 0;
   const auto t0 = std::chrono::steady_clock::now();
+  bool finished_one = false;
+  // After a job ends and its successor has started, so `running` counts what really runs.
+  const auto report = [&] {
+    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    // The ETA at the throughput of the jobs that ran here (skipped ones cost nothing).
+    const double eta = el / static_cast<double>(ran) * static_cast<double>(todo.size() - done);
+    std::fprintf(stderr, "%s%s: %zu/%zu done, %zu failed, %zu running, %.0fs elapsed, ETA %.0fs%s", ::isatty(2) ? "\r" : "",
+                 what.c_str(), done, todo.size(), failed.size(), running.size(), el, eta,
+                 ::isatty(2) && done < todo.size() ? "   " : "\n");
+    std::fflush(stderr);
+    finished_one = false;
+  };
   while (done < todo.size()) {
     while (next < todo.size() && static_cast<int>(running.size()) < jobs) {
       Job& j = todo[next++];
@@ -104,6 +116,7 @@ std::vector<std::string> run_jobs(std::vector<Job>& todo, int jobs, const std::s
       j.running = true;
       if (on_change) on_change(j);
     }
+    if (finished_one) report();
     if (running.empty()) continue;  // the rest were skipped
     int status = 0;
     const pid_t pid = ::waitpid(-1, &status, 0);
@@ -119,14 +132,9 @@ std::vector<std::string> run_jobs(std::vector<Job>& todo, int jobs, const std::s
     ++done;
     ++ran;
     if (on_change) on_change(j);
-    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    // The ETA at the throughput of the jobs that ran here (skipped ones cost nothing).
-    const double eta = el / static_cast<double>(ran) * static_cast<double>(todo.size() - done);
-    std::fprintf(stderr, "%s%s: %zu/%zu done, %zu failed, %zu running, %.0fs elapsed, ETA %.0fs%s", ::isatty(2) ? "\r" : "",
-                 what.c_str(), done, todo.size(), failed.size(), running.size(), el, eta,
-                 ::isatty(2) && done < todo.size() ? "   " : "\n");
-    std::fflush(stderr);
+    finished_one = true;
   }
+  if (finished_one) report();
   return failed;
 }
 

@@ -48,6 +48,23 @@ TEST(Jobs, BodiesRunInChildrenWithExitStatusesAndLogs) {
   EXPECT_NE(read_text_file(jobs[4].dir + ".log").find("from sh"), std::string::npos);
 }
 
+// The progress line after each job counts the jobs running then, its successor included (it read
+// one less while two ran).
+TEST(Jobs, ProgressCountsTheJobsThatRun) {
+  const auto d = test::temp_dir();
+  std::vector<Job> jobs(4);
+  for (std::size_t k = 0; k < jobs.size(); ++k) {
+    jobs[k].dir = (d / std::to_string(k)).string();
+    jobs[k].body = [](const volatile std::sig_atomic_t*) { return 0; };
+  }
+  testing::internal::CaptureStderr();
+  run_jobs(jobs, 2, "things");
+  const std::string err = testing::internal::GetCapturedStderr();
+  for (const char* line : {"things: 1/4 done, 0 failed, 2 running", "things: 2/4 done, 0 failed, 2 running",
+                           "things: 3/4 done, 0 failed, 1 running", "things: 4/4 done, 0 failed, 0 running"})
+    EXPECT_NE(err.find(line), std::string::npos) << line << " in\n" << err;
+}
+
 TEST(Jobs, SkippedJobsDoNotRunAndLogsAppendUnlessTruncated) {
   const auto d = test::temp_dir();
   std::vector<Job> jobs(2);
