@@ -455,12 +455,11 @@ int reproduce_generalization(const ReproduceOptions& o) {
   // The film of the hardest BARN world solved (found as the evaluations were read).
   std::string film_md;
   {
-    const StudyPolicy* gp = film_policy;
     if (!best_world.empty()) {
       const int episodes = 10;
       const fs::path rec_dir = out / "film";
       fs::remove_all(rec_dir);
-      evaluate_checkpoint(gp->checkpoint, {best_world}, episodes, 0, false, rec_dir.string(), episodes);
+      evaluate_checkpoint(film_policy->checkpoint, {best_world}, episodes, 0, false, rec_dir.string(), episodes);
       for (int i = 0; i < episodes; ++i) {
         const EpisodeRecord rec = load_record((rec_dir / RunDir::test_recording_name(i)).string());
         if (rec.outcome != "goal") continue;
@@ -469,7 +468,7 @@ int reproduce_generalization(const ReproduceOptions& o) {
         top.last_png = (out / "generalist_barn_hardest.png").string();
         const auto ft = film(rec, top);
         std::ostringstream v;
-        v << "## Film\n\nThe greedy `" << gp->name << "` policy of seed " << gp->seed << " on `"
+        v << "## Film\n\nThe greedy `" << film_policy->name << "` policy of seed " << film_policy->seed << " on `"
           << fs::path(best_world).filename().string() << "`, the hardest BARN world it solved with the Burger (closest "
           << "obstacle to the path " << md_fixed(best_wall, 3) << " m, tortuosity " << md_fixed(best_tort, 3)
           << "), test episode " << i << ": " << rec.steps() << " steps, outcome `" << rec.outcome

@@ -441,8 +441,9 @@ double ddpg_update_flops(int obs, int act, int h, int batch) {
 
 // One DDPG update of the shipped physics config's learner (hidden 64, batch 64, prioritized replay
 // at its full capacity, the env's 37 observations and 2 actions): the batch's prioritized sample,
-// the networks' update and the priorities' update. Counters: the FLOP rate of the networks' part
-// (compare BM_FmaPeak), and the update's FLOPs. Arg 1: update_on alone, on one batch.
+// the networks' update and the priorities' update. Counters: the networks' FLOPs per update, and
+// those FLOPs over the measured time (Arg 0: sampling and priorities included; compare BM_FmaPeak).
+// Arg 1: update_on alone, on one batch.
 void BM_DdpgUpdateShipped(benchmark::State& st) {
   const exp::RunConfig cfg = exp::load_run_config(src("experiments/paper/physics_improved_ddpg.yaml"));
   const EnvSpec spec = exp::make_env(cfg)->spec();
