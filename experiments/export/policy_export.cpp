@@ -222,7 +222,10 @@ nlohmann::json observation_spec(const LoadedRun& r) {
       e["compute"] = "min(sonar range (inf: max_range; < 0: 0), the lidar's returns within the sonar's cone) / max_range, "
                      "clamped to [0, 1]";
     } else if (n == "goal_dist" || n == "goal_bearing_sin" || n == "goal_bearing_cos") {
-      e["source"] = "the goal in the odom frame and the fused pose (/odom with the IMU's yaw rate, an EKF)";
+      e["source"] = r.cfg.robot.localization.map
+                        ? "the goal in the map frame and the fused pose (/odom with the IMU's yaw rate, an EKF, corrected each "
+                          "control period by /scan matched to the map: AMCL on a robot)"
+                        : "the goal in the odom frame and the fused pose (/odom with the IMU's yaw rate, an EKF)";
       e["frame"] = "base_link";
       e["unit"] = n == "goal_dist" ? "fraction of goal_scale" : "1";
       e["goal_scale_m"] = sv.goal_scale;

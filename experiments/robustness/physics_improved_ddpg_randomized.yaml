@@ -2,12 +2,16 @@
 # (experiments/paper/physics_improved_ddpg_random.yaml, everything else the same) under domain
 # randomization (docs/environments.md#domain-randomization): each episode draws a late, jittered,
 # miscalibrated robot with another lidar, so the policy meets the real one's differences in training
-# (docs/results/robustness.md).
+# (docs/results/robustness.md); and it localizes on the map.
 world: ../../worlds/paper30.yaml
 seed: 0
 env:
   tier: physics
   starts: {random: true, min_geodesic_m: 2.0, clearance_m: 0.3}
+  # The EKF's pose corrected by the scan matched to the known map each step, as a real TurtleBot
+  # localizes on its map (AMCL): odometry alone drifts without bound under a wheel radius error or a
+  # gyro bias, which no policy can undo (docs/environments.md#localization-on-the-map).
+  localization: map
   # Ranges around a real TurtleBot3 over Wi-Fi: ROS 2 commands 0-100 ms late, a 50 Hz loop that
   # slips a physics step now and then, servos and wheels within a few percent of the URDF, payloads
   # to +50 %, a gyro bias left after the OpenCR firmware's calibration at boot.

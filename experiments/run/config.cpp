@@ -297,7 +297,7 @@ static RunConfig parse_config(YAML::Node node, const std::string& file, const Ya
     auto only = [&](const char* k, bool physics_key) {
       if (e.has(k) && physics_key != phys) e.fail(k, std::string("only for the ") + (physics_key ? "physics" : "grid") + " tier");
     };
-    for (const char* k : {"worlds", "starts", "reverse", "route_hint", "route_ahead_m", "lidar_sectors", "lidar_motion", "randomize"})
+    for (const char* k : {"worlds", "starts", "reverse", "route_hint", "route_ahead_m", "lidar_sectors", "lidar_motion", "localization", "randomize"})
       only(k, true);
     only("tabular_state", false);
     const std::string ts = e.get_string("tabular_state", "cell_phase");
@@ -357,6 +357,9 @@ static RunConfig parse_config(YAML::Node node, const std::string& file, const Ya
     r.reverse = e.get_bool("reverse", r.reverse);
     r.route_hint = e.get_bool("route_hint", r.route_hint);
     r.lidar_motion = e.get_bool("lidar_motion", r.lidar_motion);
+    const std::string loc = e.get_string("localization", r.localization.map ? "map" : "odometry");
+    if (loc != "odometry" && loc != "map") e.fail("localization", "expected odometry or map, got '" + loc + "'");
+    r.localization.map = loc == "map";
     if (e.has("randomize")) r.randomize = parse_randomization(e, "randomize");
     r.route_ahead_m = positive(e, "route_ahead_m", r.route_ahead_m);
     if (r.route_ahead_m > 100) e.fail("route_ahead_m", "must be at most 100 metres");
@@ -617,6 +620,7 @@ YAML::Node to_yaml(const RunConfig& c, bool as_written) {
     e["route_ahead_m"] = real(r.route_ahead_m);
     e["lidar_sectors"] = r.state.lidar_sectors;
     e["lidar_motion"] = r.lidar_motion;
+    if (r.localization.map) e["localization"] = "map";  // absent: odometry (the resolved configs of older runs stay as they were)
     if (r.randomize.any()) e["randomize"] = randomization_yaml(r.randomize);
   } else {
     e["tabular_state"] = c.tabular_state == TabularState::CellPhase ? "cell_phase" : "cell";

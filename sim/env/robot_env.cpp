@@ -89,7 +89,7 @@ std::unique_ptr<RobotEnv::Rig> RobotEnv::build_rig(Scenario s) const {
   // The drive limits are the robot's own (a Waffle is faster than a Burger and turns slower).
   rig->sim = std::make_unique<PhysicsSim>(rig->sc.world, rig->sc.robot, options_for_robot(*rig->sc.robot, cfg_.physics));
   rig->sensors = std::make_unique<SensorSuite>(*rig->sim, rig->sc.sensors, 0);
-  rig->perception = std::make_unique<Perception>(*rig->sensors, *rig->sim, cfg_.state);
+  rig->perception = std::make_unique<Perception>(*rig->sensors, *rig->sim, cfg_.state, cfg_.localization);
   SafetyConfig sc = cfg_.safety;
   sc.radius_m = radius;
   footprint_box(*rig->sc.robot, sc.x_min, sc.x_max, sc.y_min, sc.y_max);

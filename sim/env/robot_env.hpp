@@ -57,6 +57,9 @@ struct RobotEnvConfig {
   // The filter may replace a command by a reverse one although the action box drives forward only.
   bool filter_reverse = false;
   PhysicsOptions physics;
+  // The EKF's pose from odometry and gyro alone (default), or corrected by the scan matched to the
+  // known map each step (docs/environments.md#localization-on-the-map).
+  LocalizationConfig localization;
   // Drawn per episode from its seed; nothing by default (docs/environments.md#domain-randomization).
   Randomization randomize;
 };

@@ -77,4 +77,26 @@ void PoseEkf::step(double dt, double enc_v, double enc_omega, double gyro_omega)
   P_ = F * P_ * F.transpose();
 }
 
+void PoseEkf::add_pose_noise(const Eigen::Matrix3d& Q) {
+  RLNAV_CHECK(Q.allFinite());
+  P_.topLeftCorner<3, 3>() += Q;
+}
+
+bool PoseEkf::correct_pose(const PlanarPose& z, const Eigen::Matrix3d& R, double gate_chi2) {
+  RLNAV_CHECK(R.allFinite() && std::isfinite(z.x) && std::isfinite(z.y) && std::isfinite(z.yaw));
+  const Eigen::Vector3d y(z.x - x_[0], z.y - x_[1], std::remainder(z.yaw - x_[2], 2 * std::numbers::pi));
+  const Eigen::Matrix3d S = P_.topLeftCorner<3, 3>() + R;
+  const Eigen::LDLT<Eigen::Matrix3d> Sd(S);
+  if (!(y.dot(Sd.solve(y)) <= gate_chi2)) return false;
+  // H picks x, y, yaw: P H^T = P's first three columns.
+  const Eigen::Matrix<double, 5, 3> K = Sd.solve(P_.leftCols<3>().transpose()).transpose();
+  x_ += K * y;
+  x_[2] = std::remainder(x_[2], 2 * std::numbers::pi);
+  Eigen::Matrix<double, 3, 5> H = Eigen::Matrix<double, 3, 5>::Zero();
+  H.leftCols<3>().setIdentity();
+  const Eigen::Matrix<double, 5, 5> IKH = Eigen::Matrix<double, 5, 5>::Identity() - K * H;
+  P_ = IKH * P_ * IKH.transpose() + K * R * K.transpose();  // Joseph form
+  return true;
+}
+
 }  // namespace rlnav

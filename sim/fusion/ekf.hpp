@@ -43,6 +43,12 @@ class PoseEkf {
   void reset(PlanarPose start);
   // One control step of length dt: the encoders' mean (v, omega) over it and the gyro's yaw rate.
   void step(double dt, double enc_v, double enc_omega, double gyro_omega);
+  // Error the pose may have gathered that the twist's noise does not model (odometry's drift
+  // between map fixes): added to the pose's covariance.
+  void add_pose_noise(const Eigen::Matrix3d& Q);
+  // A measurement of the pose (a map fix) with covariance R; refused (false) when its innovation's
+  // squared Mahalanobis distance exceeds gate_chi2.
+  bool correct_pose(const PlanarPose& z, const Eigen::Matrix3d& R, double gate_chi2);
   PlanarPose pose() const { return {x_[0], x_[1], x_[2]}; }
   double v() const { return x_[3]; }
   double omega() const { return x_[4]; }

@@ -1,6 +1,7 @@
 #include "sim/fusion/pipeline.hpp"
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "core/error.hpp"
@@ -23,7 +24,7 @@ EkfNoise ekf_noise_for(const SensorConfig& c, const PhysicsSim& sim) {
   return n;
 }
 
-Perception::Perception(const SensorSuite& sensors, const PhysicsSim& sim, StateVectorConfig sc)
+Perception::Perception(const SensorSuite& sensors, const PhysicsSim& sim, StateVectorConfig sc, LocalizationConfig loc)
     : sensors_(sensors),
       sim_(sim),
       sc_(sc),
@@ -33,6 +34,11 @@ Perception::Perception(const SensorSuite& sensors, const PhysicsSim& sim, StateV
   for (const auto& s : sensors.ultrasonic()) frames.push_back(s.frame);
   names_ = state_names(sc_, frames);
   const World& w = sim.world();
+  if (loc.map) {
+    const Eigen::Isometry3d& X = sim.robot().X_RL.at(sensors.config().lidar.frame);
+    matcher_ = std::make_unique<ScanMatcher>(w.map, loc, PlanarPose{X.translation().x(), X.translation().y(),
+                                                                     std::atan2(X.linear()(1, 0), X.linear()(0, 0))});
+  }
   set_goal(w.map.center_x(w.goal.x), w.map.center_y(w.goal.y));
   reset(sim.pose());
 }
@@ -47,6 +53,7 @@ void Perception::reset(PlanarPose start, double radius_scale, double separation_
 void Perception::reset(PlanarPose start) {
   odom_.reset(start, sensors_.encoders().left, sensors_.encoders().right);
   ekf_.reset(start);
+  fixes_ = refused_ = 0;
   build(0, 0);
 }
 
@@ -54,6 +61,22 @@ void Perception::update(double prev_v, double prev_omega, double dt) {
   if (dt <= 0) dt = sim_.world().control_dt;
   odom_.update(sensors_.encoders().left, sensors_.encoders().right, dt);
   ekf_.step(dt, odom_.v(), odom_.omega(), sensors_.imu_mean().angular_velocity.z());
+  if (matcher_) {
+    const LocalizationConfig& c = matcher_->config();
+    const double ds = std::abs(odom_.v()) * dt, dth = std::abs(odom_.omega()) * dt;
+    const double sp = c.drift_per_m * ds, sy = c.drift_per_rad * dth + c.yaw_drift_rad_s * dt;
+    ekf_.add_pose_noise(Eigen::Vector3d(sp * sp, sp * sp, sy * sy).asDiagonal());
+    const PlanarPose pred = ekf_.pose();
+    const PoseFix f = matcher_->match(sensors_.lidar(), pred);
+    // No Mahalanobis gate: a lidar mounted a few degrees off makes every fix disagree with the
+    // odometry by more than the fix's own sigma, for the whole episode. A fix that moved the pose
+    // this far from the prediction is a wrong match.
+    if (f.valid) {
+      const bool near = std::hypot(f.pose.x - pred.x, f.pose.y - pred.y) <= 0.15 &&
+                        std::abs(std::remainder(f.pose.yaw - pred.yaw, 2 * std::numbers::pi)) <= 0.15;
+      ++(near && ekf_.correct_pose(f.pose, f.cov, std::numeric_limits<double>::infinity()) ? fixes_ : refused_);
+    }
+  }
   build(prev_v, prev_omega);
 }
 

@@ -1,9 +1,11 @@
 #pragma once
 // Sensors to state vector for one control step: wheel odometry, the EKF, then the named state.
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "sim/fusion/ekf.hpp"
+#include "sim/fusion/scan_match.hpp"
 #include "sim/fusion/state_vector.hpp"
 #include "sim/sensors/sensors.hpp"
 
@@ -12,7 +14,8 @@ namespace rlnav {
 // The goal is the task's: the world's goal until set_goal says otherwise.
 class Perception {
  public:
-  Perception(const SensorSuite& sensors, const PhysicsSim& sim, StateVectorConfig sc = {});
+  // loc.map: each step's scan is matched to the world's map and corrects the EKF's pose.
+  Perception(const SensorSuite& sensors, const PhysicsSim& sim, StateVectorConfig sc = {}, LocalizationConfig loc = {});
   // After SensorSuite::reset: the odom frame is the world frame at the start pose; the state
   // is built from the readings at rest (no filter step).
   void reset(PlanarPose start);
@@ -28,6 +31,9 @@ class Perception {
   const std::vector<std::string>& names() const { return names_; }
   const PoseEkf& ekf() const { return ekf_; }
   const WheelOdometry& odometry() const { return odom_; }
+  // Map fixes the EKF took since the last reset, and those it refused (localization on the map).
+  int fixes() const { return fixes_; }
+  int fixes_refused() const { return refused_; }
 
  private:
   const SensorSuite& sensors_;
@@ -35,6 +41,8 @@ class Perception {
   StateVectorConfig sc_;
   WheelOdometry odom_;
   PoseEkf ekf_;
+  std::unique_ptr<ScanMatcher> matcher_;
+  int fixes_ = 0, refused_ = 0;
   std::vector<std::string> names_;
   std::vector<double> state_;
   double goal_x_ = 0, goal_y_ = 0;

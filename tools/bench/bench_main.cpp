@@ -235,9 +235,12 @@ BENCHMARK(BM_SenseAll)->Unit(benchmark::kMicrosecond);
 // The shipped improved-DDPG physics config's env and learner, stepping with resets between episodes
 // (on another world when one is given).
 struct PhysicsAgent {
-  explicit PhysicsAgent(const std::string& world = "")
-      : cfg(exp::load_run_config(src("experiments/paper/physics_improved_ddpg.yaml"),
-                                 world.empty() ? std::vector<std::string>{} : std::vector<std::string>{"world=" + world})) {}
+  explicit PhysicsAgent(const std::string& world = "", std::vector<std::string> sets = {})
+      : cfg(exp::load_run_config(src("experiments/paper/physics_improved_ddpg.yaml"), with_world(world, std::move(sets)))) {}
+  static std::vector<std::string> with_world(const std::string& world, std::vector<std::string> sets) {
+    if (!world.empty()) sets.push_back("world=" + world);
+    return sets;
+  }
   exp::RunConfig cfg;
   std::unique_ptr<Env> env = exp::make_env(cfg);
   std::unique_ptr<agent::Learner> learner = exp::make_learner(cfg, env->spec());
@@ -280,6 +283,14 @@ void BM_EnvStep(benchmark::State& st) {
   greedy_steps(st, p);
 }
 BENCHMARK(BM_EnvStep)->Unit(benchmark::kMicrosecond);
+
+// The same step localizing on the map (env.localization: map): the scan matched to the map's
+// distance field and the EKF's pose fix on top.
+void BM_EnvStepLocalized(benchmark::State& st) {
+  PhysicsAgent p("", {"env.localization=map"});
+  greedy_steps(st, p);
+}
+BENCHMARK(BM_EnvStepLocalized)->Unit(benchmark::kMicrosecond);
 
 // An episode's reset on a fresh generated world (env.worlds: {generate: ...}): the world drawn and
 // generated, its Bullet world, distance fields, route and samplers built, the sensors' first

@@ -213,6 +213,24 @@ TEST(RunConfig, RandomizationIsAPhysicsKeyThatRoundTrips) {
             std::string::npos);
 }
 
+TEST(RunConfig, LocalizationIsOdometryOrTheMap) {
+  const std::string f = test::source_dir() + "/experiments/robustness/physics_improved_ddpg_randomized.yaml";
+  const auto c = load_run_config(f);
+  EXPECT_TRUE(c.robot.localization.map);
+  const RunConfig back = parse_run_config(to_yaml(c), f);
+  EXPECT_TRUE(back.robot.localization.map);
+  EXPECT_EQ(canonical_yaml(back), canonical_yaml(c));
+  // Odometry by default, and then no key is written (older runs' resolved configs stay as they were).
+  const auto plain = load_run_config(paper("physics_improved_ddpg.yaml"));
+  EXPECT_FALSE(plain.robot.localization.map);
+  EXPECT_FALSE(to_yaml(plain)["env"]["localization"]);
+  EXPECT_FALSE(load_run_config(f, {"env.localization=odometry"}).robot.localization.map);
+  EXPECT_NE(error_of(paper("physics_improved_ddpg.yaml"), {"env.localization=amcl"})
+                .find("key 'env.localization': expected odometry or map, got 'amcl'"),
+            std::string::npos);
+  EXPECT_NE(error_of(paper("grid_improved_ddpg.yaml"), {"env.localization=map"}).find("only for the physics tier"), std::string::npos);
+}
+
 // A changed agent.type is named as the mistake (it was "unknown key 'agent.hidden'"), and an
 // unknown key gets the known key it is closest to.
 TEST(RunConfig, AChangedAgentTypeAndTyposAreNamedForWhatTheyAre) {

@@ -125,4 +125,36 @@ TEST(PoseEkf, NoiseOnBeatsRawOdometryOnTheKnownRoute) {
   std::printf("9 m route, mean final position error over %d seeds: EKF %.4f m, odometry %.4f m\n", seeds, ekf, odom);
 }
 
+TEST(PoseEkf, APoseFixPullsThePoseByItsWeight) {
+  auto prepared = [] {
+    PoseEkf ekf;
+    ekf.reset({1.0, 2.0, 3.1});
+    ekf.step(0.1, 0.0, 0.0, 0.0);
+    ekf.add_pose_noise(Eigen::Vector3d(0.01, 0.01, 0.01).asDiagonal());
+    return ekf;
+  };
+  // A sure fix (sigma 1 mm) moves the pose onto it and shrinks the covariance to its own; the
+  // yaw innovation is the short way round (3.1 -> -3.1 is 0.083 rad, not -6.2).
+  PoseEkf sure = prepared();
+  ASSERT_TRUE(sure.correct_pose({1.1, 1.95, -3.1}, Eigen::Vector3d(1e-6, 1e-6, 1e-6).asDiagonal(), 1e9));
+  EXPECT_NEAR(sure.pose().x, 1.1, 1e-3);
+  EXPECT_NEAR(sure.pose().y, 1.95, 1e-3);
+  EXPECT_NEAR(std::remainder(sure.pose().yaw + 3.1, 2 * std::numbers::pi), 0.0, 1e-3);
+  EXPECT_LT(sure.covariance()(0, 0), 1.1e-6);
+  // As sure as the prediction: half way.
+  PoseEkf even = prepared();
+  ASSERT_TRUE(even.correct_pose({1.1, 2.0, 3.1}, Eigen::Vector3d(0.01, 0.01, 0.01).asDiagonal(), 1e9));
+  EXPECT_NEAR(even.pose().x, 1.05, 1e-6);
+  EXPECT_NEAR(even.covariance()(0, 0), 0.005, 1e-6);
+  // An open direction (variance 1e4) leaves the pose alone there.
+  PoseEkf open = prepared();
+  ASSERT_TRUE(open.correct_pose({1.5, 2.0, 3.1}, Eigen::Vector3d(1e4, 1e-6, 1e-6).asDiagonal(), 1e9));
+  EXPECT_NEAR(open.pose().x, 1.0, 1e-5);
+  // Beyond the gate: refused, nothing changes.
+  PoseEkf gated = prepared();
+  EXPECT_FALSE(gated.correct_pose({1.5, 2.0, 3.1}, Eigen::Vector3d(1e-6, 1e-6, 1e-6).asDiagonal(), 9.0));
+  EXPECT_EQ(gated.pose().x, 1.0);
+  EXPECT_EQ(gated.covariance(), prepared().covariance());
+}
+
 }  // namespace rlnav
