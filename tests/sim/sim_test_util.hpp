@@ -1,9 +1,11 @@
 #pragma once
 // Shared by the physics, sensor and fusion tests: rooms as ASCII maps, our Burger, and the
 // analytic ray distance inside an axis-aligned box.
+#include <array>
 #include <cmath>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "sim/robot/robot_model.hpp"
 #include "sim/world/grid_map.hpp"
@@ -27,6 +29,15 @@ inline std::string room_text(int width, int height) {
     row.front() = row.back() = '#';
     t += row + "\n";
   }
+  return t;
+}
+
+// The same room with blocks: each {x0, y0, x1, y1} (cells, y = 0 the bottom row, inclusive) walled.
+inline std::string room_text(int width, int height, const std::vector<std::array<int, 4>>& blocks) {
+  std::string t = room_text(width, height);
+  for (const auto& b : blocks)
+    for (int y = b[1]; y <= b[3]; ++y)
+      for (int x = b[0]; x <= b[2]; ++x) t[static_cast<std::size_t>((height - 1 - y) * (width + 1) + x)] = '#';
   return t;
 }
 

@@ -23,27 +23,7 @@ GridMap map_of(const std::string& text, double cell = 0.25) {
 
 // A 6 x 5 m room with three blocks, so that no direction is left open.
 GridMap room_with_blocks() {
-  return map_of(
-      "########################\n"
-      "#......................#\n"
-      "#......................#\n"
-      "#....##................#\n"
-      "#....##.........###....#\n"
-      "#...............###....#\n"
-      "#......................#\n"
-      "#......................#\n"
-      "#..........#...........#\n"
-      "#..........#...........#\n"
-      "#..........#...........#\n"
-      "#......................#\n"
-      "#......................#\n"
-      "#......................#\n"
-      "#......................#\n"
-      "#......................#\n"
-      "#......................#\n"
-      "#......................#\n"
-      "#......................#\n"
-      "########################\n");
+  return map_of(test::room_text(24, 20, {{5, 15, 6, 16}, {16, 14, 18, 15}, {11, 9, 11, 11}}));
 }
 
 // Exact signed distance from (x, y) to the union of the map's blocked squares.
@@ -102,7 +82,7 @@ TEST(MapDistance, IsTheSignedDistanceToTheWalls) {
   EXPECT_LT(far, 0.026);
   double d, gx, gy;
   // On a vertex: exact, also inside a wall (negative).
-  ASSERT_TRUE(f.at(1.85, 4.1, d, gx, gy));  // 0.1 m east of the block x in [1.25, 1.75], y in [4, 4.5]
+  ASSERT_TRUE(f.at(1.85, 4.1, d, gx, gy));  // 0.1 m east of the block x in [1.25, 1.75], y in [3.75, 4.25]
   EXPECT_NEAR(d, 0.1, 1e-6);
   ASSERT_TRUE(f.at(0.1, 2.5, d, gx, gy));  // in the west wall x in [0, 0.25]
   EXPECT_NEAR(d, -0.15, 1e-6);
