@@ -99,6 +99,12 @@ nlohmann::json policy_metadata(const LoadedRun& r, const std::string& checkpoint
                  {"lead_s", f.lead_s},
                  {"may_reverse", r.cfg.robot.filter_reverse},
                  {"footprint_box_m", {f.x_min, f.x_max, f.y_min, f.y_max}}};
+  const bool on_map = r.cfg.robot.localization.map;
+  j["localization"] = {{"pose", on_map ? "map" : "odometry"},
+                       {"what", on_map ? "the EKF's pose (wheel odometry and the IMU's yaw rate) corrected each control period by "
+                                         "the lidar scan matched to the known map (docs/environments.md#localization-on-the-map): "
+                                         "on a robot, a pose localized on the map (AMCL), in the map frame"
+                                       : "the EKF's pose from wheel odometry and the IMU's yaw rate alone, in the odom frame"}};
   return j;
 }
 

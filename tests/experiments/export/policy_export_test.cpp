@@ -80,6 +80,7 @@ TEST_F(ExportTest, TheModelPassesTheCheckerAndCarriesItsMetadata) {
   EXPECT_EQ(meta["robot"]["name"], "turtlebot3_burger");
   EXPECT_TRUE(meta["filter"]["enabled"].get<bool>());
   EXPECT_GT(meta["filter"]["horizon_s"].get<double>(), 0);
+  EXPECT_EQ(meta["localization"]["pose"], "odometry");  // the shipped configs but the randomized
   // What is not a physics DDPG policy is refused by name.
   const std::string grid = test::write(d / "g.yaml", "world: room.yaml\nagent: {type: q_learning, alpha: 0.5, gamma: 0.9, epsilon: {schedule: fixed, value: 0.1}}\n"
                                             "train: {episodes: 2}\n");
