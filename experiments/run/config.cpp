@@ -416,6 +416,11 @@ static RunConfig parse_config(YAML::Node node, const std::string& file, const Ya
     c.prior.filter_lead_s = p.get_double("filter_lead_s", c.prior.filter_lead_s);
     if (!(c.prior.filter_lead_s >= 0 && c.prior.filter_lead_s <= 10)) p.fail("filter_lead_s", "must be in [0, 10] seconds");
     c.robot.safety.lead_s = c.prior.filter_lead_s;
+    if (p.has("filter_obstacle_speed") && !phys) p.fail("filter_obstacle_speed", "only for the physics tier");
+    c.prior.filter_obstacle_speed = p.get_double("filter_obstacle_speed", c.prior.filter_obstacle_speed);
+    if (!(c.prior.filter_obstacle_speed >= 0 && c.prior.filter_obstacle_speed <= 10))
+      p.fail("filter_obstacle_speed", "must be in [0, 10] m/s");
+    c.robot.safety.obstacle_speed = c.prior.filter_obstacle_speed;
     if (p.has("filter_reverse") && !phys) p.fail("filter_reverse", "only for the physics tier");
     c.prior.filter_reverse = p.get_bool("filter_reverse", c.prior.filter_reverse);
     if (c.prior.filter_reverse && c.robot.reverse)
@@ -651,6 +656,9 @@ YAML::Node to_yaml(const RunConfig& c, bool as_written) {
     y["prior"]["filter_horizon_s"] = real(c.prior.filter_horizon_s);
     y["prior"]["filter_lead_s"] = real(c.prior.filter_lead_s);
     y["prior"]["filter_reverse"] = c.prior.filter_reverse;
+    // Written when set (the resolved configs of older runs stay as they were).
+    if (c.prior.filter_obstacle_speed != PriorConfig{}.filter_obstacle_speed)
+      y["prior"]["filter_obstacle_speed"] = real(c.prior.filter_obstacle_speed);
   }
   y["prior"]["demonstrations"] = c.prior.demonstrations;
   const TrainConfig& t = c.train;

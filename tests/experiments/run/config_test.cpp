@@ -278,6 +278,17 @@ TEST(RunConfig, FilterLeadAndReverseArePhysicsOptions) {
   EXPECT_NE(error_of(paper("physics_improved_ddpg.yaml"), {"env.reverse=true", "prior.filter_reverse=true"})
                 .find("already reverses"),
             std::string::npos);
+  // The obstacle speed the filter allows for: paper30's obstacle's by default, and then not written.
+  EXPECT_DOUBLE_EQ(c.robot.safety.obstacle_speed, 0.11);
+  EXPECT_FALSE(to_yaml(c)["prior"]["filter_obstacle_speed"]);
+  const auto fast = load_run_config(paper("physics_improved_ddpg.yaml"), {"prior.filter_obstacle_speed=0.2"});
+  EXPECT_DOUBLE_EQ(fast.robot.safety.obstacle_speed, 0.2);
+  EXPECT_DOUBLE_EQ(parse_run_config(to_yaml(fast), paper("physics_improved_ddpg.yaml")).robot.safety.obstacle_speed, 0.2);
+  EXPECT_NE(error_of(paper("physics_improved_ddpg.yaml"), {"prior.filter_obstacle_speed=-0.1"})
+                .find("key 'prior.filter_obstacle_speed': must be in [0, 10] m/s"),
+            std::string::npos);
+  EXPECT_NE(error_of(paper("grid_improved_ddpg.yaml"), {"prior.filter_obstacle_speed=0.2"}).find("only for the physics tier"),
+            std::string::npos);
 }
 
 // Seeds cover 0..2^64-1 exactly (a signed parse used to stop at 2^63-1 and fold every larger
