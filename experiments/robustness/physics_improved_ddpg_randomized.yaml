@@ -12,11 +12,13 @@ env:
   # localizes on its map (AMCL): odometry alone drifts without bound under a wheel radius error or a
   # gyro bias, which no policy can undo (docs/environments.md#localization-on-the-map).
   localization: map
-  # Ranges around a real TurtleBot3 over Wi-Fi: ROS 2 commands 0-100 ms late, a 50 Hz loop that
+  # Ranges around a real TurtleBot3 over Wi-Fi: ROS 2 commands 0-260 ms late, a 50 Hz loop that
   # slips a physics step now and then, servos and wheels within a few percent of the URDF, payloads
-  # to +50 %, a gyro bias left after the OpenCR firmware's calibration at boot.
+  # to +50 %, a lidar mounted within 5 degrees, a gyro bias left after the OpenCR firmware's
+  # calibration at boot. Delay and mount reach the robustness grid's middle strengths (2 steps,
+  # 5 degrees): trained to 1 step and 3 degrees, the policies kept 60-88 % of their success there.
   randomize:
-    action_delay_steps: [0, 1]
+    action_delay_steps: [0, 2]
     latency_s: [0, 0.06]
     control_jitter_s: 0.005
     wheel_speed_noise: 0.03
@@ -29,7 +31,7 @@ env:
     lidar_range_offset_m: [-0.03, 0.03]
     lidar_range_scale_error: [-0.02, 0.02]
     lidar_burst_prob: 0.2
-    lidar_yaw_offset_deg: [-3, 3]
+    lidar_yaw_offset_deg: [-5, 5]
     imu_gyro_bias: [-0.002, 0.002]
     imu_accel_bias: [-0.1, 0.1]
     obstacle_speed_scale: [0.7, 1.5]
