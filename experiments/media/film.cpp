@@ -92,7 +92,7 @@ EpisodeRecord drive_episode(const std::string& world_file, const std::string& ur
     r.has_lidar = true;
     const Eigen::Isometry3d X = robot->X_RL.at(lc.frame);
     r.lidar_offset = X.translation();
-    r.lidar_yaw = std::atan2(X.linear()(1, 0), X.linear()(0, 0));
+    r.lidar_yaw = planar_from_3d(X).yaw;
     r.angle_min = lc.angle_min;
     r.angle_increment = lc.fov / lc.beams;
     r.range_max = lc.range_max;

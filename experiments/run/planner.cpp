@@ -20,14 +20,12 @@ const std::vector<std::string>& planner_names() {
 void scan_points(const RobotEnv& env, std::vector<Eigen::Vector2d>& out) {
   out.clear();
   const LaserScan& s = env.sensors().lidar();
-  const Eigen::Isometry3d& X = env.scene_info().lidar_mount;  // the URDF's fixed frames
-  const double mx = X.translation().x(), my = X.translation().y();
-  const double myaw = std::atan2(X.linear()(1, 0), X.linear()(0, 0));
+  const PlanarPose m = planar_from_3d(env.scene_info().lidar_mount);  // the URDF's fixed frames
   for (std::size_t i = 0; i < s.ranges.size(); ++i) {
     const double r = s.ranges[i];
     if (!std::isfinite(r) || r < s.range_min || r <= 0) continue;  // no return
-    const double a = myaw + s.angle_min + s.angle_increment * static_cast<double>(i);
-    out.emplace_back(mx + r * std::cos(a), my + r * std::sin(a));
+    const double a = m.yaw + s.angle_min + s.angle_increment * static_cast<double>(i);
+    out.emplace_back(m.x + r * std::cos(a), m.y + r * std::sin(a));
   }
 }
 

@@ -252,7 +252,7 @@ void Recorder::begin(const Env& env, int episode, const std::string& kind) {
     X_RS_ = info.lidar_mount;
     rec_.has_lidar = true;
     rec_.lidar_offset = X_RS_.translation();
-    rec_.lidar_yaw = std::atan2(X_RS_.linear()(1, 0), X_RS_.linear()(0, 0));
+    rec_.lidar_yaw = planar_from_3d(X_RS_).yaw;
     rec_.angle_min = lidar_cfg_.angle_min;
     rec_.angle_increment = lidar_cfg_.fov / lidar_cfg_.beams;
     rec_.range_max = lidar_cfg_.range_max;

@@ -35,9 +35,7 @@ Perception::Perception(const SensorSuite& sensors, const PhysicsSim& sim, StateV
   names_ = state_names(sc_, frames);
   const World& w = sim.world();
   if (loc.map) {
-    const Eigen::Isometry3d& X = sim.robot().X_RL.at(sensors.config().lidar.frame);
-    matcher_ = std::make_unique<ScanMatcher>(w.map, loc, PlanarPose{X.translation().x(), X.translation().y(),
-                                                                     std::atan2(X.linear()(1, 0), X.linear()(0, 0))});
+    matcher_ = std::make_unique<ScanMatcher>(w.map, loc, planar_from_3d(sim.robot().X_RL.at(sensors.config().lidar.frame)));
   }
   set_goal(w.map.center_x(w.goal.x), w.map.center_y(w.goal.y));
   reset(sim.pose());

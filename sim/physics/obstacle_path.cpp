@@ -14,6 +14,10 @@ Eigen::Isometry3d planar_to_3d(const PlanarPose& p) {
   return X;
 }
 
+PlanarPose planar_from_3d(const Eigen::Isometry3d& X) {
+  return {X.translation().x(), X.translation().y(), std::atan2(X.linear()(1, 0), X.linear()(0, 0))};
+}
+
 ObstaclePath::ObstaclePath(const DynamicObstacleSpec& spec, const GridMap& map, double speed)
     : speed_(speed), loop_(spec.loop) {
   RLNAV_CHECK(!spec.waypoints.empty() && speed >= 0);

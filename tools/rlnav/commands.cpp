@@ -107,7 +107,7 @@ int robot_info(const RobotInfoArgs& a) {
     j["sensor_frames"] = nlohmann::json::object();
     for (const auto& f : r.sensor_frames()) {
       const auto& X = r.X_RL.at(f);
-      const double yaw = std::atan2(X.linear()(1, 0), X.linear()(0, 0));
+      const double yaw = planar_from_3d(X).yaw;
       j["sensor_frames"][f] = {{"xyz", {X.translation().x(), X.translation().y(), X.translation().z()}}, {"yaw", yaw}};
     }
     j["warnings"] = r.warnings;
