@@ -8,7 +8,8 @@ add_library(rlnav_sim STATIC
   physics/wall_boxes.cpp physics/diff_drive.cpp physics/robot_bodies.cpp physics/obstacle_path.cpp
   physics/physics_sim.cpp
   sensors/raycast.cpp sensors/sensors.cpp
-  fusion/ekf.cpp fusion/state_vector.cpp fusion/pipeline.cpp fusion/scan_match.cpp)
+  fusion/ekf.cpp fusion/state_vector.cpp fusion/pipeline.cpp fusion/scan_match.cpp
+  fusion/mount_yaw.cpp)
 add_library(rlnav::sim ALIAS rlnav_sim)
 find_package(urdfdom REQUIRED)
 find_package(assimp REQUIRED)

@@ -103,7 +103,9 @@ nlohmann::json policy_metadata(const LoadedRun& r, const std::string& checkpoint
   j["localization"] = {{"pose", on_map ? "map" : "odometry"},
                        {"what", on_map ? "the EKF's pose (wheel odometry and the IMU's yaw rate) corrected each control period by "
                                          "the lidar scan matched to the known map (docs/environments.md#localization-on-the-map): "
-                                         "on a robot, a pose localized on the map (AMCL), in the map frame"
+                                         "on a robot, a pose localized on the map (AMCL), in the map frame; the lidar's "
+                                         "mounting yaw is calibrated from the fixes on the way and taken out of the beams "
+                                         "(on a robot: a calibrated base_link -> base_scan)"
                                        : "the EKF's pose from wheel odometry and the IMU's yaw rate alone, in the odom frame"}};
   return j;
 }
@@ -208,7 +210,11 @@ nlohmann::json observation_spec(const LoadedRun& r) {
       e["frame"] = lidar.frame;
       e["unit"] = "fraction of range_max";
       e["sector_rad"] = {k * two_pi / sv.lidar_sectors, (k + 1) * two_pi / sv.lidar_sectors};
-      e["compute"] = "min over the beams whose angle (angle_min + i * angle_increment, wrapped to [0, 2 pi)) falls in "
+      e["compute"] = std::string(r.cfg.robot.localization.map
+                                     ? "min over the beams whose angle (the mount's yaw error as calibrated on the map + "
+                                       "angle_min + i * angle_increment, wrapped to [0, 2 pi)) falls in "
+                                     : "min over the beams whose angle (angle_min + i * angle_increment, wrapped to [0, 2 pi)) "
+                                       "falls in ") +
                      "sector_rad of min(range / range_max, 1); a beam without a return (inf, NaN or <= 0) counts as "
                      "range_max; a sector without beams is 1";
       e["range_max_m"] = lidar.range_max;

@@ -10,7 +10,8 @@ env:
   starts: {random: true, min_geodesic_m: 2.0, clearance_m: 0.3}
   # The EKF's pose corrected by the scan matched to the known map each step, as a real TurtleBot
   # localizes on its map (AMCL): odometry alone drifts without bound under a wheel radius error or a
-  # gyro bias, which no policy can undo (docs/environments.md#localization-on-the-map).
+  # gyro bias, which no policy can undo (docs/environments.md#localization-on-the-map). The lidar's
+  # mounting yaw is calibrated from the fixes on the way.
   localization: map
   # Ranges around a real TurtleBot3 over Wi-Fi: ROS 2 commands 0-260 ms late, a 50 Hz loop that
   # slips a physics step now and then, servos and wheels within a few percent of the URDF, payloads

@@ -20,11 +20,13 @@ const std::vector<std::string>& planner_names() {
 void scan_points(const RobotEnv& env, std::vector<Eigen::Vector2d>& out) {
   out.clear();
   const LaserScan& s = env.sensors().lidar();
-  const PlanarPose m = planar_from_3d(env.scene_info().lidar_mount);  // the URDF's fixed frames
+  // The URDF's fixed frames, turned by the mount's yaw error as calibrated on the map (if at all).
+  const PlanarPose m = planar_from_3d(env.scene_info().lidar_mount);
+  const double yaw = m.yaw + env.perception().lidar_yaw_correction();
   for (std::size_t i = 0; i < s.ranges.size(); ++i) {
     const double r = s.ranges[i];
     if (!std::isfinite(r) || r < s.range_min || r <= 0) continue;  // no return
-    const double a = m.yaw + s.angle_min + s.angle_increment * static_cast<double>(i);
+    const double a = yaw + s.angle_min + s.angle_increment * static_cast<double>(i);
     out.emplace_back(m.x + r * std::cos(a), m.y + r * std::sin(a));
   }
 }

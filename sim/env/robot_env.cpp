@@ -251,7 +251,7 @@ void RobotEnv::update_filter_points() {
                        c.obstacle_speed * (c.horizon_s + c.lead_s) + 0.1;
   double ox, oy;
   robot_to_world(est, R.X_RS.translation().x(), R.X_RS.translation().y(), ox, oy);
-  const double yaw0 = est.yaw + planar_from_3d(R.X_RS).yaw;
+  const double yaw0 = est.yaw + planar_from_3d(R.X_RS).yaw + R.perception->lidar_yaw_correction();
   // Every return counts: the scan is measured from the robot, so it stays right where the pose
   // estimate has drifted from the map (centimetres over a long episode). Returns no known wall
   // explains may be the moving obstacle, and are given room for its motion.

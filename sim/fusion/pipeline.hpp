@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "sim/fusion/ekf.hpp"
+#include "sim/fusion/mount_yaw.hpp"
 #include "sim/fusion/scan_match.hpp"
 #include "sim/fusion/state_vector.hpp"
 #include "sim/sensors/sensors.hpp"
@@ -34,6 +35,9 @@ class Perception {
   // Map fixes the EKF took since the last reset, and those it refused (localization on the map).
   int fixes() const { return fixes_; }
   int fixes_refused() const { return refused_; }
+  // rad: the lidar mount's yaw error as calibrated so far from the map fixes (MountYawCalibrator;
+  // 0 without localization on the map), to add to every beam's angle.
+  double lidar_yaw_correction() const { return mount_yaw_; }
 
  private:
   const SensorSuite& sensors_;
@@ -43,6 +47,8 @@ class Perception {
   PoseEkf ekf_;
   std::unique_ptr<ScanMatcher> matcher_;
   int fixes_ = 0, refused_ = 0;
+  MountYawCalibrator calib_;
+  double mount_yaw_ = 0;  // calib_'s estimate as the step's scan was matched with it
   std::vector<std::string> names_;
   std::vector<double> state_;
   double goal_x_ = 0, goal_y_ = 0;

@@ -121,7 +121,7 @@ ScanMatcher::ScanMatcher(const GridMap& map, LocalizationConfig c, PlanarPose li
   RLNAV_CHECK(c_.max_points > 0 && c_.gate_m > 0 && c_.huber_m > 0 && c_.sigma_m > 0 && c_.min_points > 0);
 }
 
-PoseFix ScanMatcher::match(const LaserScan& scan, const PlanarPose& guess) const {
+PoseFix ScanMatcher::match(const LaserScan& scan, const PlanarPose& guess, double mount_yaw) const {
   PoseFix fix;
   // The returns in the robot frame, evenly strided.
   const std::size_t n = scan.ranges.size();
@@ -132,7 +132,7 @@ PoseFix ScanMatcher::match(const LaserScan& scan, const PlanarPose& guess) const
   for (std::size_t i = 0; i < n; i += stride) {
     const double r = scan.ranges[i];
     if (!std::isfinite(r) || r <= scan.range_min || r > reach) continue;
-    const double a = mount_.yaw + scan.angle_min + static_cast<double>(i) * scan.angle_increment;
+    const double a = mount_.yaw + mount_yaw + scan.angle_min + static_cast<double>(i) * scan.angle_increment;
     pts.emplace_back(mount_.x + r * std::cos(a), mount_.y + r * std::sin(a));
   }
   if (static_cast<int>(pts.size()) < c_.min_points) return fix;

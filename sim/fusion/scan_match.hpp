@@ -47,6 +47,9 @@ struct LocalizationConfig {
   // Odometry's error growth between fixes, for the EKF (what a fix may correct): per metre driven
   // and per radian turned, and a gyro bias's yaw drift.
   double drift_per_m = 0.05, drift_per_rad = 0.05, yaw_drift_rad_s = 0.003;
+  // The lidar's mounting yaw error estimated from the fixes and taken out of the beams
+  // (MountYawCalibrator); off only to show what it does.
+  bool calibrate_mount_yaw = true;
 };
 
 struct PoseFix {
@@ -62,7 +65,8 @@ struct PoseFix {
 class ScanMatcher {
  public:
   ScanMatcher(const GridMap& map, LocalizationConfig c, PlanarPose lidar_in_base);
-  PoseFix match(const LaserScan& scan, const PlanarPose& guess) const;
+  // mount_yaw: added to the URDF's lidar yaw (the mount's calibration, MountYawCalibrator).
+  PoseFix match(const LaserScan& scan, const PlanarPose& guess, double mount_yaw = 0) const;
   const LocalizationConfig& config() const { return c_; }
   const MapDistance& field() const { return field_; }
 

@@ -31,7 +31,7 @@ void build_state(const StateVectorConfig& c, const StateInputs& in, std::vector<
   out.clear();
   const double two_pi = 2 * std::numbers::pi;
   // Sector k covers robot-frame angles [k, k+1) * 2 pi / K from +x (CCW); no return counts as far.
-  auto beam_angle = [&](std::size_t i) { return in.scan->angle_min + static_cast<double>(i) * in.scan->angle_increment; };
+  auto beam_angle = [&](std::size_t i) { return in.scan_yaw + in.scan->angle_min + static_cast<double>(i) * in.scan->angle_increment; };
   auto beam_range = [&](std::size_t i) {
     const double r = in.scan->ranges[i];
     return (std::isfinite(r) && r > 0) ? r : in.scan->range_max;

@@ -21,6 +21,7 @@ struct StateVectorConfig {
 
 struct StateInputs {
   const LaserScan* scan = nullptr;
+  double scan_yaw = 0;           // rad: added to every beam's angle (the mount's estimated yaw error)
   const std::vector<RangeReading>* sonar = nullptr;
   PlanarPose pose;               // estimated, odom = world frame at reset
   double goal_x = 0, goal_y = 0;

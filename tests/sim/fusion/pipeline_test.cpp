@@ -82,4 +82,52 @@ TEST(Perception, LocalizationOnTheMapBoundsTheDriftOfAMiscalibratedRobot) {
   std::printf("odometry-only EKF %.3f m; on the map %.4f m, %.4f rad, %d fixes\n", odo.ekf_m, map.ekf_m, map.ekf_yaw, map.fixes);
 }
 
+namespace {
+
+struct Mounted {
+  double ekf_yaw, correction;
+  int fixes;
+};
+
+// 60 s along a 1.9 m circle in an 8 x 8 m room, noise on, with the lidar turned 5 degrees from
+// its URDF mount.
+Mounted drive_turned_lidar(bool calibrate) {
+  const auto d = test::temp_dir();
+  test::write(d / "r.txt", test::room_text(32, 32, {{4, 26, 5, 27}, {26, 24, 27, 25}, {5, 4, 5, 5}, {25, 6, 26, 7}}));
+  auto w = load_world(test::write(d / "r.yaml", "map: r.txt\ncell_size: 0.25\nstart: {cell: [16, 6], yaw: 0}\n"
+                                                 "goal: {cell: [16, 20]}\nrobot: " + test::burger_urdf() + "\n"));
+  PhysicsSim sim(w, test::burger());
+  SensorSuite sensors(sim, SensorConfig{}, 5);
+  SensorPerturbation turned;
+  turned.lidar_yaw_offset = 5 * std::numbers::pi / 180;
+  sensors.reset(5, turned);
+  LocalizationConfig loc;
+  loc.map = true;
+  loc.calibrate_mount_yaw = calibrate;
+  Perception per(sensors, sim, {}, loc);
+  per.reset(sim.pose());
+  for (int k = 0; k < 600; ++k) {
+    sim.step(0.15, 0.08, &sensors);
+    sensors.sense();
+    per.update(0.15, 0.08);
+  }
+  return {std::remainder(per.ekf().pose().yaw - sim.pose().yaw, 2 * std::numbers::pi), per.lidar_yaw_correction(), per.fixes()};
+}
+
+}  // namespace
+
+TEST(Perception, TheLidarsMountingYawIsCalibratedOnTheMap) {
+  const double deg = std::numbers::pi / 180;
+  const Mounted off = drive_turned_lidar(false), on = drive_turned_lidar(true);
+  // Uncalibrated, the fixes turn the EKF's heading by the mount's 5 degrees.
+  EXPECT_NEAR(off.ekf_yaw, 5 * deg, 0.5 * deg);
+  EXPECT_EQ(off.correction, 0.0);
+  // Calibrated: the mount's error is found and the heading is the base's.
+  EXPECT_NEAR(on.correction, 5 * deg, 0.5 * deg);
+  EXPECT_NEAR(on.ekf_yaw, 0.0, 0.5 * deg);
+  EXPECT_GT(on.fixes, 550);
+  std::printf("heading error %.2f deg uncalibrated, %.2f deg calibrated (mount %.2f deg found)\n", off.ekf_yaw / deg,
+              on.ekf_yaw / deg, on.correction / deg);
+}
+
 }  // namespace rlnav
