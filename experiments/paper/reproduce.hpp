@@ -114,8 +114,11 @@ struct StudyPolicy {
 // Every trial of the sweep in `out` (each must be finished: a runtime_error says to run the command
 // again), evaluated into <trial>/<sub>; then each planner, into out/planners/<name>.
 std::vector<StudyPolicy> study_policies(const std::string& out, const std::string& sub, const std::vector<std::string>& planners);
-// The planners a study file lists under `planners` (InputError naming the entry).
-std::vector<std::string> read_planner_list(const YamlReader& y);
+// The planners a study file lists under `planners` (InputError naming the entry). With
+// env_suffix, an entry may be NAME@VARIANT: the planner on that variant's env.
+std::vector<std::string> read_planner_list(const YamlReader& y, bool env_suffix = false);
+// An entry's planner: NAME of NAME@VARIANT.
+std::string planner_of(const std::string& entry);
 // A study file's non-empty list of world files under `key`, relative to `base` (the file's
 // folder), each checked to exist; absolute and normal.
 std::vector<std::string> read_world_files(const YamlReader& y, const std::string& key, const std::filesystem::path& base);

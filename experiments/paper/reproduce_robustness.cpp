@@ -47,7 +47,7 @@ PerturbationGrid load_perturbation_grid(const std::string& file) {
   if (episodes < 1 || episodes > 100000) y.fail("episodes", "must be in 1..100000");
   g.episodes = static_cast<int>(episodes);
   const fs::path base = fs::path(file).parent_path();
-  g.planners = read_planner_list(y);
+  g.planners = read_planner_list(y, true);
   const YAML::Node tasks = y.raw("tasks");
   if (!tasks.IsMap() || tasks.size() == 0) y.fail("tasks", "expected a mapping of task names to {worlds, random_pairs}");
   const YamlReader tr = y.child("tasks");
@@ -110,15 +110,28 @@ int reproduce_robustness(const ReproduceOptions& o) {
   if (cmp.spec.variants.empty()) throw InputError(spec_file + ": a robustness study names its policies as variants");
   for (const auto& [name, cfg] : cmp.cfgs)
     if (cfg.tier != Tier::Physics) throw InputError(spec_file + ": variant " + name + ": the perturbations are the physics tier's");
+  // A planner drives the first variant's env, or with NAME@VARIANT that variant's (its robot,
+  // sensors and localization; the policy's filter settings do not apply). Checked before training.
+  std::map<std::string, std::string> planner_cfg;
+  for (const auto& entry : grid.planners) {
+    const auto at = entry.find('@');
+    const std::string want = at == std::string::npos ? cmp.spec.variants.front().name : entry.substr(at + 1);
+    std::string names_list;
+    for (const Variant& v : cmp.spec.variants) {
+      names_list += (names_list.empty() ? "" : ", ") + v.name;
+      if (v.name == want) planner_cfg[entry] = v.config;
+    }
+    if (!planner_cfg.count(entry))
+      throw InputError(grid_file + ": planners: '" + entry + "': " + spec_file + " has no variant '" + want + "' (its variants: " +
+                       names_list + ")");
+    if (planner_cfg[entry].empty())
+      throw InputError(spec_file + ": the planner " + entry + " drives variant " + want + "'s env, and it names no config of its own");
+  }
   const fs::path out = o.out;
   const int par = o.jobs > 0 ? o.jobs : std::max(1, static_cast<int>(::sysconf(_SC_NPROCESSORS_ONLN)));
   run_comparison(cmp, o);
   const double train_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  // Planners drive the first variant's env (its robot, sensors and filter settings off).
-  const std::string planner_cfg = cmp.spec.variants.front().config;
-  if (planner_cfg.empty() && !grid.planners.empty())
-    throw InputError(spec_file + ": the planners drive the first variant's env, and it names no config of its own");
   const std::vector<StudyPolicy> policies = study_policies(o.out, "robustness", grid.planners);
   std::vector<std::string> names;
   std::map<std::string, std::vector<double>> train_cpu;
@@ -136,7 +149,8 @@ int reproduce_robustness(const ReproduceOptions& o) {
       for (const auto* c : cells)
         evals.push_back(evaluation_job(p, p.name + " seed " + std::to_string(p.seed) + " " + task.name + " " + cell_id(c),
                                        p.dir + "/" + task.name + "__" + cell_id(c) + ".json", task.worlds, episodes,
-                                       task.random_pairs, c ? c->perturb : Randomization{}, planner_cfg));
+                                       task.random_pairs, c ? c->perturb : Randomization{},
+                                       p.checkpoint.empty() ? planner_cfg.at(p.name) : std::string()));
   }
   run_evaluations(evals, par);
 
@@ -236,7 +250,9 @@ int reproduce_robustness(const ReproduceOptions& o) {
   for (const auto& [n, v] : train_cpu) md << "| " << n << " | " << v.size() << " | " << md_fixed(mean(v), 0) << " |\n";
   md << "\n## Policies\n\n";
   for (const Variant& v : cmp.spec.variants) md << "- `" << v.name << "`: `" << fs::path(v.config).filename().string() << "` (" << v.what << ")\n";
-  for (const auto& p : grid.planners) md << "- `" << p << "`: the classical planner (docs/planners.md) on the env of `" << fs::path(planner_cfg).filename().string() << "`\n";
+  for (const auto& p : grid.planners)
+    md << "- `" << p << "`: the classical planner (docs/planners.md) on the env of `" << fs::path(planner_cfg.at(p)).filename().string()
+       << "`\n";
   if (o.episodes > 0) md << "\nEvery config ran with `--set train.episodes=" << o.episodes << "`.\n";
   write_file_atomic(out / "report.md", md.str());
   std::printf("report: %s\n", (out / "report.md").string().c_str());

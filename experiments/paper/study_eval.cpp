@@ -29,20 +29,27 @@ std::vector<StudyPolicy> study_policies(const std::string& out, const std::strin
   return policies;
 }
 
-std::vector<std::string> read_planner_list(const YamlReader& y) {
+std::string planner_of(const std::string& entry) { return entry.substr(0, entry.find('@')); }
+
+std::vector<std::string> read_planner_list(const YamlReader& y, bool env_suffix) {
   std::vector<std::string> out;
   if (!y.has("planners")) return out;
   const YAML::Node p = y.raw("planners");
   if (!p.IsSequence()) y.fail("planners", "expected a list of planners");
   const auto& known = planner_names();
   for (std::size_t i = 0; i < p.size(); ++i) {
-    const std::string n = p[i].IsScalar() ? p[i].Scalar() : "";
+    const std::string e = p[i].IsScalar() ? p[i].Scalar() : "";
+    const std::string n = env_suffix ? planner_of(e) : e;
     if (std::find(known.begin(), known.end(), n) == known.end()) {
       std::string list;
       for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
-      throw InputError(y.where("planners", i) + ": expected one of the planners (" + list + ")");
+      throw InputError(y.where("planners", i) + ": expected one of the planners (" + list + ")" +
+                       (env_suffix ? ", or NAME@VARIANT for the planner on a variant's env" : ""));
     }
-    out.push_back(n);
+    if (env_suffix && e.find('@') != std::string::npos && e.size() == n.size() + 1)
+      throw InputError(y.where("planners", i) + ": '" + e + "' names no variant after '@'");
+    if (std::find(out.begin(), out.end(), e) != out.end()) throw InputError(y.where("planners", i) + ": '" + e + "' is listed twice");
+    out.push_back(e);
   }
   return out;
 }
@@ -94,7 +101,7 @@ Job evaluation_job(const StudyPolicy& p, const std::string& label, const std::st
   j.body = [p, worlds, episodes, random_pairs, perturb, result, planner_config](const volatile std::sig_atomic_t*) {
     const CheckpointEval e =
         p.checkpoint.empty()
-            ? evaluate_planner(p.name, planner_config, worlds, episodes, 0, random_pairs, {}, 0, perturb)
+            ? evaluate_planner(planner_of(p.name), planner_config, worlds, episodes, 0, random_pairs, {}, 0, perturb)
             : evaluate_checkpoint(p.checkpoint, worlds, episodes, 0, random_pairs, {}, 0, perturb);
     write_file_atomic(result,
                       eval_report(p.checkpoint.empty() ? "planner " + p.name : p.checkpoint, random_pairs, 0, e).dump() + "\n");

@@ -2,7 +2,9 @@
 # experiments/sweeps/robustness.yaml and each planner, unperturbed and under each env.randomize key at
 # its strengths (weakest first; the acceptance looks at the middle one), on each task.
 episodes: 50
-planners: [pure_pursuit]   # dwa costs ~10x a policy's episode; add it for a longer study
+# A planner drives the first variant's env (nominal: odometry), NAME@VARIANT another's (randomized:
+# localized on the map); dwa costs ~10x a policy's episode, add it for a longer study.
+planners: [pure_pursuit, pure_pursuit@randomized]
 tasks:
   paper: {worlds: [../../worlds/paper30.yaml], random_pairs: false}
   heldout: {worlds: [../../worlds/heldout_rooms.yaml, ../../worlds/heldout_zigzag.yaml], random_pairs: true}
