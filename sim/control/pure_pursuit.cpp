@@ -2,13 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 
 #include "core/error.hpp"
 
 namespace rlnav {
 
-double wrap_angle(double a) { return std::remainder(a, 2 * std::numbers::pi); }
 
 PlanarPose route_target(const PlanarPose& p, const std::vector<PlanarPose>& route, std::size_t& route_i, std::size_t search,
                         double lookahead_m) {

@@ -27,7 +27,4 @@ PlanarPose route_target(const PlanarPose& pose, const std::vector<PlanarPose>& r
 void pure_pursuit(const PlanarPose& pose, const std::vector<PlanarPose>& route, std::size_t& route_i,
                   const DiffDriveLimits& lim, const PursuitConfig& c, double& v, double& omega);
 
-// Angle wrapped to [-pi, pi].
-double wrap_angle(double a);
-
 }  // namespace rlnav

@@ -53,7 +53,6 @@ void Perception::reset(PlanarPose start) {
   ekf_.reset(start);
   fixes_ = refused_ = 0;
   calib_.reset();
-  mount_yaw_ = 0;
   build(0, 0);
 }
 
@@ -67,7 +66,7 @@ void Perception::update(double prev_v, double prev_omega, double dt) {
     const double sp = c.drift_per_m * ds, sy = c.drift_per_rad * dth + c.yaw_drift_rad_s * dt;
     ekf_.add_pose_noise(Eigen::Vector3d(sp * sp, sp * sp, sy * sy).asDiagonal());
     const PlanarPose pred = ekf_.pose();
-    const PoseFix f = matcher_->match(sensors_.lidar(), pred, mount_yaw_);
+    const PoseFix f = matcher_->match(sensors_.lidar(), pred, calib_.estimate());
     // No Mahalanobis gate: a lidar mounted a few degrees off makes every fix disagree with the
     // odometry by more than the fix's own sigma, for the whole episode. A fix that moved the pose
     // this far from the prediction is a wrong match.
@@ -78,10 +77,7 @@ void Perception::update(double prev_v, double prev_omega, double dt) {
       taken = near && ekf_.correct_pose(f.pose, f.cov, std::numeric_limits<double>::infinity());
       ++(taken ? fixes_ : refused_);
     }
-    if (c.calibrate_mount_yaw) {
-      calib_.step(odom_.v() * dt, odom_.omega() * dt, dt, taken ? &f.pose : nullptr);
-      mount_yaw_ = calib_.estimate();
-    }
+    if (c.calibrate_mount_yaw) calib_.step(odom_.v() * dt, odom_.omega() * dt, dt, taken ? &f.pose : nullptr);
   }
   build(prev_v, prev_omega);
 }
@@ -89,7 +85,7 @@ void Perception::update(double prev_v, double prev_omega, double dt) {
 void Perception::build(double prev_v, double prev_omega) {
   StateInputs in;
   in.scan = &sensors_.lidar();
-  in.scan_yaw = mount_yaw_;
+  in.scan_yaw = calib_.estimate();
   in.sonar = &sensors_.ultrasonic();
   in.pose = ekf_.pose();
   in.goal_x = goal_x_;

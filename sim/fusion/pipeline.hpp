@@ -37,7 +37,7 @@ class Perception {
   int fixes_refused() const { return refused_; }
   // rad: the lidar mount's yaw error as calibrated so far from the map fixes (MountYawCalibrator;
   // 0 without localization on the map), to add to every beam's angle.
-  double lidar_yaw_correction() const { return mount_yaw_; }
+  double lidar_yaw_correction() const { return calib_.estimate(); }
 
  private:
   const SensorSuite& sensors_;
@@ -48,7 +48,6 @@ class Perception {
   std::unique_ptr<ScanMatcher> matcher_;
   int fixes_ = 0, refused_ = 0;
   MountYawCalibrator calib_;
-  double mount_yaw_ = 0;  // calib_'s estimate as the step's scan was matched with it
   std::vector<std::string> names_;
   std::vector<double> state_;
   double goal_x_ = 0, goal_y_ = 0;

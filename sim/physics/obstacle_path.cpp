@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "core/error.hpp"
 
@@ -13,6 +14,8 @@ Eigen::Isometry3d planar_to_3d(const PlanarPose& p) {
   X.linear() = Eigen::AngleAxisd(p.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   return X;
 }
+
+double wrap_angle(double a) { return std::remainder(a, 2 * std::numbers::pi); }
 
 PlanarPose planar_from_3d(const Eigen::Isometry3d& X) {
   return {X.translation().x(), X.translation().y(), std::atan2(X.linear()(1, 0), X.linear()(0, 0))};

@@ -14,6 +14,8 @@ struct PlanarPose {
 };
 // The pose in 3D: on the ground plane, yawed about +z.
 Eigen::Isometry3d planar_to_3d(const PlanarPose& p);
+// Angle wrapped to [-pi, pi].
+double wrap_angle(double a);
 // A 3D pose seen from above (a sensor's mount in the robot frame, say): x, y and the yaw of its x axis.
 PlanarPose planar_from_3d(const Eigen::Isometry3d& X);
 

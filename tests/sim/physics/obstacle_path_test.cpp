@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 namespace rlnav {
 
@@ -43,6 +44,17 @@ TEST(ObstaclePath, SingleWaypointStandsStill) {
   const ObstaclePath p(s, m, 1.0);
   EXPECT_NEAR(p.at(5).x, 2.5, 1e-12);
   EXPECT_NEAR(p.at(5).y, 1.5, 1e-12);
+}
+
+TEST(PlanarPose, AnglesWrapToPlusMinusPiAndMountsSeenFromAbove) {
+  const double pi = std::numbers::pi;
+  EXPECT_NEAR(wrap_angle(1.5 * pi), -0.5 * pi, 1e-12);
+  EXPECT_NEAR(wrap_angle(-7.0), -7.0 + 2 * pi, 1e-12);
+  EXPECT_EQ(wrap_angle(0.25), 0.25);
+  const PlanarPose p = planar_from_3d(planar_to_3d({0.3, -0.2, 2.5}));
+  EXPECT_NEAR(p.x, 0.3, 1e-12);
+  EXPECT_NEAR(p.y, -0.2, 1e-12);
+  EXPECT_NEAR(p.yaw, 2.5, 1e-12);
 }
 
 }  // namespace rlnav
