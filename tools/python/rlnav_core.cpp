@@ -4,25 +4,22 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
-#include <atomic>
 #include <csignal>
 #include <chrono>
 #include <cmath>
-#include <condition_variable>
 #include <exception>
 #include <filesystem>
-#include <mutex>
 #include <optional>
 #include <cstring>
 #include <functional>
 #include <limits>
 #include <nlohmann/json.hpp>
-#include <system_error>
 #include <thread>
 
 #include "core/error.hpp"
 #include "core/fs.hpp"
 #include "core/rng.hpp"
+#include "core/thread_pool.hpp"
 #include "experiments/run/config.hpp"
 #include "experiments/run/report_json.hpp"
 #include "experiments/run/run.hpp"
@@ -264,89 +261,6 @@ py::tuple step_tuple(const TimeStep& ts) {
   return py::make_tuple(to_array(*ts.obs), ts.reward, ts.terminated, ts.truncated, info_dict(ts));
 }
 
-// A fixed pool of threads that runs fn(i) for i in [0, n); the caller works too.
-class Pool {
- public:
-  explicit Pool(int threads) {
-    threads_ = threads;
-    try {
-      for (int t = 1; t < threads; ++t) workers_.emplace_back([this, t] { loop(t); });
-    } catch (const std::system_error& e) {
-      // A thread that cannot start (a memory or process limit): the started ones are stopped,
-      // never left waiting for work.
-      stop_all();
-      throw InputError("threads " + std::to_string(threads) + ": only " + std::to_string(workers_.size() + 1) +
-                       " could start (" + e.what() + ")");
-    }
-  }
-  ~Pool() { stop_all(); }
-  void stop_all() {
-    {
-      std::lock_guard<std::mutex> l(m_);
-      stop_ = true;
-      ++gen_;
-    }
-    cv_.notify_all();
-    for (auto& w : workers_)
-      if (w.joinable()) w.join();
-  }
-  int threads() const { return threads_; }
-  void run(int n, const std::function<void(int)>& fn) {
-    {
-      std::lock_guard<std::mutex> l(m_);
-      fn_ = &fn;
-      n_ = n;
-      pending_ = threads_ - 1;
-      error_ = nullptr;
-      ++gen_;
-    }
-    cv_.notify_all();
-    work(0);
-    std::unique_lock<std::mutex> l(m_);
-    done_cv_.wait(l, [this] { return pending_ == 0; });
-    fn_ = nullptr;
-    if (error_) std::rethrow_exception(error_);
-  }
-
- private:
-  void work(int t) {
-    for (int i = t; i < n_; i += threads_) {
-      try {
-        (*fn_)(i);
-      } catch (...) {
-        std::lock_guard<std::mutex> l(m_);
-        if (!error_) error_ = std::current_exception();
-      }
-    }
-  }
-  void loop(int t) {
-    std::uint64_t seen = 0;
-    for (;;) {
-      {
-        std::unique_lock<std::mutex> l(m_);
-        cv_.wait(l, [&] { return gen_ != seen; });
-        seen = gen_;
-        if (stop_) return;
-      }
-      work(t);
-      {
-        std::lock_guard<std::mutex> l(m_);
-        --pending_;
-      }
-      done_cv_.notify_one();
-    }
-  }
-  std::vector<std::thread> workers_;
-  int threads_ = 1;
-  std::mutex m_;
-  std::condition_variable cv_, done_cv_;
-  std::uint64_t gen_ = 0;
-  bool stop_ = false;
-  const std::function<void(int)>* fn_ = nullptr;
-  int n_ = 0, pending_ = 0;
-  std::exception_ptr error_;
-};
-
 int checked_threads(int threads) {
   if (threads < 0 || threads > 256) throw InputError("threads " + std::to_string(threads) + ": must be in 0..256 (0: one per core)");
   return threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -452,7 +366,7 @@ class CoreVectorEnv {
   }
 
  private:
-  Pool pool_;
+  ThreadPool pool_;
   std::vector<std::unique_ptr<CoreEnv>> envs_;
 };
 
