@@ -45,7 +45,9 @@ void DdpgLearner::begin_episode() {
   gauss_.reset();
 }
 
-Action DdpgLearner::act(const Observation& o, bool explore) {
+Action DdpgLearner::act(const Observation& o, bool explore) { return act_with(o, explore, ou_); }
+
+Action DdpgLearner::act_with(const Observation& o, bool explore, OuNoise& ou) {
   RLNAV_CHECK(o.dim == obs_);
   Action a;
   a.value.resize(act_);
@@ -56,17 +58,68 @@ Action DdpgLearner::act(const Observation& o, bool explore) {
     for (int i = 0; i < act_; ++i) a.value[i] = static_cast<float>(rng_.uniform(-1.0, 1.0));
     return a;
   }
-  const Vec& n = c_.ou_noise ? ou_.sample(rng_) : gauss_.sample(rng_);
+  const Vec& n = c_.ou_noise ? ou.sample(rng_) : gauss_.sample(rng_);
   a.value = (a.value + n).cwiseMax(-1.0f).cwiseMin(1.0f);
   return a;
 }
 
+void DdpgLearner::set_actors(int k) {
+  RLNAV_CHECK(k >= 1 && k <= 1024);
+  extra_ou_.assign(static_cast<std::size_t>(k - 1), OuNoise(act_, c_.ou));
+}
+
+void DdpgLearner::begin_actor_episode(int actor) {
+  RLNAV_CHECK(actor >= 0 && actor <= static_cast<int>(extra_ou_.size()));
+  if (actor == 0) begin_episode();
+  else extra_ou_[static_cast<std::size_t>(actor - 1)].reset();
+}
+
+Action DdpgLearner::act_as(int actor, const Observation& o) {
+  RLNAV_CHECK(actor >= 0 && actor <= static_cast<int>(extra_ou_.size()));
+  return act_with(o, true, actor == 0 ? ou_ : extra_ou_[static_cast<std::size_t>(actor - 1)]);
+}
+
+namespace {
+// The actor network alone, acting greedily (DdpgLearner::greedy_copy).
+class GreedyActor final : public Learner {
+ public:
+  explicit GreedyActor(const Mlp& actor) : actor_(actor) {}
+  Action act(const Observation& o, bool explore) override {
+    RLNAV_CHECK(!explore && o.dim == actor_.in());
+    Action a;
+    a.value.resize(actor_.out());
+    actor_.forward_one(o.vec(), a.value);
+    return a;
+  }
+  void observe(const Observation&, const Action&, double, const Observation&, bool, bool) override { RLNAV_CHECK(false); }
+  void save(std::ostream&) const override { RLNAV_CHECK(false); }
+  void load(std::istream&) override { RLNAV_CHECK(false); }
+  void save_state(std::ostream&) const override { RLNAV_CHECK(false); }
+  void load_state(std::istream&) override { RLNAV_CHECK(false); }
+  void check_finite() const override {}
+
+ private:
+  Mlp actor_;
+};
+}  // namespace
+
+std::unique_ptr<Learner> DdpgLearner::greedy_copy() const { return std::make_unique<GreedyActor>(actor_); }
+
 void DdpgLearner::observe(const Observation& s, const Action& a, double r, const Observation& s2, bool terminated,
                           bool truncated) {
+  store(s, a, r, s2, terminated, truncated);
+  learn();
+}
+
+void DdpgLearner::store(const Observation& s, const Action& a, double r, const Observation& s2, bool terminated,
+                        bool truncated) {
   RLNAV_CHECK(a.value.size() == act_);
   replay_->add(s.vec(), a.value, static_cast<float>(r), s2.vec(), terminated, truncated);
-  if (replay_->size() < std::max(c_.warmup, 1)) return;
-  for (int k = 0; k < c_.updates_per_step; ++k) update();
+  if (replay_->size() >= std::max(c_.warmup, 1)) owed_ += c_.updates_per_step;
+}
+
+void DdpgLearner::learn() {
+  for (; owed_ > 0; --owed_) update();
 }
 
 void DdpgLearner::end_episode(const EpisodeOutcome& e) { eps_.end_episode(e.success); }
@@ -242,6 +295,12 @@ void DdpgLearner::save_state(std::ostream& out) const {
   put_vector(out, stats_);
   put<std::uint8_t>(out, per_ != nullptr);
   replay_->save(out);
+  // Parallel actors only (a run of one actor keeps its format): the other actors' noise and the
+  // updates owed to transitions stored but not yet learnt from.
+  if (!extra_ou_.empty()) {
+    put(out, owed_);
+    for (const OuNoise& n : extra_ou_) n.save(out);
+  }
 }
 
 void DdpgLearner::load_state(std::istream& in) {
@@ -260,6 +319,12 @@ void DdpgLearner::load_state(std::istream& in) {
   if ((get<std::uint8_t>(in) != 0) != (per_ != nullptr))
     throw std::runtime_error("training state has a different replay kind (uniform vs prioritized)");
   replay_->load(in);
+  owed_ = 0;
+  if (!extra_ou_.empty()) {
+    get(in, owed_);
+    if (owed_ < 0 || owed_ > 1000000) throw std::runtime_error("training state owes " + std::to_string(owed_) + " updates");
+    for (OuNoise& n : extra_ou_) n.load(in);
+  }
 }
 
 void DdpgLearner::check_finite() const {

@@ -24,6 +24,15 @@ class DdpgLearner final : public Learner {
   void save_state(std::ostream& out) const override;
   void load_state(std::istream& in) override;
   void check_finite() const override;
+  bool can_run_actors() const override { return true; }
+  void set_actors(int k) override;
+  void begin_actor_episode(int actor) override;
+  Action act_as(int actor, const Observation& o) override;
+  void store(const Observation& s, const Action& a, double r, const Observation& s2, bool terminated,
+             bool truncated) override;
+  void learn() override;
+  std::unique_ptr<Learner> greedy_copy() const override;
+  int owed_updates() const { return owed_; }
 
   void update();                     // sample a batch, then update_on it
   void update_on(const Batch& b);    // one critic step (two for TD3), maybe an actor step, soft updates
@@ -40,6 +49,7 @@ class DdpgLearner final : public Learner {
 
  private:
   void critic_step(Mlp& critic, Adam& opt, const Batch& b);
+  Action act_with(const Observation& o, bool explore, OuNoise& ou);
 
   DdpgConfig c_;
   int obs_, act_;
@@ -47,7 +57,9 @@ class DdpgLearner final : public Learner {
   EpsilonSchedule eps_;
   Mlp actor_, actor_t_, critic_, critic_t_, critic2_, critic2_t_;
   Adam actor_opt_, critic_opt_, critic2_opt_;
-  OuNoise ou_;
+  OuNoise ou_;                   // actor 0's
+  std::vector<OuNoise> extra_ou_;  // actors 1..K-1 (train.actors)
+  int owed_ = 0;                   // updates owed to stored transitions
   GaussianNoise gauss_;
   std::unique_ptr<ReplayBuffer> replay_;
   PrioritizedReplay* per_ = nullptr;  // replay_ when prioritized

@@ -2,8 +2,11 @@
 // What every learner sees: plain observations and actions, never a sim type (docs/architecture.md).
 #include <Eigen/Core>
 #include <iosfwd>
+#include <memory>
 #include <string>
 #include <vector>
+
+#include "core/error.hpp"
 
 namespace rlnav::agent {
 
@@ -59,6 +62,28 @@ class Learner {
   virtual void load_state(std::istream& in) = 0;
   // Throws std::runtime_error naming the quantity when a weight or table entry is not finite.
   virtual void check_finite() const = 0;
+
+  // Parallel actors (train.actors: K > 1), for learners that say they can: K exploring actors,
+  // each with its own action noise, and observe() split into storing the transition and running
+  // the updates it owes, so that the updates can run while the envs step. set_actors comes
+  // before load_state; actor 0 is what begin_episode and act use.
+  virtual bool can_run_actors() const { return false; }
+  virtual void set_actors(int k) { RLNAV_CHECK(k == 1); }
+  virtual void begin_actor_episode(int actor) {
+    RLNAV_CHECK(actor == 0);
+    begin_episode();
+  }
+  virtual Action act_as(int actor, const Observation& o) {
+    RLNAV_CHECK(actor == 0);
+    return act(o, true);
+  }
+  // observe() is store() then learn().
+  virtual void store(const Observation&, const Action&, double, const Observation&, bool, bool) { RLNAV_CHECK(can_run_actors()); }
+  virtual void learn() { RLNAV_CHECK(can_run_actors()); }
+  // A frozen copy of the greedy policy as it stands, for evaluations on other threads: its
+  // act(o, false) is this learner's, bit for bit; it neither explores nor learns. nullptr when
+  // the learner has none.
+  virtual std::unique_ptr<Learner> greedy_copy() const { return nullptr; }
 };
 
 }  // namespace rlnav::agent

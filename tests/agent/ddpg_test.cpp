@@ -219,4 +219,62 @@ TEST(Ddpg, NonFiniteLossAndWeightsAreNamed) {
   }
 }
 
+// Parallel actors: observe() is store() then learn(), so a serial run is unchanged; an update
+// owed is run by the next learn(), and each actor's noise is its own.
+TEST(Ddpg, StoreThenLearnIsObserveAndActorsHaveTheirOwnNoise) {
+  DdpgConfig c = small();
+  c.prioritized = true;
+  c.ou_noise = true;
+  c.warmup = 8;
+  DdpgLearner a(2, 1, c, 7), b(2, 1, c, 7);
+  b.set_actors(1);
+  float s[2] = {0.1f, -0.2f}, s2[2] = {0.3f, 0.4f};
+  const Observation o{-1, s, 2}, o2{-1, s2, 2};
+  for (int t = 0; t < 40; ++t) {
+    const Action x = a.act(o, true), y = b.act_as(0, o);
+    ASSERT_EQ(x.value, y.value) << t;
+    a.observe(o, x, 0.5, o2, false, false);
+    b.store(o, y, 0.5, o2, false, false);
+    EXPECT_EQ(b.owed_updates(), t + 1 >= c.warmup ? 1 : 0);
+    b.learn();
+    EXPECT_EQ(b.owed_updates(), 0);
+  }
+  EXPECT_EQ(a.actor().params(), b.actor().params());
+  EXPECT_EQ(a.updates(), b.updates());
+
+  // Two actors: actor 1's OU state starts afresh whatever actor 0's holds.
+  c.warmup = 0;
+  c.epsilon = {EpsilonConfig::Kind::Fixed, 0.0, 0.0, 0, 0.0, 0.0, 0.0};
+  DdpgLearner p(2, 1, c, 3), q(2, 1, c, 3);
+  p.set_actors(2);
+  q.set_actors(2);
+  for (int t = 0; t < 20; ++t) {  // actor 0's noise wanders in both
+    p.act_as(0, o);
+    q.act_as(0, o);
+  }
+  // p's actor 1 is fresh; q's actor 0 is made fresh again: the same draw on the same policy.
+  p.begin_actor_episode(1);
+  q.begin_actor_episode(0);
+  EXPECT_EQ(p.act_as(1, o).value, q.act_as(0, o).value);
+  EXPECT_NE(p.act_as(0, o).value, q.act_as(1, o).value);  // actor 0 of p still holds its wander
+  std::stringstream st;
+  for (int t = 0; t < 5; ++t) p.store(o, p.act_as(1, o), 0.1, o2, false, false);
+  EXPECT_EQ(p.owed_updates(), 5);
+  p.save_state(st);
+  q.load_state(st);
+  EXPECT_EQ(st.peek(), std::char_traits<char>::eof());
+  EXPECT_EQ(q.owed_updates(), 5);
+  EXPECT_EQ(p.act_as(1, o).value, q.act_as(1, o).value);  // actor 1's noise state came along
+  EXPECT_EQ(p.act_as(0, o).value, q.act_as(0, o).value);
+  p.learn();
+  q.learn();
+  EXPECT_EQ(p.actor().params(), q.actor().params());
+  // A one-actor learner cannot read a state with more actors (nor the other way round).
+  DdpgLearner one(2, 1, c, 3);
+  std::stringstream st2;
+  p.save_state(st2);
+  one.load_state(st2);
+  EXPECT_NE(st2.peek(), std::char_traits<char>::eof());  // the extra actors' bytes are left over
+}
+
 }  // namespace rlnav::agent
