@@ -443,6 +443,9 @@ static RunConfig parse_config(YAML::Node node, const std::string& file, const Ya
     c.train.checkpoint_interval_s = t.get_double("checkpoint_interval_s", c.train.checkpoint_interval_s);
     if (!(c.train.checkpoint_interval_s >= 0 && c.train.checkpoint_interval_s <= 1e6))
       t.fail("checkpoint_interval_s", "must be in [0, 1e6] seconds");
+    c.train.actors = count(t, "actors", 1, 1, 64);
+    if (c.train.actors > 1 && c.agent.is_tabular())
+      t.fail("actors", "parallel actors need a ddpg or td3 agent (a tabular learner learns from one episode at a time)");
     t.finish();
   }
   if (y.has("record")) {
@@ -671,6 +674,7 @@ YAML::Node to_yaml(const RunConfig& c, bool as_written) {
   y["train"]["progress_every"] = t.progress_every;
   y["train"]["checkpoint_every"] = t.checkpoint_every;
   y["train"]["checkpoint_interval_s"] = real(t.checkpoint_interval_s);
+  if (t.actors != 1) y["train"]["actors"] = t.actors;  // absent: 1 (older runs' configs stay as they were)
   y["record"]["every"] = c.record.every;
   y["record"]["last"] = c.record.last;
   y["record"]["eval"] = c.record.eval;

@@ -50,6 +50,9 @@ struct TrainConfig {
   // ... but not sooner than this after the last one: a tabular run does thousands of episodes a
   // second, and a checkpoint every 25 of them cost 8x the training. Changes no result.
   double checkpoint_interval_s = 10.0;
+  // Exploring actors, each with its own env on its own thread, feeding one learner on a fixed
+  // schedule (docs/run-folders.md#parallel-actors); 1 is the serial loop.
+  int actors = 1;
 };
 
 // The most training worlds a run may name (a folder's worlds counted one by one): each is built,

@@ -9,6 +9,7 @@
 
 #include "core/error.hpp"
 #include "core/rng.hpp"
+#include "core/thread_pool.hpp"
 #include "experiments/run/make.hpp"
 #include "experiments/run/run_dir.hpp"
 #include "experiments/run/stats.hpp"
@@ -61,16 +62,16 @@ double spl(bool success, double reference_m, double path_m) {
   return path_m <= reference_m ? 1.0 : reference_m / path_m;
 }
 
-namespace {
-
-agent::Observation view(const std::vector<float>& features, int state) {
+agent::Observation observation_view(const std::vector<float>& features, int state) {
   return {state, features.data(), static_cast<int>(features.size())};
 }
 
-void to_env(const agent::Action& a, EnvAction& out) {
+void to_env_action(const agent::Action& a, EnvAction& out) {
   out.index = a.index;
   out.value.assign(a.value.data(), a.value.data() + a.value.size());
 }
+
+namespace {
 
 agent::Action to_agent(const EnvAction& a) {
   agent::Action out;
@@ -121,7 +122,7 @@ EpisodeStats run_episode(Env& env, agent::Learner& learner, EpisodeMode mode, st
       ctl->interrupted = true;
       break;
     }
-    const agent::Observation o = view(obs, state);
+    const agent::Observation o = observation_view(obs, state);
     agent::Action a;
     if (mode == EpisodeMode::Demo) {
       if (!env.expert_action(ea)) break;
@@ -130,10 +131,10 @@ EpisodeStats run_episode(Env& env, agent::Learner& learner, EpisodeMode mode, st
       // The learner is told the action it proposed: the filter is part of the dynamics it
       // learns, so a critic is never asked to extrapolate to proposals it saw replaced.
       a = learner.act(o, mode == EpisodeMode::Train);
-      to_env(a, ea);
+      to_env_action(a, ea);
     }
     ts = env.step(ea);
-    if (learn) learner.observe(o, a, ts.reward, view(*ts.obs, ts.state), ts.terminated, ts.truncated);
+    if (learn) learner.observe(o, a, ts.reward, observation_view(*ts.obs, ts.state), ts.terminated, ts.truncated);
     done = ts.terminated || ts.truncated;
     if (done) s.outcome = ts.info.outcome;
     account(ea);
@@ -145,29 +146,29 @@ EpisodeStats run_episode(Env& env, agent::Learner& learner, EpisodeMode mode, st
   return s;
 }
 
-EvalSummary evaluate(Env& env, agent::Learner& learner, int episodes, std::uint64_t seed, const RunConfig& cfg,
-                     const std::string& record_dir, int record, EpisodeControl* ctl) {
-  RLNAV_CHECK(episodes > 0);
+namespace {
+// What a summary needs of one test episode: its stats and its world's references (a multi-world
+// env changes them at each reset).
+struct TestEpisode {
+  EpisodeStats e;
+  double ref_time_s = 0, ref_length_m = 0;
+};
+
+TestEpisode test_episode(Env& env, agent::Learner& learner, std::uint64_t seed, Recorder* rec, int i, EpisodeControl* ctl) {
+  TestEpisode t;
+  t.e = run_episode(env, learner, EpisodeMode::Eval, seed, rec, i, "eval", ctl);
+  t.ref_time_s = env.reference_time_s();
+  t.ref_length_m = env.reference_length_m();
+  return t;
+}
+
+// Summed in episode order, however the episodes were run.
+EvalSummary summarize(const std::vector<TestEpisode>& eps) {
   EvalSummary s;
-  s.episodes = episodes;
-  const std::uint64_t base = derive_seed(seed, "test");
-  std::optional<Recorder> rec;
-  if (!record_dir.empty() && record > 0) {
-    rec.emplace(make_recorder(cfg));
-    fs::create_directories(record_dir);
-  }
+  s.episodes = static_cast<int>(eps.size());
   double path = 0, time = 0, spl_sum = 0, ratio = 0;
-  for (int i = 0; i < episodes; ++i) {
-    const bool keep = rec && i < record;
-    const EpisodeStats e = run_episode(env, learner, EpisodeMode::Eval, base + static_cast<std::uint64_t>(i),
-                                       keep ? &*rec : nullptr, i, "eval", ctl);
-    if (ctl && ctl->interrupted) {
-      s.interrupted = true;
-      return s;
-    }
-    if (keep) {
-      save_record((fs::path(record_dir) / RunDir::test_recording_name(i)).string(), rec->record());
-    }
+  for (const TestEpisode& t : eps) {
+    const EpisodeStats& e = t.e;
     s.steps += e.steps;
     switch (e.outcome) {
       case Outcome::Goal:
@@ -175,7 +176,7 @@ EvalSummary evaluate(Env& env, agent::Learner& learner, int episodes, std::uint6
         path += e.path_m;
         time += e.time_s;
         // A start inside the goal disk has no reference time; its episode counts as at top speed.
-        ratio += env.reference_time_s() > 0 ? e.time_s / env.reference_time_s() : 1.0;
+        ratio += t.ref_time_s > 0 ? e.time_s / t.ref_time_s : 1.0;
         break;
       case Outcome::Wall: ++s.wall; break;
       case Outcome::Obstacle: ++s.obstacle; break;
@@ -183,10 +184,56 @@ EvalSummary evaluate(Env& env, agent::Learner& learner, int episodes, std::uint6
       case Outcome::Diverged: ++s.diverged; break;
       case Outcome::None: break;
     }
-    spl_sum += spl(e.success(), env.reference_length_m(), e.path_m);
+    spl_sum += spl(e.success(), t.ref_length_m, e.path_m);
   }
   close_summary(s, spl_sum, path, time, ratio);
   return s;
+}
+}  // namespace
+
+EvalSummary evaluate(Env& env, agent::Learner& learner, int episodes, std::uint64_t seed, const RunConfig& cfg,
+                     const std::string& record_dir, int record, EpisodeControl* ctl) {
+  RLNAV_CHECK(episodes > 0);
+  const std::uint64_t base = derive_seed(seed, "test");
+  std::optional<Recorder> rec;
+  if (!record_dir.empty() && record > 0) {
+    rec.emplace(make_recorder(cfg));
+    fs::create_directories(record_dir);
+  }
+  std::vector<TestEpisode> eps;
+  for (int i = 0; i < episodes; ++i) {
+    const bool keep = rec && i < record;
+    eps.push_back(test_episode(env, learner, base + static_cast<std::uint64_t>(i), keep ? &*rec : nullptr, i, ctl));
+    if (ctl && ctl->interrupted) {
+      EvalSummary s;
+      s.episodes = episodes;
+      s.interrupted = true;
+      return s;
+    }
+    if (keep) save_record((fs::path(record_dir) / RunDir::test_recording_name(i)).string(), rec->record());
+  }
+  return summarize(eps);
+}
+
+EvalSummary evaluate_parallel(const std::vector<Env*>& envs, const agent::Learner& learner, int episodes, std::uint64_t seed,
+                              ThreadPool& pool) {
+  RLNAV_CHECK(episodes > 0 && !envs.empty());
+  const std::uint64_t base = derive_seed(seed, "test");
+  const int T = std::min(static_cast<int>(envs.size()), episodes);
+  std::vector<std::unique_ptr<agent::Learner>> policies;
+  for (int t = 0; t < T; ++t) {
+    policies.push_back(learner.greedy_copy());
+    RLNAV_CHECK(policies.back() != nullptr);
+  }
+  std::vector<TestEpisode> eps(static_cast<std::size_t>(episodes));
+  // Task t owns env t and policy t: episodes t, t + T, ...
+  pool.run(T, [&](int t) {
+    for (int i = t; i < episodes; i += T)
+      eps[static_cast<std::size_t>(i)] =
+          test_episode(*envs[static_cast<std::size_t>(t)], *policies[static_cast<std::size_t>(t)], base + static_cast<std::uint64_t>(i),
+                       nullptr, i, nullptr);
+  });
+  return summarize(eps);
 }
 
 }  // namespace rlnav::exp

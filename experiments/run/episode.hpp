@@ -12,6 +12,10 @@
 #include "experiments/run/results.hpp"
 #include "sim/env/env.hpp"
 
+namespace rlnav {
+class ThreadPool;
+}
+
 namespace rlnav::exp {
 
 // How an episode is driven: training (the learner explores and learns), evaluation (greedy,
@@ -47,11 +51,21 @@ EpisodeStats run_episode(Env& env, agent::Learner& learner, EpisodeMode mode, st
                          Recorder* recorder = nullptr, int episode = 0, const char* kind = "train",
                          EpisodeControl* ctl = nullptr);
 
+// The learner's view of an observation (valid while `features` is), and its action for the env.
+agent::Observation observation_view(const std::vector<float>& features, int state);
+void to_env_action(const agent::Action& a, EnvAction& out);
+
 // Greedy episodes on a fixed, seeded test set: episode i has seed derive_seed(seed, "test") + i.
 // With record_dir, the first `record` episodes are saved as test_NNNNNN.json there.
 // With `stop`, returns early (interrupted = true) when it is set.
 EvalSummary evaluate(Env& env, agent::Learner& learner, int episodes, std::uint64_t seed, const RunConfig& cfg,
                      const std::string& record_dir = {}, int record = 0, EpisodeControl* ctl = nullptr);
+
+// evaluate() without recordings or stops, its episodes shared among the envs (one thread each,
+// copies of the learner's greedy policy): the same summary, bit for bit, as evaluate() on one of
+// them, because every reset starts the episode afresh from its seed.
+EvalSummary evaluate_parallel(const std::vector<Env*>& envs, const agent::Learner& learner, int episodes, std::uint64_t seed,
+                              ThreadPool& pool);
 
 // Several evaluations as one: counts and steps added, rates and the Wilson interval of the
 // pooled counts, SPL averaged over every episode, path and time over every success.

@@ -11,8 +11,18 @@
 
 namespace rlnav::exp {
 
-// "LOP4": rows in the field table's order (results.hpp); LOP3 had its own order.
+// "LOP4": rows in the field table's order (results.hpp); LOP3 had its own order. "LOP5": LOP4
+// and the parallel actors' episodes (train.actors > 1; a serial run keeps writing LOP4).
 inline constexpr std::uint32_t kLoopMagic = 0x4c4f5034;
+inline constexpr std::uint32_t kLoopMagicActors = 0x4c4f5035;
+
+// train.actors > 1: an actor's episode in flight (episode 0: the actor is idle).
+struct ActorSlot {
+  int episode = 0;
+  int level = 0;                   // the curriculum level it was started at
+  EpisodeRow row;                  // what was known at its start (episode, epsilon)
+  std::vector<EnvAction> actions;  // the steps taken so far
+};
 
 struct LoopState {
   enum Phase : std::uint8_t { Start = 0, InEpisode = 1, TrainDone = 2, EvalDone = 3 };
@@ -30,6 +40,11 @@ struct LoopState {
   std::string best_policy;
   int best_episode = 0;
   double best_success = -1, best_spl = -1;
+  // train.actors > 1: one slot per actor, the episodes finished while an earlier one was still
+  // running (rows are written in episode order), and the next episode to start.
+  std::vector<ActorSlot> slots;
+  std::vector<EpisodeRow> finished;
+  int next_episode = 1;
 };
 
 std::string encode_loop(const LoopState& L);

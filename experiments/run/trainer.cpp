@@ -1,7 +1,9 @@
 #include "experiments/run/trainer.hpp"
 
+#include <signal.h>
 #include <time.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -10,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
+#include <thread>
 
 #include <cerrno>
 #include <cstring>
@@ -18,6 +21,7 @@
 #include "core/fs.hpp"
 #include "core/serial.hpp"
 #include "core/text.hpp"
+#include "core/thread_pool.hpp"
 #include "experiments/run/checkpoint.hpp"
 #include "experiments/run/episode.hpp"
 #include "experiments/run/loop_state.hpp"
@@ -220,6 +224,20 @@ class Trainer {
   }
 
  private:
+  // train.actors > 1: the actors (actor 0 steps env_) and the threads that step them.
+  struct Actor {
+    CheckedEnv* env = nullptr;
+    std::unique_ptr<CheckedEnv> own;
+    std::optional<Recorder> rec;
+    bool recording = false;
+    EpisodeStats s;
+    TimeStep ts;
+    std::vector<float> obs;
+    int state = -1;
+    agent::Action a;
+    EnvAction ea;
+  };
+
   RunResult run_loop() {
     const std::string stem = fs::path(provenance_file()).stem().string();
     const auto t_start = std::chrono::steady_clock::now();
@@ -261,23 +279,21 @@ class Trainer {
 
     Progress progress(opt_.label.empty() ? stem : opt_.label, cfg_.train.episodes, opt_.quiet, cfg_.train.progress_every,
                       L_.episode - 1);
-    const std::uint64_t env_seed = derive_seed(cfg_.seed, "env"), eval_seed = derive_seed(cfg_.seed, "eval");
+    if (cfg_.train.actors > 1) return run_actors(progress, ctl);
+    const std::uint64_t env_seed = derive_seed(cfg_.seed, "env");
     const RecordConfig& rc = cfg_.record;
-    const fs::path rec_dir = rd_.recordings();
-    auto record_name = [&](const char* kind, int ep) { return rd_.recording(kind, ep).string(); };
-    std::vector<agent::LearnerStats> stats;
     for (; L_.episode <= cfg_.train.episodes;) {
       const int ep = L_.episode;
       EpisodeRow& row = L_.row;
-      const bool record = (rc.every > 0 && ep % rc.every == 0) || (rc.last && ep == cfg_.train.episodes);
+      const bool record = records(ep);
       if (L_.phase == LoopState::Start || L_.phase == LoopState::InEpisode) {
         if (L_.phase == LoopState::Start) {
           row = EpisodeRow{};
           row.episode = ep;
           row.epsilon = learner_->epsilon();
         }
-        if (record) fs::create_directories(rec_dir);
-        set_curriculum_level();
+        if (record) fs::create_directories(rd_.recordings());
+        set_curriculum_level(*env_, curriculum_now());
         std::vector<EnvAction> log;
         ctl.replay = &L_.actions;
         ctl.log = &log;
@@ -286,102 +302,25 @@ class Trainer {
                                             record ? &*recorder_ : nullptr, ep, "train", &ctl);
         if (ctl.interrupted) return interrupt(std::move(log), "episode " + std::to_string(ep) + ", step " + std::to_string(tr.steps));
         L_.actions.clear();
-        if (record) save_record(record_name("train", ep), recorder_->record());
-        const double ref = env_->reference_length_m();
-        const double cell = env_->scene_info().world->map.resolution;
-        row.steps = tr.steps;
-        row.ret = tr.ret;
-        row.success = tr.success();
-        row.collision = is_collision(tr.outcome) ? to_string(tr.outcome) : "none";
-        row.outcome = to_string(tr.outcome);
-        row.illegal_actions = tr.illegal;
-        row.filtered_actions = tr.filtered;
-        row.path_length = tr.path_m / cell;
-        row.path_m = tr.path_m;
-        row.time_s = tr.time_s;
-        row.spl = spl(tr.success(), ref, tr.path_m);
-        L_.total_steps += tr.steps;
-        L_.env_steps_all += tr.steps;
+        if (record) save_record(rd_.recording("train", ep).string(), recorder_->record());
+        fill_train_row(row, tr, *env_);
         L_.phase = LoopState::TrainDone;
         learner_->check_finite();
       }
       ctl.replay = nullptr;
       ctl.log = nullptr;
       if (L_.phase == LoopState::TrainDone) {
-        if (ep % cfg_.train.eval_every == 0) {
-          const bool rec_eval = record && rc.eval;
-          ctl.interrupted = false;
-          const EpisodeStats ev = run_episode(*eval_env_, *learner_, EpisodeMode::Eval, eval_seed,
-                                              rec_eval ? &*recorder_ : nullptr, ep, "eval", &ctl);
-          if (ctl.interrupted) return interrupt({}, "the greedy evaluation after episode " + std::to_string(ep));
-          if (rec_eval) save_record(record_name("eval", ep), recorder_->record());
-          const double eref = eval_env_->reference_length_m();
-          const double cell = eval_env_->scene_info().world->map.resolution;
-          L_.env_steps_all += ev.steps;
-          row.evaluated = true;
-          row.eval_success = ev.success();
-          row.eval_path_length = ev.path_m / cell;
-          row.eval_return = ev.ret;
-          row.eval_steps = ev.steps;
-          row.eval_collision = is_collision(ev.outcome) ? to_string(ev.outcome) : "none";
-          row.eval_outcome = to_string(ev.outcome);
-          row.eval_path_m = ev.path_m;
-          row.eval_time_s = ev.time_s;
-          row.eval_spl = spl(ev.success(), eref, ev.path_m);
-          row.eval_reference_m = eref;
-        }
+        if (ep % cfg_.train.eval_every == 0 && !greedy_eval(row, ep, record && rc.eval, ctl))
+          return interrupt({}, "the greedy evaluation after episode " + std::to_string(ep));
         L_.phase = LoopState::EvalDone;
       }
       // EvalDone: the test set, then every line of this episode at once.
       std::string eval_line;
-      if (test_env_ && ep % cfg_.train.test_every == 0) {
-        ctl.interrupted = false;
-        const EvalSummary t =
-            evaluate(*test_env_, *learner_, cfg_.train.test_episodes, validation_seed(cfg_.seed), cfg_, {}, 0, &ctl);
-        if (t.interrupted) return interrupt({}, "the test evaluation after episode " + std::to_string(ep));
-        // Ties go to the later policy: it has trained longer on as good a record.
-        const double spl_now = std::isfinite(t.spl) ? t.spl : 0.0;
-        if (cfg_.train.keep_best &&
-            (t.success_rate > L_.best_success || (t.success_rate == L_.best_success && spl_now >= L_.best_spl))) {
-          std::ostringstream pol;
-          learner_->save(pol);
-          L_.best_policy = pol.str();
-          L_.best_episode = ep;
-          L_.best_success = t.success_rate;
-          L_.best_spl = spl_now;
-        }
-        L_.env_steps_all += t.steps;
-        L_.test_steps += t.steps;
-        eval_line = csv_row(EvalRow{ep, t});
-      }
-      stats.clear();
-      learner_->drain_stats(stats);
-      std::ostringstream tl;
-      for (const auto& st : stats)
-        tl << csv_row(TrainRow{ep, st});
-      row.wall_time_s = wall_now();
-      row.cpu_time_s = cpu_now();
-      append(csv_, rd_.episodes(), csv_row(row));
-      append(train_csv_, rd_.train(), tl.str());
-      if (!eval_line.empty()) append(eval_csv_, rd_.evals(), eval_line);
-      L_.recent_sum += (row.eval_success ? 1 : 0) - L_.recent[ep % kConvergeRun];
-      L_.recent[ep % kConvergeRun] = row.eval_success ? 1 : 0;
-      L_.rows.push_back(row);
-      L_.row = EpisodeRow{};
-      L_.phase = LoopState::Start;
-      ++L_.episode;
-      progress.update(ep, progress_status());
-      if (opt_.on_episode) opt_.on_episode(ep, cfg_.train.episodes, progress_status());
+      if (!test_and_keep(ep, ctl, eval_line)) return interrupt({}, "the test evaluation after episode " + std::to_string(ep));
+      commit_row(row, eval_line, progress);
       const bool last = ep == cfg_.train.episodes;
-      // train.keep_best: the run ends with the best tested policy (its replay, optimiser state and
-      // schedules as they ended), so the final checkpoint is the policy the record chose.
-      if (last && cfg_.train.keep_best && !L_.best_policy.empty()) {
-        std::istringstream pol(L_.best_policy);
-        learner_->load(pol);
-      }
       bool wrote = false;
-      if (last || (ep % cfg_.train.checkpoint_every == 0 &&
-                   wall_now() - last_checkpoint_wall_ >= cfg_.train.checkpoint_interval_s)) {
+      if (checkpoint_due(ep)) {
         checkpoint();
         wrote = true;
       }
@@ -398,11 +337,260 @@ class Trainer {
     return res_;
   }
 
+  // train.actors > 1, on a fixed schedule, so that a run with K actors is the same run to run
+  // whatever the threads do (docs/run-folders.md#parallel-actors). Each tick the actors act, in
+  // actor order, on the policy as it stands; then the envs step in parallel while the learner
+  // runs the updates that the previous tick's transitions owe; then the transitions are stored,
+  // in actor order. An idle actor starts the next episode at once. Finished episodes are written
+  // in episode order, each with its greedy evaluation and test at that point, which run to their
+  // end: a stop is taken between ticks.
+  RunResult run_actors(Progress& progress, EpisodeControl& ctl) {
+    const int K = cfg_.train.actors;
+    RLNAV_CHECK(static_cast<int>(L_.slots.size()) == K && learner_->can_run_actors());
+    ctl.stop = nullptr;
+    ctl.replay = nullptr;
+    ctl.log = nullptr;
+    const std::uint64_t env_seed = derive_seed(cfg_.seed, "env");
+    for (int k = 0; k < K; ++k)
+      if (L_.slots[static_cast<std::size_t>(k)].episode > 0) start_actor(k, env_seed);
+    std::vector<int> active;
+    for (bool due = false;;) {
+      for (auto it = next_finished(); it != L_.finished.end(); it = next_finished()) {
+        EpisodeRow row = *it;
+        L_.finished.erase(it);
+        const int ep = row.episode;
+        learner_->end_episode({row.success, row.ret, row.steps});
+        learner_->check_finite();
+        if (ep % cfg_.train.eval_every == 0) RLNAV_CHECK(greedy_eval(row, ep, records(ep) && cfg_.record.eval, ctl));
+        std::string eval_line;
+        RLNAV_CHECK(test_and_keep(ep, ctl, eval_line));
+        commit_row(row, eval_line, progress);
+        due |= checkpoint_due(ep);
+      }
+      for (int k = 0; k < K && L_.next_episode <= cfg_.train.episodes; ++k) {
+        ActorSlot& S = L_.slots[static_cast<std::size_t>(k)];
+        if (S.episode != 0) continue;
+        S.episode = L_.next_episode++;
+        S.level = curriculum_now();
+        S.row = EpisodeRow{};
+        S.row.episode = S.episode;
+        S.row.epsilon = learner_->epsilon();
+        S.actions.clear();
+        start_actor(k, env_seed);
+      }
+      if (due) {
+        checkpoint();
+        due = false;
+      }
+      if (finished()) break;
+      if (opt_.stop && *opt_.stop) {
+        checkpoint();
+        res_.interrupted = *opt_.stop;
+        res_.stopped_at = describe(L_);
+        res_.episodes_done = L_.episode - 1;
+        return res_;
+      }
+      active.clear();
+      for (int k = 0; k < K; ++k)
+        if (L_.slots[static_cast<std::size_t>(k)].episode != 0) active.push_back(k);
+      RLNAV_CHECK(!active.empty());
+      for (int k : active) {
+        Actor& A = actors_[static_cast<std::size_t>(k)];
+        A.a = learner_->act_as(k, observation_view(A.obs, A.state));
+        to_env_action(A.a, A.ea);
+      }
+      pool_->run(static_cast<int>(active.size()) + 1, [&](int i) {
+        if (i == 0) {
+          learner_->learn();
+        } else {
+          Actor& A = actors_[static_cast<std::size_t>(active[static_cast<std::size_t>(i - 1)])];
+          A.ts = A.env->step(A.ea);
+        }
+      });
+      for (int k : active) {
+        Actor& A = actors_[static_cast<std::size_t>(k)];
+        ActorSlot& S = L_.slots[static_cast<std::size_t>(k)];
+        learner_->store(observation_view(A.obs, A.state), A.a, A.ts.reward, observation_view(*A.ts.obs, A.ts.state),
+                        A.ts.terminated, A.ts.truncated);
+        const bool done = A.ts.terminated || A.ts.truncated;
+        if (done) A.s.outcome = A.ts.info.outcome;
+        account(A, S, true);
+        if (done) finish_actor(A, S);
+      }
+    }
+    progress.finish(cfg_.train.episodes, progress_status());
+    finish();
+    return res_;
+  }
+
+  std::vector<EpisodeRow>::iterator next_finished() {
+    return std::find_if(L_.finished.begin(), L_.finished.end(), [&](const EpisodeRow& r) { return r.episode == L_.episode; });
+  }
+
+  // The slot's episode from its reset; a resumed one replays the steps its checkpoint logged (the
+  // env alone: the learner's state, noise included, is the checkpoint's).
+  void start_actor(int k, std::uint64_t env_seed) {
+    Actor& A = actors_[static_cast<std::size_t>(k)];
+    ActorSlot& S = L_.slots[static_cast<std::size_t>(k)];
+    const int ep = S.episode;
+    A.recording = records(ep);
+    if (A.recording) fs::create_directories(rd_.recordings());
+    set_curriculum_level(*A.env, S.level);
+    A.s = EpisodeStats{};
+    A.ts = A.env->reset(env_seed + static_cast<std::uint64_t>(ep));
+    A.obs = *A.ts.obs;
+    A.state = A.ts.state;
+    if (A.recording) A.rec->begin(*A.env, ep, "train");
+    if (S.actions.empty()) {
+      learner_->begin_actor_episode(k);
+      return;
+    }
+    for (const EnvAction& a : S.actions) {
+      A.ea = a;
+      A.ts = A.env->step(a);
+      if (A.ts.terminated || A.ts.truncated)
+        throw std::runtime_error("resume: episode " + std::to_string(ep) + " replayed ended at step " + std::to_string(A.ts.info.steps) +
+                                 " before the checkpoint's " + std::to_string(S.actions.size()) +
+                                 " steps (the env is not deterministic, or the world files changed)");
+      account(A, S, false);
+    }
+  }
+
+  void account(Actor& A, ActorSlot& S, bool log) {
+    A.s.illegal += A.ts.info.illegal;
+    A.s.filtered += A.ts.info.filtered;
+    A.s.ret += A.ts.reward;
+    if (A.recording) A.rec->step(*A.env, A.ts, &A.ea);
+    if (log) S.actions.push_back(A.ea);
+    A.obs = *A.ts.obs;
+    A.state = A.ts.state;
+    if (++steps_here_ == kill_steps_) ::raise(SIGKILL);
+  }
+
+  void finish_actor(Actor& A, ActorSlot& S) {
+    A.s.steps = A.ts.info.steps;
+    A.s.path_m = A.ts.info.path_m;
+    A.s.time_s = A.ts.info.time_s;
+    if (A.recording) save_record(rd_.recording("train", S.episode).string(), A.rec->record());
+    fill_train_row(S.row, A.s, *A.env);
+    L_.finished.push_back(S.row);
+    S = ActorSlot{};
+  }
+
+  // The training part of an episode's row.
+  void fill_train_row(EpisodeRow& row, const EpisodeStats& tr, const CheckedEnv& env) {
+    const double ref = env.reference_length_m();
+    const double cell = env.scene_info().world->map.resolution;
+    row.steps = tr.steps;
+    row.ret = tr.ret;
+    row.success = tr.success();
+    row.collision = is_collision(tr.outcome) ? to_string(tr.outcome) : "none";
+    row.outcome = to_string(tr.outcome);
+    row.illegal_actions = tr.illegal;
+    row.filtered_actions = tr.filtered;
+    row.path_length = tr.path_m / cell;
+    row.path_m = tr.path_m;
+    row.time_s = tr.time_s;
+    row.spl = spl(tr.success(), ref, tr.path_m);
+    L_.total_steps += tr.steps;
+    L_.env_steps_all += tr.steps;
+  }
+
+  // The greedy evaluation after episode ep, into its row; false when it was interrupted.
+  bool greedy_eval(EpisodeRow& row, int ep, bool record, EpisodeControl& ctl) {
+    ctl.interrupted = false;
+    const EpisodeStats ev =
+        run_episode(*eval_env_, *learner_, EpisodeMode::Eval, derive_seed(cfg_.seed, "eval"), record ? &*recorder_ : nullptr, ep, "eval", &ctl);
+    if (ctl.interrupted) return false;
+    if (record) save_record(rd_.recording("eval", ep).string(), recorder_->record());
+    const double eref = eval_env_->reference_length_m();
+    const double cell = eval_env_->scene_info().world->map.resolution;
+    L_.env_steps_all += ev.steps;
+    row.evaluated = true;
+    row.eval_success = ev.success();
+    row.eval_path_length = ev.path_m / cell;
+    row.eval_return = ev.ret;
+    row.eval_steps = ev.steps;
+    row.eval_collision = is_collision(ev.outcome) ? to_string(ev.outcome) : "none";
+    row.eval_outcome = to_string(ev.outcome);
+    row.eval_path_m = ev.path_m;
+    row.eval_time_s = ev.time_s;
+    row.eval_spl = spl(ev.success(), eref, ev.path_m);
+    row.eval_reference_m = eref;
+    return true;
+  }
+
+  // The test set after episode ep when it is due (and train.keep_best's choice); false when it
+  // was interrupted.
+  bool test_and_keep(int ep, EpisodeControl& ctl, std::string& eval_line) {
+    if (!test_env_ || ep % cfg_.train.test_every != 0) return true;
+    ctl.interrupted = false;
+    // train.actors > 1: the test's episodes shared among the actors' threads (the same summary).
+    const EvalSummary t =
+        test_envs_.empty() ? evaluate(*test_env_, *learner_, cfg_.train.test_episodes, validation_seed(cfg_.seed), cfg_, {}, 0, &ctl)
+                           : evaluate_parallel(test_envs_, *learner_, cfg_.train.test_episodes, validation_seed(cfg_.seed), *pool_);
+    if (t.interrupted) return false;
+    // Ties go to the later policy: it has trained longer on as good a record.
+    const double spl_now = std::isfinite(t.spl) ? t.spl : 0.0;
+    if (cfg_.train.keep_best &&
+        (t.success_rate > L_.best_success || (t.success_rate == L_.best_success && spl_now >= L_.best_spl))) {
+      std::ostringstream pol;
+      learner_->save(pol);
+      L_.best_policy = pol.str();
+      L_.best_episode = ep;
+      L_.best_success = t.success_rate;
+      L_.best_spl = spl_now;
+    }
+    L_.env_steps_all += t.steps;
+    L_.test_steps += t.steps;
+    eval_line = csv_row(EvalRow{ep, t});
+    return true;
+  }
+
+  // Every line of the episode at once, then the next episode; the last ends with train.keep_best's
+  // policy (its replay, optimiser state and schedules as they ended), so the final checkpoint is
+  // the policy the record chose.
+  void commit_row(EpisodeRow& row, const std::string& eval_line, Progress& progress) {
+    const int ep = row.episode;
+    RLNAV_CHECK(ep == L_.episode);
+    stats_.clear();
+    learner_->drain_stats(stats_);
+    std::ostringstream tl;
+    for (const auto& st : stats_)
+      tl << csv_row(TrainRow{ep, st});
+    row.wall_time_s = wall_now();
+    row.cpu_time_s = cpu_now();
+    append(csv_, rd_.episodes(), csv_row(row));
+    append(train_csv_, rd_.train(), tl.str());
+    if (!eval_line.empty()) append(eval_csv_, rd_.evals(), eval_line);
+    L_.recent_sum += (row.eval_success ? 1 : 0) - L_.recent[ep % kConvergeRun];
+    L_.recent[ep % kConvergeRun] = row.eval_success ? 1 : 0;
+    L_.rows.push_back(row);
+    L_.row = EpisodeRow{};
+    L_.phase = LoopState::Start;
+    ++L_.episode;
+    progress.update(ep, progress_status());
+    if (opt_.on_episode) opt_.on_episode(ep, cfg_.train.episodes, progress_status());
+    if (ep == cfg_.train.episodes && cfg_.train.keep_best && !L_.best_policy.empty()) {
+      std::istringstream pol(L_.best_policy);
+      learner_->load(pol);
+    }
+  }
+
+  bool checkpoint_due(int ep) const {
+    return ep == cfg_.train.episodes ||
+           (ep % cfg_.train.checkpoint_every == 0 && wall_now() - last_checkpoint_wall_ >= cfg_.train.checkpoint_interval_s);
+  }
+
   // Where a checkpoint of this loop state stands, for messages.
   std::string describe(const LoopState& L) const {
     if (L.demos_done < cfg_.prior.demonstrations) return "in the demonstrations";
     if (L.phase != LoopState::Start) return "in episode " + std::to_string(L.episode);
-    return L.episode == 1 ? "before the first episode" : "after episode " + std::to_string(L.episode - 1);
+    std::string flight;
+    for (const ActorSlot& a : L.slots)
+      if (a.episode != 0) flight += (flight.empty() ? "" : ", ") + std::to_string(a.episode) + " at step " + std::to_string(a.actions.size());
+    if (!flight.empty()) flight = " (in flight: episode " + flight + ")";
+    return (L.episode == 1 ? "before the first episode" : "after episode " + std::to_string(L.episode - 1)) + flight;
   }
 
   std::string provenance_file() const {
@@ -432,6 +620,26 @@ class Trainer {
     learner_ = make_learner(cfg_, env_->spec());
     learner_->set_stats_every(cfg_.train.stats_every);
     recorder_.emplace(make_recorder(cfg_));
+    if (cfg_.train.actors > 1) {
+      if (!learner_->can_run_actors()) throw InputError(cfg_.file + ": key 'train.actors': this agent has no parallel actors");
+      const int K = cfg_.train.actors;
+      learner_->set_actors(K);
+      actors_.resize(static_cast<std::size_t>(K));
+      for (int k = 0; k < K; ++k) {
+        Actor& A = actors_[static_cast<std::size_t>(k)];
+        if (k > 0) A.own = make_env(cfg_);
+        A.env = k == 0 ? env_.get() : A.own.get();
+        A.rec.emplace(make_recorder(cfg_));
+      }
+      // A thread per actor beside the learner's, no more than the machine has.
+      const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+      pool_ = std::make_unique<ThreadPool>(std::min(K + 1, hw));
+      if (L_.slots.empty()) L_.slots.resize(static_cast<std::size_t>(K));
+      if (test_env_) {
+        test_envs_.push_back(test_env_.get());
+        for (int k = 1; k < K; ++k) test_envs_.push_back(extra_test_envs_.emplace_back(make_env(cfg_)).get());
+      }
+    }
   }
 
   std::vector<bool> training_successes() const {
@@ -442,9 +650,18 @@ class Trainer {
 
   // The curriculum's level from the training episodes so far (so a resumed run has it too); the
   // test and greedy evaluations always draw from the whole distribution.
-  void set_curriculum_level() {
+  int curriculum_now() const {
+    if (!cfg_.generate || cfg_.generate->curriculum.levels <= 1) return 0;
+    return curriculum_level(cfg_.generate->curriculum, training_successes());
+  }
+  void set_curriculum_level(CheckedEnv& env, int level) {
     if (!cfg_.generate || cfg_.generate->curriculum.levels <= 1) return;
-    if (auto* r = dynamic_cast<RobotEnv*>(&env_->inner())) r->set_level(curriculum_level(cfg_.generate->curriculum, training_successes()));
+    if (auto* r = dynamic_cast<RobotEnv*>(&env.inner())) r->set_level(level);
+  }
+
+  bool records(int ep) const {
+    const RecordConfig& rc = cfg_.record;
+    return (rc.every > 0 && ep % rc.every == 0) || (rc.last && ep == cfg_.train.episodes);
   }
 
   void write_resolved_config() {
@@ -606,6 +823,11 @@ class Trainer {
   std::unique_ptr<CheckedEnv> env_, eval_env_, test_env_;
   std::unique_ptr<agent::Learner> learner_;
   std::optional<Recorder> recorder_;
+  std::vector<Actor> actors_;
+  std::unique_ptr<ThreadPool> pool_;
+  std::vector<std::unique_ptr<CheckedEnv>> extra_test_envs_;
+  std::vector<Env*> test_envs_;  // test_env_ and the extra ones
+  std::vector<agent::LearnerStats> stats_;
   std::ofstream csv_, train_csv_, eval_csv_;
   LoopState L_;
   Times T_;

@@ -231,6 +231,21 @@ TEST(RunConfig, LocalizationIsOdometryOrTheMap) {
   EXPECT_NE(error_of(paper("grid_improved_ddpg.yaml"), {"env.localization=map"}).find("only for the physics tier"), std::string::npos);
 }
 
+TEST(RunConfig, ActorsAreForDeepLearnersAndWrittenWhenSet) {
+  const auto two = load_run_config(paper("physics_improved_ddpg.yaml"), {"train.actors=2"});
+  EXPECT_EQ(two.train.actors, 2);
+  EXPECT_EQ(to_yaml(two)["train"]["actors"].as<int>(), 2);
+  EXPECT_EQ(parse_run_config(to_yaml(two), two.file).train.actors, 2);
+  const auto one = load_run_config(paper("physics_improved_ddpg.yaml"));
+  EXPECT_EQ(one.train.actors, 1);
+  EXPECT_FALSE(to_yaml(one)["train"]["actors"]);  // older runs' resolved configs stay as they were
+  EXPECT_NE(error_of(paper("grid_q_learning.yaml"), {"train.actors=2"}).find("key 'train.actors': parallel actors need a ddpg or td3"),
+            std::string::npos);
+  EXPECT_NE(error_of(paper("physics_improved_ddpg.yaml"), {"train.actors=0"}).find("train.actors"), std::string::npos);
+  EXPECT_NE(error_of(paper("physics_improved_ddpg.yaml"), {"train.actors=65"}).find("train.actors"), std::string::npos);
+  EXPECT_NO_THROW(load_run_config(paper("grid_improved_ddpg.yaml"), {"train.actors=2"}));
+}
+
 // A changed agent.type is named as the mistake (it was "unknown key 'agent.hidden'"), and an
 // unknown key gets the known key it is closest to.
 TEST(RunConfig, AChangedAgentTypeAndTyposAreNamedForWhatTheyAre) {

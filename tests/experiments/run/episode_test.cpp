@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "core/thread_pool.hpp"
 #include "experiments/run/make.hpp"
 #include "test_util.hpp"
 
@@ -61,6 +62,46 @@ TEST(Episode, EvaluationCountsEveryOutcomeAndIsSeeded) {
   evaluate(*env, *learner, 3, 9, cfg, (d / "rec").string(), 2);
   EXPECT_TRUE(std::filesystem::exists(d / "rec" / "test_000001.json"));
   EXPECT_FALSE(std::filesystem::exists(d / "rec" / "test_000002.json"));
+}
+
+// The test set's episodes shared among threads: the serial summary bit for bit, on one world
+// and on a generated world per episode (whose references change at each reset).
+TEST(Episode, ParallelEvaluationIsTheSerialOneBitForBit) {
+  const auto d = test::temp_dir();
+  test::write(d / "maze.txt", "S.#....\n..#.##.\n..#..#.\n.....#G\n");
+  test::write(d / "maze.yaml", "map: maze.txt\ncell_size: 0.25\nmax_steps: 60\n");
+  const RunConfig grid = load_run_config(test::write(
+      d / "c.yaml", "world: maze.yaml\nseed: 1\nagent: {type: ddpg, hidden: 8, batch: 4, warmup: 4, buffer: 256}\ntrain: {episodes: 5}\n"));
+  std::string rows;
+  for (int y = 0; y < 8; ++y) rows += (y == 0 || y == 7) ? std::string(12, '#') + "\n" : "#" + std::string(10, '.') + "#\n";
+  test::write(d / "room.txt", rows);
+  test::write(d / "room.yaml", "map: room.txt\ncell_size: 0.25\nstart: {cell: [2, 3], yaw: 0}\ngoal: {cell: [9, 4]}\n"
+                               "time_limit_s: 8\nrobot: " + test::source_dir() + "/robots/turtlebot3_burger/turtlebot3_burger.urdf\n");
+  const std::string agent = "agent: {type: ddpg, hidden: 16, warmup: 10, batch: 4}\ntrain: {episodes: 5}\n";
+  const RunConfig cfgs[] = {
+      grid, load_run_config(test::write(d / "g.yaml", "world: room.yaml\nseed: 4\nenv: {tier: physics, worlds: {generate: {kinds: [pillars, rooms], "
+                                                "seed: 3, size: [16, 12]}}}\n" + agent))};
+  for (const RunConfig& cfg : cfgs) {
+    auto serial = make_env(cfg), a = make_env(cfg), b = make_env(cfg);
+    auto learner = make_learner(cfg, serial->spec());
+    for (int e = 0; e < 10; ++e) run_episode(*serial, *learner, EpisodeMode::Train, 100 + static_cast<std::uint64_t>(e));
+    const EvalSummary s = evaluate(*serial, *learner, 7, 5, cfg);
+    ThreadPool pool(2);
+    const EvalSummary p = evaluate_parallel({a.get(), b.get()}, *learner, 7, 5, pool);
+    EXPECT_EQ(p.episodes, s.episodes);
+    EXPECT_EQ(p.successes, s.successes);
+    EXPECT_EQ(p.wall, s.wall);
+    EXPECT_EQ(p.obstacle, s.obstacle);
+    EXPECT_EQ(p.time_limit, s.time_limit);
+    EXPECT_EQ(p.steps, s.steps);
+    EXPECT_EQ(p.spl, s.spl);
+    EXPECT_EQ(std::isnan(p.mean_path_m), std::isnan(s.mean_path_m));
+    if (!std::isnan(s.mean_path_m)) {
+      EXPECT_EQ(p.mean_path_m, s.mean_path_m);
+    }
+    EXPECT_EQ(p.success_lo, s.success_lo);
+    EXPECT_GT(s.steps, 7);
+  }
 }
 
 TEST(Episode, PoolingAddsCountsAndWeighsMeans) {

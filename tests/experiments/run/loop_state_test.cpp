@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/error.hpp"
 #include "experiments/run/config.hpp"
 #include "test_util.hpp"
 
@@ -47,6 +48,41 @@ TEST(LoopState, RoundTripsEveryField) {
   t.bytes[1] = 77;
   t.row_wall = {1, 2};
   EXPECT_EQ(decode_times(encode_times(t)).bytes[1], 77u);
+}
+
+// train.actors > 1: the actors' episodes in flight and those waiting for an earlier one.
+TEST(LoopState, ParallelActorsRoundTripAndMustMatchTheConfig) {
+  RunConfig cfg = small_config();
+  cfg.train.actors = 2;
+  LoopState L;
+  L.episode = 3;
+  L.next_episode = 6;
+  L.rows.resize(2);
+  L.slots.resize(2);
+  L.slots[0].episode = 5;
+  L.slots[0].level = 2;
+  L.slots[0].row.episode = 5;
+  L.slots[0].actions = {EnvAction{-1, {0.5f, 0.25f}}};
+  L.slots[1].episode = 3;
+  L.slots[1].row.episode = 3;
+  L.finished.resize(1);
+  L.finished[0].episode = 4;
+  const std::string bytes = encode_loop(L);
+  EXPECT_NE(bytes, encode_loop(LoopState{}));
+  const LoopState b = decode_loop(bytes, cfg);
+  EXPECT_EQ(encode_loop(b), bytes);
+  EXPECT_EQ(b.slots[0].level, 2);
+  EXPECT_EQ(b.slots[0].actions[0].value, (std::vector<float>{0.5f, 0.25f}));
+  EXPECT_EQ(b.finished[0].episode, 4);
+  EXPECT_EQ(b.next_episode, 6);
+  // Another number of actors: named as the config's key.
+  RunConfig one = cfg;
+  one.train.actors = 1;
+  EXPECT_THROW(decode_loop(bytes, one), InputError);
+  EXPECT_THROW(decode_loop(encode_loop(LoopState{}), cfg), InputError);
+  // An episode in flight outside [episode, next_episode) is refused.
+  L.slots[0].episode = L.slots[0].row.episode = 7;
+  EXPECT_THROW(decode_loop(encode_loop(L), cfg), std::runtime_error);
 }
 
 TEST(LoopState, OtherFormatsAndInconsistentStatesAreRefused) {

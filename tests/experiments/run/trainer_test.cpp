@@ -19,6 +19,8 @@
 #include "core/error.hpp"
 #include "core/fs.hpp"
 #include "experiments/run/checkpoint.hpp"
+#include "experiments/run/loop_state.hpp"
+#include "experiments/run/results.hpp"
 #include "test_util.hpp"
 
 namespace rlnav::exp {
@@ -183,7 +185,7 @@ namespace rlnav::exp {
 
 // A small physics-tier run: an open 12 x 8 room, 15 s episodes, a few updates.
 class PhysicsRunTest : public ::testing::Test {
- protected:
+ public:
   fs::path d;
   void SetUp() override {
     d = test::temp_dir();
@@ -537,6 +539,84 @@ TEST_F(PhysicsRunTest, ResumeAfterKillsIsBitExactOnGeneratedWorlds) {
   EXPECT_FALSE(on_file.cfg.generate);
   EXPECT_EQ(on_file.env->scene_info().world->file, (d / "room.yaml").string());
   EXPECT_TRUE(load_checkpoint((d / "run" / "checkpoint.bin").string()).cfg.generate);
+}
+
+// train.actors: 2: two envs on two threads feed one learner on a fixed schedule. The same run
+// every time, in this process or another, and bit-exact after kills anywhere (the demonstration,
+// both actors' episodes in flight, a checkpoint's write).
+// A corridor 0.75 m wide without the filter: exploring episodes end on a wall after different
+// numbers of steps, so one actor's episode is in flight when the other's ends.
+static std::string two_actors(PhysicsRunTest& t, const fs::path& d, int episodes, const std::string& train, const std::string& extra = "") {
+  std::string rows = std::string(12, '#') + "\n";
+  for (int y = 1; y < 4; ++y) rows += "#" + std::string(10, '.') + "#\n";
+  test::write(d / "narrow.txt", rows + std::string(12, '#') + "\n");
+  std::string w = read_text_file(d / "room.yaml");
+  w.replace(w.find("room.txt"), 8, "narrow.txt");
+  w.replace(w.find("[2, 3]"), 6, "[2, 2]");
+  w.replace(w.find("[9, 4]"), 6, "[9, 2]");
+  test::write(d / "narrow.yaml", w);
+  std::string c = read_text_file(t.config(episodes, extra));
+  c.replace(c.find("room.yaml"), 9, "narrow.yaml");
+  c.replace(c.find("filter_illegal: true"), 20, "filter_illegal: false");
+  c.replace(c.find("stats_every: 50}"), 16, "stats_every: 50, " + train + "actors: 2}");
+  return c;
+}
+
+TEST_F(PhysicsRunTest, TwoActorsAreTheSameRunToRunAndResumeBitExact) {
+  std::string c = two_actors(*this, d, 8, "checkpoint_every: 1, checkpoint_interval_s: 0, ", "record: {every: 2}\n");
+  const std::string f = test::write(d / "a.yaml", c);
+  kill_and_resume(f, d / "ref", d / "run", {{kSteps, 0.05}, {kSteps, 0.3}, {kInCheckpoint, 3}, {kSteps, 0.2}});
+  run_training(load_run_config(f), quiet_to(d / "again"));
+  expect_same_run(d / "ref", d / "again");
+  EXPECT_NE(read_text_file(d / "ref" / "config.resolved.yaml").find("actors: 2"), std::string::npos);
+  // The rows are the episodes in order, and every step is counted once.
+  const auto j = nlohmann::json::parse(read_text_file(d / "ref" / "summary.json"));
+  const std::string csv = test::untimed(d / "ref" / "episodes.csv");
+  std::istringstream rows(csv);
+  std::string line;
+  std::getline(rows, line);
+  long long steps = 0;
+  for (int ep = 1; std::getline(rows, line); ++ep) {
+    EXPECT_EQ(line.substr(0, line.find(',')), std::to_string(ep));
+    const std::size_t a = line.find(',') + 1;
+    steps += std::stoll(line.substr(a, line.find(',', a) - a));
+  }
+  ASSERT_EQ(csv_header().substr(0, csv_header().find(',', csv_header().find(',') + 1)), "episode,steps");
+  EXPECT_EQ(j["total_steps"].get<long long>(), steps);
+  // The serial loop is another schedule, so another run (here: other episodes).
+  c.replace(c.find(", actors: 2"), 11, "");
+  run_training(load_run_config(test::write(d / "s.yaml", c)), quiet_to(d / "serial"));
+  EXPECT_NE(test::untimed(d / "serial" / "episodes.csv"), csv);
+}
+
+// A stop (SIGINT) between ticks checkpoints both actors' episodes in flight; the resumed run is
+// the uninterrupted one.
+TEST_F(PhysicsRunTest, TwoActorsStopWithBothEpisodesInFlightAndResume) {
+  const std::string c = two_actors(*this, d, 6, "checkpoint_every: 100, ");
+  const RunConfig cfg = load_run_config(test::write(d / "a.yaml", c));
+  run_training(cfg, quiet_to(d / "ref"));
+  volatile std::sig_atomic_t stop = 0;
+  RunOptions o = quiet_to(d / "run");
+  o.stop = &stop;
+  o.on_episode = [&](int ep, int, const ProgressStatus&) {
+    if (ep == 2) stop = SIGINT;
+  };
+  const RunResult r = run_training(cfg, o);
+  EXPECT_EQ(r.interrupted, SIGINT);
+  EXPECT_EQ(r.episodes_done, 2);
+  EXPECT_NE(r.stopped_at.find("in flight"), std::string::npos) << r.stopped_at;
+  const Checkpoint ck = read_checkpoint((d / "run" / "checkpoint.bin").string());
+  const LoopState L = decode_loop(ck.sections.loop, cfg);
+  ASSERT_EQ(L.slots.size(), 2u);
+  EXPECT_GT(L.slots[0].episode, 2);
+  EXPECT_GT(L.slots[1].episode, 2);
+  EXPECT_GT(L.slots[0].actions.size() + L.slots[1].actions.size(), 0u);
+  resume_training((d / "run").string(), {}, quiet_to(d / "run"));
+  expect_same_run(d / "ref", d / "run");
+  // Another number of actors cannot take these episodes over.
+  RunConfig three = cfg;
+  three.train.actors = 3;
+  EXPECT_THROW(decode_loop(ck.sections.loop, three), InputError);
 }
 
 TEST_F(RunTest, ResumingAFinishedRunDoesNothing) {
