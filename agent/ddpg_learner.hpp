@@ -32,7 +32,7 @@ class DdpgLearner final : public Learner {
              bool truncated) override;
   void learn() override;
   std::unique_ptr<Learner> greedy_copy() const override;
-  int owed_updates() const { return owed_; }
+  int owed_updates() const override { return owed_; }
 
   void update();                     // sample a batch, then update_on it
   void update_on(const Batch& b);    // one critic step (two for TD3), maybe an actor step, soft updates

@@ -80,6 +80,7 @@ class Learner {
   // observe() is store() then learn().
   virtual void store(const Observation&, const Action&, double, const Observation&, bool, bool) { RLNAV_CHECK(can_run_actors()); }
   virtual void learn() { RLNAV_CHECK(can_run_actors()); }
+  virtual int owed_updates() const { return 0; }
   // A frozen copy of the greedy policy as it stands, for evaluations on other threads: its
   // act(o, false) is this learner's, bit for bit; it neither explores nor learns. nullptr when
   // the learner has none.

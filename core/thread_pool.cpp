@@ -24,7 +24,7 @@ inline void relax() {
 ThreadPool::ThreadPool(int threads) : threads_(threads) {
   RLNAV_CHECK(threads >= 1);
   try {
-    for (int t = 1; t < threads; ++t) workers_.emplace_back([this] { loop(); });
+    for (int t = 1; t < threads; ++t) workers_.emplace_back([this, t] { loop(t); });
   } catch (const std::system_error& e) {
     stop_all();
     throw InputError("threads " + std::to_string(threads) + ": only " + std::to_string(workers_.size() + 1) +
@@ -50,9 +50,8 @@ void ThreadPool::run(int n, const std::function<void(int)>& fn) {
   if (workers_.empty() || n == 1) {  // nothing to share: no wake-ups
     fn_ = &fn;
     n_ = n;
-    next_.store(0, std::memory_order_relaxed);
     error_ = nullptr;
-    work();
+    for (int i = 0; i < n; ++i) call(i);
     fn_ = nullptr;
     if (error_) std::rethrow_exception(error_);
     return;
@@ -61,13 +60,12 @@ void ThreadPool::run(int n, const std::function<void(int)>& fn) {
     std::lock_guard<std::mutex> l(m_);
     fn_ = &fn;
     n_ = n;
-    next_.store(0, std::memory_order_relaxed);
     pending_.store(static_cast<int>(workers_.size()), std::memory_order_relaxed);
     error_ = nullptr;
     gen_.fetch_add(1, std::memory_order_release);
   }
   cv_.notify_all();
-  work();
+  work(0);
   for (int i = 0; i < kSpins && pending_.load(std::memory_order_acquire) != 0; ++i) relax();
   std::unique_lock<std::mutex> l(m_);
   done_cv_.wait(l, [this] { return pending_.load(std::memory_order_acquire) == 0; });
@@ -75,18 +73,20 @@ void ThreadPool::run(int n, const std::function<void(int)>& fn) {
   if (error_) std::rethrow_exception(error_);
 }
 
-void ThreadPool::work() {
-  for (int i = next_.fetch_add(1, std::memory_order_relaxed); i < n_; i = next_.fetch_add(1, std::memory_order_relaxed)) {
-    try {
-      (*fn_)(i);
-    } catch (...) {
-      std::lock_guard<std::mutex> l(m_);
-      if (!error_) error_ = std::current_exception();
-    }
+void ThreadPool::call(int i) {
+  try {
+    (*fn_)(i);
+  } catch (...) {
+    std::lock_guard<std::mutex> l(m_);
+    if (!error_) error_ = std::current_exception();
   }
 }
 
-void ThreadPool::loop() {
+void ThreadPool::work(int t) {
+  for (int i = t; i < n_; i += threads_) call(i);
+}
+
+void ThreadPool::loop(int t) {
   std::uint64_t seen = 0;
   for (;;) {
     for (int i = 0; i < kSpins && gen_.load(std::memory_order_acquire) == seen; ++i) relax();
@@ -96,7 +96,7 @@ void ThreadPool::loop() {
       seen = gen_.load(std::memory_order_relaxed);
       if (stop_) return;
     }
-    work();
+    work(t);
     if (pending_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
       std::lock_guard<std::mutex> l(m_);  // the caller cannot miss this between its check and its wait
       done_cv_.notify_one();

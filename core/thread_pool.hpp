@@ -1,7 +1,9 @@
 #pragma once
-// A fixed pool of threads that runs fn(i) for i in [0, n), the caller working too. Tasks are
-// taken in order from a shared counter, so a slow task does not hold back the others; callers
-// keep results deterministic by making the tasks of one run() independent of each other.
+// A fixed pool of threads that runs fn(i) for i in [0, n), the caller working too. Task i always
+// runs on thread i % threads() (the caller is thread 0), so an env stepped as the same task
+// stays on one core with its caches: a shared counter that let tasks move between threads cost
+// VectorEnv a tenth of its speed. Callers keep results deterministic by making the tasks of one
+// run() independent of each other.
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
@@ -26,8 +28,9 @@ class ThreadPool {
   void run(int n, const std::function<void(int)>& fn);
 
  private:
-  void work();
-  void loop();
+  void call(int i);
+  void work(int t);
+  void loop(int t);
   void stop_all();
   std::vector<std::thread> workers_;
   int threads_ = 1;
@@ -40,7 +43,6 @@ class ThreadPool {
   bool stop_ = false;
   const std::function<void(int)>* fn_ = nullptr;
   int n_ = 0;
-  std::atomic<int> next_{0};
   std::exception_ptr error_;
 };
 

@@ -399,13 +399,19 @@ class Trainer {
         A.a = learner_->act_as(k, observation_view(A.obs, A.state));
         to_env_action(A.a, A.ea);
       }
-      pool_->run(static_cast<int>(active.size()) + 1, [&](int i) {
-        if (i == 0) {
-          learner_->learn();
-        } else {
-          Actor& A = actors_[static_cast<std::size_t>(active[static_cast<std::size_t>(i - 1)])];
-          A.ts = A.env->step(A.ea);
-        }
+      // Lanes, each on a thread of its own (ThreadPool keeps task t on thread t, so an env stays
+      // on its core's caches): with updates owed, the last thread learns and the others step the
+      // envs (actor k on lane k mod their number); otherwise every thread steps envs.
+      const int T = pool_->threads();
+      const bool learn = learner_->owed_updates() > 0;
+      const int env_lanes = learn && T > 1 ? T - 1 : T;
+      pool_->run(T, [&](int lane) {
+        for (int k : active)
+          if (k % env_lanes == lane) {
+            Actor& A = actors_[static_cast<std::size_t>(k)];
+            A.ts = A.env->step(A.ea);
+          }
+        if (learn && lane == T - 1) learner_->learn();
       });
       for (int k : active) {
         Actor& A = actors_[static_cast<std::size_t>(k)];

@@ -35,6 +35,21 @@ TEST(ThreadPool, TasksRunOnSeveralThreadsAtOnce) {
   EXPECT_EQ(arrived.load(), 2);
 }
 
+// Task i runs on thread i mod threads(), the caller's being 0: an env stepped as task i stays on
+// one thread from run to run.
+TEST(ThreadPool, ATaskAlwaysRunsOnTheSameThread) {
+  ThreadPool pool(3);
+  std::vector<std::thread::id> first(7), now(7);
+  pool.run(7, [&](int i) { first[static_cast<std::size_t>(i)] = std::this_thread::get_id(); });
+  for (int rep = 0; rep < 20; ++rep) {
+    pool.run(7, [&](int i) { now[static_cast<std::size_t>(i)] = std::this_thread::get_id(); });
+    EXPECT_EQ(now, first);
+  }
+  EXPECT_EQ(first[0], std::this_thread::get_id());
+  for (int i = 0; i < 7; ++i)
+    for (int j = 0; j < 7; ++j) EXPECT_EQ(first[static_cast<std::size_t>(i)] == first[static_cast<std::size_t>(j)], i % 3 == j % 3) << i << " " << j;
+}
+
 TEST(ThreadPool, RethrowsATasksExceptionAfterTheRest) {
   ThreadPool pool(2);
   std::atomic<int> ran{0};
