@@ -361,9 +361,11 @@ class Trainer {
         const int ep = row.episode;
         learner_->end_episode({row.success, row.ret, row.steps});
         learner_->check_finite();
-        if (ep % cfg_.train.eval_every == 0) RLNAV_CHECK(greedy_eval(row, ep, records(ep) && cfg_.record.eval, ctl));
+        // Without a stop in ctl, neither can be interrupted.
+        const bool evaluated = ep % cfg_.train.eval_every != 0 || greedy_eval(row, ep, records(ep) && cfg_.record.eval, ctl);
         std::string eval_line;
-        RLNAV_CHECK(test_and_keep(ep, ctl, eval_line));
+        const bool tested = test_and_keep(ep, ctl, eval_line);
+        RLNAV_CHECK(evaluated && tested);
         commit_row(row, eval_line, progress);
         due |= checkpoint_due(ep);
       }
