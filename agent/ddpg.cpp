@@ -47,11 +47,19 @@ void DdpgLearner::begin_episode() {
 
 Action DdpgLearner::act(const Observation& o, bool explore) { return act_with(o, explore, ou_); }
 
-Action DdpgLearner::act_with(const Observation& o, bool explore, OuNoise& ou) {
-  RLNAV_CHECK(o.dim == obs_);
+namespace {
+// The actor's output for o: the greedy action of DdpgLearner::act and of its greedy_copy.
+Action greedy_action(const Mlp& actor, const Observation& o) {
+  RLNAV_CHECK(o.dim == actor.in());
   Action a;
-  a.value.resize(act_);
-  actor_.forward_one(o.vec(), a.value);
+  a.value.resize(actor.out());
+  actor.forward_one(o.vec(), a.value);
+  return a;
+}
+}  // namespace
+
+Action DdpgLearner::act_with(const Observation& o, bool explore, OuNoise& ou) {
+  Action a = greedy_action(actor_, o);
   if (!explore) return a;
   const bool random = replay_->size() < c_.warmup || (eps_.value() > 0 && rng_.bernoulli(eps_.value()));
   if (random) {
@@ -85,11 +93,8 @@ class GreedyActor final : public Learner {
  public:
   explicit GreedyActor(const Mlp& actor) : actor_(actor) {}
   Action act(const Observation& o, bool explore) override {
-    RLNAV_CHECK(!explore && o.dim == actor_.in());
-    Action a;
-    a.value.resize(actor_.out());
-    actor_.forward_one(o.vec(), a.value);
-    return a;
+    RLNAV_CHECK(!explore);
+    return greedy_action(actor_, o);
   }
   void observe(const Observation&, const Action&, double, const Observation&, bool, bool) override { RLNAV_CHECK(false); }
   void save(std::ostream&) const override { RLNAV_CHECK(false); }

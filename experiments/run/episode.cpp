@@ -85,6 +85,25 @@ agent::Action to_agent(const EnvAction& a) {
 
 }  // namespace
 
+void add_step(EpisodeStats& s, const TimeStep& ts) {
+  s.illegal += ts.info.illegal;
+  s.filtered += ts.info.filtered;
+  s.ret += ts.reward;
+}
+
+void close_episode(EpisodeStats& s, const TimeStep& last) {
+  s.steps = last.info.steps;
+  s.path_m = last.info.path_m;
+  s.time_s = last.info.time_s;
+}
+
+void check_replayed_step(const TimeStep& ts, std::size_t logged, const std::string& episode) {
+  // The checkpoint was taken between steps, so no replayed step may end the episode.
+  if (ts.terminated || ts.truncated)
+    throw std::runtime_error("resume: " + episode + " ended at step " + std::to_string(ts.info.steps) + " before the checkpoint's " +
+                             std::to_string(logged) + " steps (the env is not deterministic, or the world files changed)");
+}
+
 EpisodeStats run_episode(Env& env, agent::Learner& learner, EpisodeMode mode, std::uint64_t seed, Recorder* recorder,
                          int episode, const char* kind, EpisodeControl* ctl) {
   EpisodeStats s;
@@ -96,9 +115,7 @@ EpisodeStats run_episode(Env& env, agent::Learner& learner, EpisodeMode mode, st
   const bool resumed = ctl && ctl->replay && !ctl->replay->empty();
   if (learn && !resumed) learner.begin_episode();
   auto account = [&](const EnvAction& a) {
-    s.illegal += ts.info.illegal;
-    s.filtered += ts.info.filtered;
-    s.ret += ts.reward;
+    add_step(s, ts);
     if (recorder) recorder->step(env, ts, &a);
     if (ctl && ctl->log) ctl->log->push_back(a);
     obs = *ts.obs;
@@ -109,11 +126,7 @@ EpisodeStats run_episode(Env& env, agent::Learner& learner, EpisodeMode mode, st
   if (resumed)
     for (const EnvAction& a : *ctl->replay) {
       ts = env.step(a);
-      // The checkpoint was taken between steps, so no replayed step may end the episode.
-      if (ts.terminated || ts.truncated)
-        throw std::runtime_error("resume: the replayed episode ended at step " + std::to_string(ts.info.steps) +
-                                 " before the checkpoint's " + std::to_string(ctl->replay->size()) +
-                                 " steps (the env is not deterministic, or the world files changed)");
+      check_replayed_step(ts, ctl->replay->size(), "the replayed episode");
       account(a);
     }
   EnvAction ea;
@@ -139,9 +152,7 @@ EpisodeStats run_episode(Env& env, agent::Learner& learner, EpisodeMode mode, st
     if (done) s.outcome = ts.info.outcome;
     account(ea);
   }
-  s.steps = ts.info.steps;
-  s.path_m = ts.info.path_m;
-  s.time_s = ts.info.time_s;
+  close_episode(s, ts);
   if (mode == EpisodeMode::Train && !(ctl && ctl->interrupted)) learner.end_episode({s.success(), s.ret, s.steps});
   return s;
 }

@@ -51,6 +51,13 @@ EpisodeStats run_episode(Env& env, agent::Learner& learner, EpisodeMode mode, st
                          Recorder* recorder = nullptr, int episode = 0, const char* kind = "train",
                          EpisodeControl* ctl = nullptr);
 
+// What run_episode and the trainer's parallel actors both keep of an episode: each step's
+// illegal and filtered actions and reward, the totals of its last step, and the check that a
+// step replayed on resume (a checkpoint is taken between steps) does not end `episode`.
+void add_step(EpisodeStats& s, const TimeStep& ts);
+void close_episode(EpisodeStats& s, const TimeStep& last);
+void check_replayed_step(const TimeStep& ts, std::size_t logged, const std::string& episode);
+
 // The learner's view of an observation (valid while `features` is), and its action for the env.
 agent::Observation observation_view(const std::vector<float>& features, int state);
 void to_env_action(const agent::Action& a, EnvAction& out);

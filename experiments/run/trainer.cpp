@@ -456,18 +456,13 @@ class Trainer {
     for (const EnvAction& a : S.actions) {
       A.ea = a;
       A.ts = A.env->step(a);
-      if (A.ts.terminated || A.ts.truncated)
-        throw std::runtime_error("resume: episode " + std::to_string(ep) + " replayed ended at step " + std::to_string(A.ts.info.steps) +
-                                 " before the checkpoint's " + std::to_string(S.actions.size()) +
-                                 " steps (the env is not deterministic, or the world files changed)");
+      check_replayed_step(A.ts, S.actions.size(), "the replayed episode " + std::to_string(ep));
       account(A, S, false);
     }
   }
 
   void account(Actor& A, ActorSlot& S, bool log) {
-    A.s.illegal += A.ts.info.illegal;
-    A.s.filtered += A.ts.info.filtered;
-    A.s.ret += A.ts.reward;
+    add_step(A.s, A.ts);
     if (A.recording) A.rec->step(*A.env, A.ts, &A.ea);
     if (log) S.actions.push_back(A.ea);
     A.obs = *A.ts.obs;
@@ -476,9 +471,7 @@ class Trainer {
   }
 
   void finish_actor(Actor& A, ActorSlot& S) {
-    A.s.steps = A.ts.info.steps;
-    A.s.path_m = A.ts.info.path_m;
-    A.s.time_s = A.ts.info.time_s;
+    close_episode(A.s, A.ts);
     if (A.recording) save_record(rd_.recording("train", S.episode).string(), A.rec->record());
     fill_train_row(S.row, A.s, *A.env);
     L_.finished.push_back(S.row);
