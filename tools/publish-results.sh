@@ -6,24 +6,25 @@
 # Needs a Release build in build/ (sh tools/run-main.sh, or cmake and cmake --build).
 set -eu
 cd "$(dirname "$0")/.."
+# publish KIND FILE...: rlnav reproduce KIND with its defaults, then FILEs copied to docs/results/KIND/.
+publish() {
+  kind=$1
+  shift
+  ./build/bin/rlnav reproduce "$kind" --out "reproduce/$kind"
+  mkdir -p "docs/results/$kind"
+  for f in "$@"; do
+    cp "reproduce/$kind/$f" "docs/results/$kind/$f"
+  done
+  echo "publish: docs/results/$kind/ from reproduce/$kind"
+}
 case "${1:-}" in
 paper)
-  ./build/bin/rlnav reproduce paper --out reproduce/paper
-  mkdir -p docs/results/paper
-  for f in report.md comparison.csv curves.png improved_ddpg_best.png summary.md; do
-    cp "reproduce/paper/$f" "docs/results/paper/$f"
-  done
-  echo "publish: docs/results/paper/ from reproduce/paper"
+  publish paper report.md comparison.csv curves.png improved_ddpg_best.png summary.md
   ;;
 physics)
   # The videos stay in reproduce/physics/ (megabytes); their last frames are published.
-  ./build/bin/rlnav reproduce physics --out reproduce/physics
-  mkdir -p docs/results/physics
-  for f in report.md comparison.csv comparison_curves.csv learning_curves.png improved_ddpg_best_top.png \
-    improved_ddpg_best_chase.png; do
-    cp "reproduce/physics/$f" "docs/results/physics/$f"
-  done
-  echo "publish: docs/results/physics/ from reproduce/physics"
+  publish physics report.md comparison.csv comparison_curves.csv learning_curves.png improved_ddpg_best_top.png \
+    improved_ddpg_best_chase.png
   ;;
 bench)
   ./build/bin/rlnav_bench --benchmark_repetitions=3 --benchmark_report_aggregates_only=true \
