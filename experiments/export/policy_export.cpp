@@ -216,7 +216,12 @@ nlohmann::json observation_spec(const LoadedRun& r) {
                                      : "min over the beams whose angle (angle_min + i * angle_increment, wrapped to [0, 2 pi)) "
                                        "falls in ") +
                      "sector_rad of min(range / range_max, 1); a beam without a return (inf, NaN or <= 0) counts as "
-                     "range_max; a sector without beams is 1";
+                     "range_max; " +
+                     (sv.blind_from_map
+                          ? std::string("a sector without beams (outside the field of view) is the min over rays cast on the "
+                                        "known map from the lidar's origin on the pose estimate, one per degree at the middle of "
+                                        "each, of min(range / range_max, 1) (env.blind_sectors: map)")
+                          : std::string("a sector without beams is 1"));
       e["range_max_m"] = lidar.range_max;
     } else if (n.rfind("lidar_d", 0) == 0) {
       e["source"] = "/scan";

@@ -13,6 +13,9 @@ env:
   # gyro bias, which no policy can undo (docs/environments.md#localization-on-the-map). The lidar's
   # mounting yaw is calibrated from the fixes on the way.
   localization: map
+  # The 270-degree lidar leaves the back blind: those sectors are filled by rays on the known map
+  # from the pose estimate, so the walls behind read the same with either lidar (docs/environments.md).
+  blind_sectors: map
   # Ranges around a real TurtleBot3 over Wi-Fi: ROS 2 commands 0-260 ms late, a 50 Hz loop that
   # slips a physics step now and then, servos and wheels within a few percent of the URDF, payloads
   # to +50 %, a lidar mounted within 5 degrees, a gyro bias left after the OpenCR firmware's

@@ -297,7 +297,7 @@ static RunConfig parse_config(YAML::Node node, const std::string& file, const Ya
     auto only = [&](const char* k, bool physics_key) {
       if (e.has(k) && physics_key != phys) e.fail(k, std::string("only for the ") + (physics_key ? "physics" : "grid") + " tier");
     };
-    for (const char* k : {"worlds", "starts", "reverse", "route_hint", "route_ahead_m", "lidar_sectors", "lidar_motion", "localization", "randomize"})
+    for (const char* k : {"worlds", "starts", "reverse", "route_hint", "route_ahead_m", "lidar_sectors", "blind_sectors", "lidar_motion", "localization", "randomize"})
       only(k, true);
     only("tabular_state", false);
     const std::string ts = e.get_string("tabular_state", "cell_phase");
@@ -364,6 +364,9 @@ static RunConfig parse_config(YAML::Node node, const std::string& file, const Ya
     r.route_ahead_m = positive(e, "route_ahead_m", r.route_ahead_m);
     if (r.route_ahead_m > 100) e.fail("route_ahead_m", "must be at most 100 metres");
     r.state.lidar_sectors = count(e, "lidar_sectors", r.state.lidar_sectors, 1, 360);
+    const std::string blind = e.get_string("blind_sectors", r.state.blind_from_map ? "map" : "far");
+    if (blind != "far" && blind != "map") e.fail("blind_sectors", "expected far or map, got '" + blind + "'");
+    r.state.blind_from_map = blind == "map";
     e.finish();
   }
   const bool phys = c.tier == Tier::Physics;
@@ -627,6 +630,7 @@ YAML::Node to_yaml(const RunConfig& c, bool as_written) {
     e["route_hint"] = r.route_hint;
     e["route_ahead_m"] = real(r.route_ahead_m);
     e["lidar_sectors"] = r.state.lidar_sectors;
+    if (r.state.blind_from_map) e["blind_sectors"] = "map";  // absent: far (as older runs' resolved configs)
     e["lidar_motion"] = r.lidar_motion;
     if (r.localization.map) e["localization"] = "map";  // absent: odometry (the resolved configs of older runs stay as they were)
     if (r.randomize.any()) e["randomize"] = randomization_yaml(r.randomize);

@@ -96,6 +96,12 @@ void Perception::build(double prev_v, double prev_omega) {
   in.prev_omega = prev_omega;
   in.v_max = sim_.options().limits.v_max;
   in.omega_max = sim_.options().limits.omega_max;
+  if (sc_.blind_from_map) {
+    in.map_rays = &sensors_.raycaster();
+    const Eigen::Vector3d o = sim_.robot().X_RL.at(sensors_.config().lidar.frame).translation();
+    in.lidar_x = o.x();
+    in.lidar_y = o.y();
+  }
   build_state(sc_, in, state_);
   RLNAV_CHECK(state_.size() == names_.size());
 }

@@ -39,11 +39,29 @@ void build_state(const StateVectorConfig& c, const StateInputs& in, std::vector<
   if (c.lidar) {
     RLNAV_CHECK(in.scan && c.lidar_sectors > 0);
     std::vector<double> sec(static_cast<std::size_t>(c.lidar_sectors), 1.0);
+    std::vector<bool> seen(sec.size(), false);
     for (std::size_t i = 0; i < in.scan->ranges.size(); ++i) {
       double a = std::fmod(beam_angle(i), two_pi);
       if (a < 0) a += two_pi;
       const auto k = std::min<std::size_t>(sec.size() - 1, static_cast<std::size_t>(a / two_pi * c.lidar_sectors));
       sec[k] = std::min(sec[k], clamp01(beam_range(i) / in.scan->range_max));
+      seen[k] = true;
+    }
+    if (c.blind_from_map) {
+      RLNAV_CHECK(in.map_rays);
+      const double cy = std::cos(in.pose.yaw), sy = std::sin(in.pose.yaw);
+      const double ox = in.pose.x + cy * in.lidar_x - sy * in.lidar_y, oy = in.pose.y + sy * in.lidar_x + cy * in.lidar_y;
+      const double width = two_pi / c.lidar_sectors;
+      // One ray per degree, at the middle of each step, as the LDS-01's beams would sample it.
+      const int rays = std::max(1, static_cast<int>(std::ceil(width / (std::numbers::pi / 180) - 1e-9)));
+      for (std::size_t k = 0; k < sec.size(); ++k) {
+        if (seen[k]) continue;
+        for (int j = 0; j < rays; ++j) {
+          const double a = in.pose.yaw + (static_cast<double>(k) + (j + 0.5) / rays) * width;
+          const double r = in.map_rays->cast(ox, oy, a, in.scan->range_max, {});
+          if (std::isfinite(r)) sec[k] = std::min(sec[k], clamp01(r / in.scan->range_max));
+        }
+      }
     }
     out.insert(out.end(), sec.begin(), sec.end());
   }

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "sim/physics/obstacle_path.hpp"
+#include "sim/sensors/raycast.hpp"
 #include "sim/sensors/sensors.hpp"
 
 namespace rlnav {
@@ -17,6 +18,10 @@ struct StateVectorConfig {
   bool velocity = true;    // v / v_max, omega / omega_max (estimated)
   bool prev_action = true; // the last command, normalised the same way
   double goal_scale = 10.0;  // metres that map to 1
+  // Sectors outside the lidar's field of view (a 270-degree lidar leaves the back blind): false,
+  // they read 1 (far); true, rays cast on the known map from the pose estimate fill them, so the
+  // walls behind read as they would with a 360-degree lidar (the moving obstacles do not).
+  bool blind_from_map = false;
 };
 
 struct StateInputs {
@@ -28,6 +33,9 @@ struct StateInputs {
   double v = 0, omega = 0;       // estimated
   double prev_v = 0, prev_omega = 0;
   double v_max = 0.22, omega_max = 2.84;
+  // With StateVectorConfig::blind_from_map: the map's rays and the lidar's origin in the base frame.
+  const Raycaster2D* map_rays = nullptr;
+  double lidar_x = 0, lidar_y = 0;
 };
 
 // Element names, in order; they are CSV headers (lidar_s00 .. , us_<frame>, goal_dist, ...).

@@ -231,6 +231,24 @@ TEST(RunConfig, LocalizationIsOdometryOrTheMap) {
   EXPECT_NE(error_of(paper("grid_improved_ddpg.yaml"), {"env.localization=map"}).find("only for the physics tier"), std::string::npos);
 }
 
+TEST(RunConfig, BlindSectorsAreFarOrFromTheMap) {
+  const std::string f = test::source_dir() + "/experiments/robustness/physics_improved_ddpg_randomized.yaml";
+  const auto c = load_run_config(f);
+  EXPECT_TRUE(c.robot.state.blind_from_map);
+  const RunConfig back = parse_run_config(to_yaml(c), f);
+  EXPECT_TRUE(back.robot.state.blind_from_map);
+  EXPECT_EQ(canonical_yaml(back), canonical_yaml(c));
+  // Far by default, and then no key is written (older runs' resolved configs stay as they were).
+  const auto plain = load_run_config(paper("physics_improved_ddpg.yaml"));
+  EXPECT_FALSE(plain.robot.state.blind_from_map);
+  EXPECT_FALSE(to_yaml(plain)["env"]["blind_sectors"]);
+  EXPECT_FALSE(load_run_config(f, {"env.blind_sectors=far"}).robot.state.blind_from_map);
+  EXPECT_NE(error_of(paper("physics_improved_ddpg.yaml"), {"env.blind_sectors=zero"})
+                .find("key 'env.blind_sectors': expected far or map, got 'zero'"),
+            std::string::npos);
+  EXPECT_NE(error_of(paper("grid_improved_ddpg.yaml"), {"env.blind_sectors=map"}).find("only for the physics tier"), std::string::npos);
+}
+
 TEST(RunConfig, ActorsAreForDeepLearnersAndWrittenWhenSet) {
   const auto two = load_run_config(paper("physics_improved_ddpg.yaml"), {"train.actors=2"});
   EXPECT_EQ(two.train.actors, 2);

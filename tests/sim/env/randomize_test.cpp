@@ -226,6 +226,23 @@ TEST(Randomize, AnotherLidarModelAndAMountYawOffset) {
   while (back < names.size() && names[back] != "lidar_s12") ++back;  // of 24: 180-195 degrees
   ASSERT_LT(back, names.size());
   EXPECT_EQ(obs[back], 1.0);
+  // With env.blind_sectors: map they read the room's walls there, as the LDS-01 does (within the
+  // one-degree sampling: its beams at whole degrees, the map's rays at half degrees).
+  RobotEnvConfig bc = with("{lidar_models: 720x270}");
+  bc.state.blind_from_map = true;
+  RobotEnv filled({s}, bc);
+  filled.reset(7);
+  const auto& f = filled.perception().state();
+  const auto& lds = nominal.perception().state();
+  for (std::size_t k = 9; k <= 14; ++k) {
+    EXPECT_LT(f[k], 1.0) << k;
+    EXPECT_NEAR(f[k], lds[k], 0.01) << k;
+  }
+  for (std::size_t k = 0; k < 24; ++k) {
+    if (k < 9 || k > 14) {
+      EXPECT_EQ(f[k], obs[k]) << k;
+    }
+  }
   // The lidar turned 90 degrees left on its mount: its beam i looks where the URDF's beam i + 90 does.
   const auto& t = turned.sensors().lidar().ranges;
   for (std::size_t i = 0; i < 360; i += 7)

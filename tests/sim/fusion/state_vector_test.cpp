@@ -5,6 +5,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "sim/sim_test_util.hpp"
+
 namespace rlnav {
 
 TEST(StateVector, NamesMatchValuesAndParts) {
@@ -64,6 +66,63 @@ TEST(StateVector, SectorsGoalAndNormalisation) {
   sonar[0].range = -INFINITY;
   build_state(c, in, s);
   EXPECT_DOUBLE_EQ(s[24], 0.0);
+}
+
+// A 270-degree lidar leaves sectors 9-14 (135-225 degrees) blind. With blind_from_map they read
+// the known walls behind, as a 360-degree lidar sees them; without, far.
+TEST(StateVector, BlindSectorsFromTheMap) {
+  GridMap m = parse_ascii_map(test::room_text(20, 20), "room");  // free inside [0.25, 4.75]^2
+  m.resolution = 0.25;
+  const Raycaster2D rc(m);
+  LaserScan scan;
+  scan.angle_min = -0.75 * std::numbers::pi;
+  scan.angle_increment = std::numbers::pi / 180;
+  scan.range_max = 3.5;
+  scan.range_min = 0.12;
+  scan.ranges.assign(270, INFINITY);
+  StateInputs in;
+  in.scan = &scan;
+  in.pose = {1.0, 2.5, 0.0};  // the wall behind is 0.75 m away (x = 0.25)
+  in.map_rays = &rc;
+  in.lidar_x = -0.032;  // the Burger's lidar sits 3.2 cm behind the base
+  StateVectorConfig c;
+  c.ultrasonic = false;
+  std::vector<double> far, filled;
+  build_state(c, in, far);
+  c.blind_from_map = true;
+  build_state(c, in, filled);
+  ASSERT_EQ(far.size(), filled.size());
+  for (int k = 0; k < 24; ++k) {
+    if (k >= 9 && k <= 14) {
+      EXPECT_DOUBLE_EQ(far[k], 1.0) << k;
+      // The nearest wall point in the sector, at the ray one degree-step nearest to 180 degrees.
+      const double lo = k * 15.0;
+      double best = INFINITY;
+      for (int j = 0; j < 15; ++j) {
+        const double a = (lo + j + 0.5) * std::numbers::pi / 180;
+        best = std::min(best, test::box_distance(1.0 - 0.032, 2.5, a, 0.25, 4.75));
+      }
+      EXPECT_NEAR(filled[k], std::min(best / 3.5, 1.0), 1e-9) << k;
+      EXPECT_LT(filled[k], 1.0) << k;
+    } else {
+      EXPECT_DOUBLE_EQ(filled[k], far[k]) << k;  // seen sectors are the scan's alone
+    }
+  }
+  EXPECT_NEAR(filled[12], (0.75 - 0.032) / 3.5 / std::cos(0.5 * std::numbers::pi / 180), 1e-9);
+  // Turned around at the other wall: the wall ahead is in the field of view, so only the (empty)
+  // scan counts there; the one behind is filled, 3.2 cm nearer the lidar than the base again.
+  in.pose = {4.0, 2.5, std::numbers::pi};
+  std::vector<double> turned;
+  build_state(c, in, turned);
+  EXPECT_DOUBLE_EQ(turned[0], 1.0);
+  EXPECT_NEAR(turned[12], (0.75 - 0.032) / 3.5 / std::cos(0.5 * std::numbers::pi / 180), 1e-9);
+  // A 360-degree scan has no blind sector: the setting changes nothing.
+  scan.angle_min = 0;
+  scan.ranges.assign(360, INFINITY);
+  build_state(c, in, filled);
+  c.blind_from_map = false;
+  build_state(c, in, far);
+  EXPECT_EQ(filled, far);
 }
 
 }  // namespace rlnav
