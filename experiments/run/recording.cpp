@@ -248,8 +248,10 @@ void Recorder::begin(const Env& env, int episode, const std::string& kind) {
       raycaster_.emplace(w.map);
       world_ = info.world;
     }
-    lidar_cfg_ = info.lidar ? *info.lidar : grid_lidar_;
-    X_RS_ = info.lidar_mount;
+    const RobotEnv* r = robot_env_of(env);
+    // What the robot really had this episode (another lidar model, turned on its mount).
+    lidar_cfg_ = r ? r->true_lidar() : info.lidar ? *info.lidar : grid_lidar_;
+    X_RS_ = r ? r->true_lidar_mount() : info.lidar_mount;
     rec_.has_lidar = true;
     rec_.lidar_offset = X_RS_.translation();
     rec_.lidar_yaw = planar_from_3d(X_RS_).yaw;

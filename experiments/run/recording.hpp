@@ -69,9 +69,9 @@ EpisodeRecord load_record(const std::string& file);
 
 // Records an episode of any env as the run loop plays it, from the env's scene state and, at each
 // begin(), the episode's world (SceneInfo): a multi-world run records each episode on its own
-// world. Lidar scans, when asked, are noise-free casts of the world's lidar from the recorded pose
-// (the sensor where the env mounts it; the grid, which has no sensors, casts `grid_lidar` from
-// the cell centre).
+// world. Lidar scans, when asked, are noise-free casts of the episode's lidar from the recorded
+// pose (the sensor where the env mounts it, or under env.randomize the model and true mount the
+// episode drew; the grid, which has no sensors, casts `grid_lidar` from the cell centre).
 class Recorder {
  public:
   explicit Recorder(bool lidar, const LidarConfig& grid_lidar = {});

@@ -163,6 +163,21 @@ RobotEnv::~RobotEnv() = default;
 
 const World& RobotEnv::world() const { return *rigs_[static_cast<std::size_t>(k_)]->sc.world; }
 const SceneInfo& RobotEnv::scene_info() const { return rigs_[static_cast<std::size_t>(k_)]->info; }
+
+LidarConfig RobotEnv::true_lidar() const {
+  LidarConfig c = rigs_[static_cast<std::size_t>(k_)]->sc.sensors.lidar;
+  const SensorPerturbation& P = pert_.sensors;
+  if (P.lidar_beams > 0) {
+    c.beams = P.lidar_beams;
+    c.fov = P.lidar_fov;
+    c.angle_min = P.lidar_angle_min;
+  }
+  return c;
+}
+
+Eigen::Isometry3d RobotEnv::true_lidar_mount() const {
+  return rigs_[static_cast<std::size_t>(k_)]->X_RS * Eigen::AngleAxisd(pert_.sensors.lidar_yaw_offset, Eigen::Vector3d::UnitZ());
+}
 const Scenario& RobotEnv::scenario() const { return rigs_[static_cast<std::size_t>(k_)]->sc; }
 const PhysicsSim& RobotEnv::sim() const { return *rigs_[static_cast<std::size_t>(k_)]->sim; }
 const SensorSuite& RobotEnv::sensors() const { return *rigs_[static_cast<std::size_t>(k_)]->sensors; }

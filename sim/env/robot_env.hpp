@@ -86,6 +86,11 @@ class RobotEnv final : public Env {
   void set_randomization(Randomization r) { cfg_.randomize = std::move(r); }
   // What this episode's draw changed (nominal when nothing is randomized).
   const EpisodePerturbation& perturbation() const { return pert_; }
+  // The lidar this episode really has: env.randomize's model (beams, field of view) on its true
+  // mount (the yaw offset), else the configured one where scene_info() says. Ground truth for
+  // recordings; the robot's software (planners, filter) knows only scene_info()'s.
+  LidarConfig true_lidar() const;
+  Eigen::Isometry3d true_lidar_mount() const;
   // The curriculum level the next resets draw their worlds at (drawn worlds only; -1: the whole
   // distribution, the default).
   void set_level(int level) { level_ = level; }

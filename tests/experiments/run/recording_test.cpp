@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <set>
 #include <sstream>
 
@@ -11,8 +12,10 @@
 #include "core/fs.hpp"
 #include "experiments/run/config.hpp"
 #include "experiments/run/run.hpp"
+#include "sim/env/randomize.hpp"
 #include "sim/env/robot_env.hpp"
 #include "sim/gen/mix.hpp"
+#include "sim/world/yaml_reader.hpp"
 #include "test_util.hpp"
 
 namespace rlnav::exp {
@@ -223,6 +226,42 @@ TEST_F(RecordingTest, EachEpisodeOfAMultiWorldEnvIsRecordedOnItsOwnWorld) {
     seen.insert(file);
   }
   EXPECT_EQ(seen.size(), 2u);  // both worlds came up
+}
+
+// Under env.randomize the recording casts the lidar the episode drew, on its true mount: a
+// 720-beam 270-degree lidar turned 90 degrees left, whose beam straight ahead of the mount looks
+// at the room's north wall.
+TEST_F(RecordingTest, ARandomizedEpisodeRecordsItsOwnLidar) {
+  const std::string urdf = test::source_dir() + "/robots/turtlebot3_burger/turtlebot3_burger.urdf";
+  std::string t;
+  for (int y = 0; y < 12; ++y) t += (y == 0 || y == 11) ? std::string(16, '#') + "\n" : "#" + std::string(14, '.') + "#\n";
+  test::write(d / "room.txt", t);
+  const std::string room = test::write(d / "room.yaml", "map: room.txt\ncell_size: 0.25\nstart: {cell: [4, 6], yaw: 0}\n"
+                                                        "goal: {cell: [12, 6]}\ntime_limit_s: 60\nrobot: " + urdf +
+                                                            "\nsensors: {noise: false}\n");
+  RobotEnvConfig c;
+  c.randomize = parse_randomization(
+      YamlReader(load_yaml_text("randomize: {lidar_models: 720x270, lidar_yaw_offset_deg: 90}", "test"), "test.yaml"), "randomize");
+  RobotEnv env({load_scenario(room)}, c);
+  env.reset(3);
+  Recorder rec(true);
+  rec.begin(env, 0, "eval");
+  const EpisodeRecord& r = rec.record();
+  ASSERT_TRUE(r.has_lidar);
+  ASSERT_EQ(r.ranges[0].size(), 720u);
+  EXPECT_NEAR(r.angle_min, -135 * std::numbers::pi / 180, 1e-12);
+  EXPECT_NEAR(r.angle_increment, 270.0 / 720 * std::numbers::pi / 180, 1e-12);
+  EXPECT_NEAR(r.lidar_yaw, std::numbers::pi / 2, 1e-9);
+  // The beam at the mount's 0 (index 360) ends at the north wall, y = 11 * 0.25 m.
+  const double expect = 11 * 0.25 - (r.robot_poses[0].y + r.lidar_offset.y());
+  EXPECT_NEAR(r.ranges[0][360], expect, 0.01);
+  // The robot's own scan agrees (noise off), beam for beam.
+  for (std::size_t i = 0; i < 720; i += 37) {
+    const double got = env.sensors().lidar().ranges[i];
+    if (std::isfinite(got)) {
+      EXPECT_NEAR(r.ranges[0][i], got, 1e-4) << i;
+    }
+  }
 }
 
 // A generated world exists only in memory: its recording writes it beside itself (worlds/) and
