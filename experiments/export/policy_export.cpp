@@ -91,12 +91,14 @@ nlohmann::json policy_metadata(const LoadedRun& r, const std::string& checkpoint
   j["filter"] = {{"enabled", r.cfg.prior.filter_illegal},
                  {"what", "the a priori filter (docs/environments.md#the-physics-tier): a command whose arc over horizon_s "
                           "brings the footprint within margin_m of a scan point (unexplained points grown by "
-                          "obstacle_speed over lead_s + the arc) is replaced by the nearest safe command of a lattice"},
+                          "obstacle_speed over lead_s + the arc) is replaced by the nearest safe command of a lattice; each arc "
+                          "starts where the commands sent in the last delay_s leave the robot"},
                  {"horizon_s", f.horizon_s},
                  {"arc_dt_s", f.dt},
                  {"margin_m", f.margin_m},
                  {"obstacle_speed_mps", f.obstacle_speed},
                  {"lead_s", f.lead_s},
+                 {"delay_s", f.delay_s},
                  {"may_reverse", r.cfg.robot.filter_reverse},
                  {"footprint_box_m", {f.x_min, f.x_max, f.y_min, f.y_max}}};
   const bool on_map = r.cfg.robot.localization.map;

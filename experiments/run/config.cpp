@@ -419,6 +419,10 @@ static RunConfig parse_config(YAML::Node node, const std::string& file, const Ya
     c.prior.filter_lead_s = p.get_double("filter_lead_s", c.prior.filter_lead_s);
     if (!(c.prior.filter_lead_s >= 0 && c.prior.filter_lead_s <= 10)) p.fail("filter_lead_s", "must be in [0, 10] seconds");
     c.robot.safety.lead_s = c.prior.filter_lead_s;
+    if (p.has("filter_delay_s") && !phys) p.fail("filter_delay_s", "only for the physics tier");
+    c.prior.filter_delay_s = p.get_double("filter_delay_s", c.prior.filter_delay_s);
+    if (!(c.prior.filter_delay_s >= 0 && c.prior.filter_delay_s <= 2)) p.fail("filter_delay_s", "must be in [0, 2] seconds");
+    c.robot.safety.delay_s = c.prior.filter_delay_s;
     if (p.has("filter_obstacle_speed") && !phys) p.fail("filter_obstacle_speed", "only for the physics tier");
     c.prior.filter_obstacle_speed = p.get_double("filter_obstacle_speed", c.prior.filter_obstacle_speed);
     if (!(c.prior.filter_obstacle_speed >= 0 && c.prior.filter_obstacle_speed <= 10))
@@ -666,6 +670,7 @@ YAML::Node to_yaml(const RunConfig& c, bool as_written) {
     // Written when set (the resolved configs of older runs stay as they were).
     if (c.prior.filter_obstacle_speed != PriorConfig{}.filter_obstacle_speed)
       y["prior"]["filter_obstacle_speed"] = real(c.prior.filter_obstacle_speed);
+    if (c.prior.filter_delay_s != 0) y["prior"]["filter_delay_s"] = real(c.prior.filter_delay_s);
   }
   y["prior"]["demonstrations"] = c.prior.demonstrations;
   const TrainConfig& t = c.train;

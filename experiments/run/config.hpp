@@ -30,6 +30,7 @@ struct PriorConfig {
   bool filter_illegal = false;  // replace actions the static map says are illegal by the nearest legal one
   double filter_horizon_s = 0.4;  // physics: the predicted arc's length (docs/environments.md#the-physics-tier)
   double filter_lead_s = 0.0;     // physics: unmapped lidar points grow as if already moving this long
+  double filter_delay_s = 0.0;    // physics: the actuation delay the filter predicts through
   bool filter_reverse = false;    // physics: replacements may reverse (forward-only action box)
   double filter_obstacle_speed = 0.11;  // physics, m/s: how fast unmapped lidar points may come (paper30's obstacle)
   int demonstrations = 0;       // planner (A*) episodes fed to the learner before training

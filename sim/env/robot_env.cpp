@@ -206,6 +206,7 @@ void RobotEnv::begin_episode(const PlanarPose& start, CellXY goal_cell, std::uin
   R.perception->set_goal(goal_x_, goal_y_);
   R.perception->reset(start, pert_.odom_radius_scale, pert_.odom_separation_scale);
   issued_.clear();
+  sent_.clear();
   route_m_ = R.field.at(start.x, start.y);
   bound_m_ = lower_bound(R.free_space, w, start.x, start.y, goal_x_, goal_y_);
   route_.clear();
@@ -263,7 +264,7 @@ void RobotEnv::update_filter_points() {
   const PlanarPose est = R.perception->ekf().pose();
   const SafetyConfig& c = R.safety->config();
   const double reach = limits().v_max * c.horizon_s + c.radius_m + c.margin_m +
-                       c.obstacle_speed * (c.horizon_s + c.lead_s) + 0.1;
+                       c.obstacle_speed * (c.horizon_s + c.lead_s) + limits().v_max * c.delay_s + 0.1;
   double ox, oy;
   robot_to_world(est, R.X_RS.translation().x(), R.X_RS.translation().y(), ox, oy);
   const double yaw0 = est.yaw + planar_from_3d(R.X_RS).yaw + R.perception->lidar_yaw_correction();
@@ -341,6 +342,19 @@ TimeStep RobotEnv::step(const EnvAction& a) {
   double v, omega;
   command_of(a.value, v, omega);
   R.sim->drive().limit(v, omega);
+  if (const double d = R.safety->config().delay_s; d > 0) {
+    // Under a delay d the wheels still drive, from now on, the commands sent in the last d
+    // seconds (the oldest for what remains of its period); before the episode: at rest.
+    const double T = w.control_dt;
+    const int J = static_cast<int>(std::ceil(d / T - 1e-9));
+    std::vector<PendingCommand> pending;
+    for (int j = J; j >= 1; --j) {
+      const long long at = static_cast<long long>(sent_.size()) - j;
+      const auto c = at >= 0 ? sent_[static_cast<std::size_t>(at)] : std::pair<double, double>{0, 0};
+      pending.push_back({c.first, c.second, j == J ? d - (J - 1) * T : T});
+    }
+    R.safety->set_pending(std::move(pending));
+  }
   if (!command_safe(v, omega)) {
     info.illegal = true;
     if (cfg_.filter) {
@@ -349,6 +363,7 @@ TimeStep RobotEnv::step(const EnvAction& a) {
       info.filtered = true;
     }
   }
+  if (R.safety->config().delay_s > 0) sent_.emplace_back(v, omega);
   const PlanarPose from = R.sim->pose();
   const double t_before = R.sim->time();
   if (pert_.actuation) actuate(v, omega);

@@ -158,6 +158,7 @@ class RobotEnv final : public Env {
   EpisodePerturbation pert_;
   Rng pert_rng_;                                    // per-step draws (jitter, wheel noise)
   std::vector<std::pair<double, double>> issued_;   // this episode's commands, for the delay
+  std::vector<std::pair<double, double>> sent_;     // the commands sent so far (for the filter's delay)
 };
 
 }  // namespace rlnav

@@ -19,6 +19,12 @@ void SafetyFilter::set_points(std::vector<double> still, std::vector<double> mov
   base_.valid = false;
 }
 
+void SafetyFilter::set_pending(std::vector<PendingCommand> pending) {
+  for (const PendingCommand& c : pending) RLNAV_CHECK(c.duration_s >= 0 && std::isfinite(c.v) && std::isfinite(c.omega));
+  pending_ = std::move(pending);
+  base_.valid = false;
+}
+
 double SafetyFilter::wall_distance(double x, double y, double reach) const {
   const GridMap& m = map_;
   const int x0 = static_cast<int>(std::floor((x - reach - m.origin_x) / m.resolution));
@@ -54,11 +60,31 @@ double SafetyFilter::point_distance(double x, double y, double yaw) const {
   return std::min(nearest(c_, still_, x, y, yaw), nearest(c_, moving_, x, y, yaw));
 }
 
-const SafetyFilter::Base& SafetyFilter::base(const PlanarPose& pose) const {
+// The pose and velocity after driving the pending commands from (pose, v, w), on the arcs'
+// kinematics (unicycle, the drive's acceleration limits, c.dt steps or less).
+static void drive_pending(const SafetyConfig& c, const DiffDriveLimits& lim, const std::vector<PendingCommand>& pending,
+                          PlanarPose& pose, double& v, double& w) {
+  for (const PendingCommand& p : pending)
+    for (double left = p.duration_s; left > 1e-12;) {
+      const double h = std::min(c.dt, left);
+      v = approach(v, p.v, lim.a_max * h);
+      w = approach(w, p.omega, lim.alpha_max * h);
+      const double mid = pose.yaw + 0.5 * w * h;
+      pose.x += v * h * std::cos(mid);
+      pose.y += v * h * std::sin(mid);
+      pose.yaw += w * h;
+      left -= h;
+    }
+}
+
+const SafetyFilter::Base& SafetyFilter::base(const PlanarPose& asked, double v0, double w0) const {
   Base& B = base_;
-  if (B.valid && B.x == pose.x && B.y == pose.y && B.yaw == pose.yaw) return B;
+  if (B.valid && B.x == asked.x && B.y == asked.y && B.yaw == asked.yaw && B.v0 == v0 && B.w0 == w0) return B;
   B.valid = true;
-  B.x = pose.x, B.y = pose.y, B.yaw = pose.yaw;
+  B.x = asked.x, B.y = asked.y, B.yaw = asked.yaw, B.v0 = v0, B.w0 = w0;
+  B.start = asked, B.sv = v0, B.sw = w0;
+  drive_pending(c_, lim_, pending_, B.start, B.sv, B.sw);
+  const PlanarPose& pose = B.start;
   // Already inside the margin (pushed there, or started there): an arc may not get closer than now.
   const double want = c_.radius_m + c_.margin_m;
   B.rw = std::min(want, wall_distance(pose.x, pose.y, want) - 1e-3);
@@ -106,9 +132,9 @@ static bool along_arc(const SafetyConfig& c, const DiffDriveLimits& lim, const P
 }
 
 double SafetyFilter::score(const PlanarPose& pose, double v0, double w0, double v, double w, bool stop_early) const {
-  const Base& B = base(pose);
+  const Base& B = base(pose, v0, w0);
   double worst = 1e9;
-  along_arc(c_, lim_, pose, v0, w0, v, w, [&](int i, double x, double y, double th) {
+  along_arc(c_, lim_, B.start, B.sv, B.sw, v, w, [&](int i, double x, double y, double th) {
     if (B.rw > 0) worst = std::min(worst, wall_distance(x, y, B.rw + 0.01) - B.rw);
     const double ct = std::cos(th), st = std::sin(th), rm = B.rm0 + c_.obstacle_speed * i * c_.dt;
     for (std::size_t k = 0; k + 1 < B.still.size(); k += 2)
@@ -132,8 +158,8 @@ static bool nearer(const SafetyConfig& c, double dx, double dy, double ct, doubl
 
 // score(..., stop_early) >= 0, the decision alone (the filter asks it for up to 289 candidates a step).
 bool SafetyFilter::safe(const PlanarPose& pose, double v0, double w0, double v, double w) const {
-  const Base& B = base(pose);
-  return along_arc(c_, lim_, pose, v0, w0, v, w, [&](int i, double x, double y, double th) {
+  const Base& B = base(pose, v0, w0);
+  return along_arc(c_, lim_, B.start, B.sv, B.sw, v, w, [&](int i, double x, double y, double th) {
     if (B.rw > 0 && wall_distance(x, y, B.rw + 0.01) - B.rw < 0) return false;
     const double ct = std::cos(th), st = std::sin(th), rm = B.rm0 + c_.obstacle_speed * i * c_.dt;
     for (std::size_t k = 0; k + 1 < B.still.size(); k += 2)

@@ -28,6 +28,14 @@ struct SafetyConfig {
   // Unmapped points grow as if they had moved for this long already when the arc starts: room to
   // get out of the way of an obstacle that keeps coming (0: only over the arc itself).
   double lead_s = 0.0;
+  // s: the actuation delay the filter assumes (a command reaches the wheels this long after it is
+  // sent): each arc starts where the commands already sent leave the robot (set_pending).
+  double delay_s = 0.0;
+};
+
+// A command sent but not yet at the wheels, and how long it will still drive them (s).
+struct PendingCommand {
+  double v = 0, omega = 0, duration_s = 0;
 };
 
 // The action box [-1, 1]^2 and commands: v = v_max (a0 + 1) / 2 (forward only) or v_max a0 (with
@@ -48,6 +56,10 @@ class SafetyFilter {
   // The points of a scan (world frame, x0, y0, x1, ...): those on known walls, and the rest,
   // which may move at obstacle_speed.
   void set_points(std::vector<double> still, std::vector<double> moving = {});
+  // The commands the wheels will still drive before the one being chosen (oldest first; with
+  // SafetyConfig::delay_s): every arc below is checked from the pose and velocity they lead to
+  // (latency compensation, as a delay-aware MPC predicts its first state). Empty: from the pose.
+  void set_pending(std::vector<PendingCommand> pending);
   // Whether the arc from `pose` at velocity (v0, w0) towards command (v, w) stays clear.
   bool safe(const PlanarPose& pose, double v0, double w0, double v, double w) const;
   // The arc's least clearance beyond the required one (m): >= 0 exactly when safe. With
@@ -70,16 +82,19 @@ class SafetyFilter {
   // decision and no negative score).
   struct Base {
     bool valid = false;
-    double x = 0, y = 0, yaw = 0;
+    double x = 0, y = 0, yaw = 0, v0 = 0, w0 = 0;  // the key: the pose and velocity asked about
+    PlanarPose start;                               // where the pending commands leave the robot
+    double sv = 0, sw = 0;                          // and its velocity there
     double rw = 0, rp = 0, rm0 = 0;
     std::vector<double> still, moving;
   };
-  const Base& base(const PlanarPose& pose) const;
+  const Base& base(const PlanarPose& pose, double v0, double w0) const;
 
   const GridMap& map_;
   SafetyConfig c_;
   DiffDriveLimits lim_;
   std::vector<double> still_, moving_;
+  std::vector<PendingCommand> pending_;
   mutable Base base_;
 };
 

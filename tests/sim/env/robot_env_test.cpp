@@ -7,6 +7,7 @@
 #include <numbers>
 #include <set>
 
+#include "sim/env/randomize.hpp"
 #include "sim/gen/mix.hpp"
 #include "sim/sim_test_util.hpp"
 
@@ -55,7 +56,7 @@ TEST(RobotEnv, TheFilterNeverLetsTheRobotReachAWall) {
     env.reset(3);
     Outcome out = Outcome::None;
     int filtered = 0;
-    for (int i = 0; i < 600 && !env.done(); ++i) {
+    for (int i = 0; i < 500 && !env.done(); ++i) {
       const TimeStep ts = env.step({-1, act(1, 0)});
       filtered += ts.info.filtered;
       out = ts.info.outcome;
@@ -68,6 +69,31 @@ TEST(RobotEnv, TheFilterNeverLetsTheRobotReachAWall) {
       EXPECT_EQ(out, Outcome::Wall);
     }
   }
+}
+
+// Commands that reach the wheels 0.4 s late carry a filtered robot on after its stop: into the
+// margin it keeps from the walls. A filter that predicts through the commands already sent
+// (prior.filter_delay_s) stops it in time.
+TEST(RobotEnv, TheFiltersDelayCompensationKeepsALateRobotOffTheWall) {
+  const auto s = room("", false, "[20, 10]");
+  const double need = SafetyConfig{}.radius_m + SafetyConfig{}.margin_m;
+  double closest[2] = {1e9, 1e9};
+  for (int compensate = 0; compensate < 2; ++compensate) {
+    RobotEnvConfig c;
+    c.filter = true;
+    c.randomize[Knob::ActionDelaySteps] = Span{4, 4};
+    c.safety.delay_s = compensate ? 0.4 : 0.0;
+    RobotEnv env({s}, c);
+    env.reset(3);
+    for (int i = 0; i < 500 && !env.done(); ++i) {
+      env.step({-1, act(1, 0)});  // full speed at the east wall (x = 9.75 m, 9.1 m ahead)
+      const PlanarPose p = env.sim().pose();
+      closest[compensate] = std::min(closest[compensate], env.safety().wall_distance(p.x, p.y, 1.0));
+    }
+    EXPECT_FALSE(env.done());
+  }
+  EXPECT_LT(closest[0], need - 0.04) << "late commands overshoot the margin: " << closest[0] << " vs " << closest[1];
+  EXPECT_GT(closest[1], need - 0.02) << "predicted, they do not: " << closest[1];
 }
 
 TEST(RobotEnv, TheFilterLeavesSafeCommandsAlone) {

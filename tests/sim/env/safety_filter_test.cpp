@@ -42,6 +42,36 @@ TEST(SafetyFilter, ArcsIntoAWallAreUnsafeAndArcsAwayAreSafe) {
   EXPECT_TRUE(f.safe(q, 0.0, 0.0, 0.0, 2.0));  // turning in place never moves the footprint circle
 }
 
+// Latency compensation: under a delay the wheels still drive the commands already sent, so each
+// arc starts where they leave the robot.
+TEST(SafetyFilter, ArcsStartWhereThePendingCommandsLeaveTheRobot) {
+  const GridMap m = box_room();
+  SafetyFilter f(m, cfg(), DiffDriveLimits{});
+  // 0.19 m from the east wall at 0.2 m/s: braking now stops 0.02 m on, clear of the 0.14 m needed.
+  const PlanarPose q{1.56, 1.0, 0.0};
+  EXPECT_TRUE(f.safe(q, 0.2, 0.0, 0.0, 0.0));
+  // With 0.2 s of full speed still to come (two periods of a 0.1 s delay chain), it cannot.
+  f.set_pending({{0.2, 0.0, 0.1}, {0.2, 0.0, 0.1}});
+  EXPECT_FALSE(f.safe(q, 0.2, 0.0, 0.0, 0.0));
+  EXPECT_LT(f.score(q, 0.2, 0.0, 0.0, 0.0), 0.0);
+  // The same 0.2 s of braking already sent: the robot stops sooner, and may even creep on.
+  f.set_pending({{0.0, 0.0, 0.1}, {0.0, 0.0, 0.1}});
+  EXPECT_TRUE(f.safe(q, 0.2, 0.0, 0.0, 0.0));
+  // A pending turn away from the wall (at rest): a forward arc unsafe from here becomes safe.
+  const PlanarPose r{1.6, 1.0, 0.0};
+  f.set_pending({});
+  EXPECT_FALSE(f.safe(r, 0.0, 0.0, 0.2, 0.0));
+  f.set_pending({{0.0, 2.84, 0.6}});
+  EXPECT_TRUE(f.safe(r, 0.0, 0.0, 0.2, 0.0));
+  // Nothing pending, or pending for no time, is the plain filter.
+  f.set_pending({{0.2, 0.0, 0.0}});
+  EXPECT_FALSE(f.safe(r, 0.0, 0.0, 0.2, 0.0));
+  EXPECT_EQ(f.score(q, 0.2, 0.0, 0.0, 0.0), [&] {
+    SafetyFilter plain(m, cfg(), DiffDriveLimits{});
+    return plain.score(q, 0.2, 0.0, 0.0, 0.0);
+  }());
+}
+
 TEST(SafetyFilter, SeenObstaclePointsAreAvoidedWithTheirPossibleMotion) {
   const GridMap m = box_room();
   SafetyFilter f(m, cfg(), DiffDriveLimits{});
