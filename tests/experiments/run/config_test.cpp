@@ -311,6 +311,16 @@ TEST(RunConfig, FilterLeadAndReverseArePhysicsOptions) {
   EXPECT_NE(error_of(paper("physics_improved_ddpg.yaml"), {"env.reverse=true", "prior.filter_reverse=true"})
                 .find("already reverses"),
             std::string::npos);
+  // The delay the filter predicts through: none by default, and then not written.
+  EXPECT_DOUBLE_EQ(c.robot.safety.delay_s, 0.0);
+  EXPECT_FALSE(to_yaml(c)["prior"]["filter_delay_s"]);
+  const auto late = load_run_config(paper("physics_improved_ddpg.yaml"), {"prior.filter_delay_s=0.2"});
+  EXPECT_DOUBLE_EQ(late.robot.safety.delay_s, 0.2);
+  EXPECT_DOUBLE_EQ(parse_run_config(to_yaml(late), paper("physics_improved_ddpg.yaml")).robot.safety.delay_s, 0.2);
+  EXPECT_NE(error_of(paper("physics_improved_ddpg.yaml"), {"prior.filter_delay_s=3"}).find("must be in [0, 2] seconds"),
+            std::string::npos);
+  EXPECT_NE(error_of(paper("grid_improved_ddpg.yaml"), {"prior.filter_delay_s=0.1"}).find("only for the physics tier"),
+            std::string::npos);
   // The obstacle speed the filter allows for: paper30's obstacle's by default, and then not written.
   EXPECT_DOUBLE_EQ(c.robot.safety.obstacle_speed, 0.11);
   EXPECT_FALSE(to_yaml(c)["prior"]["filter_obstacle_speed"]);
