@@ -57,11 +57,7 @@ reward: {goal: 10, collision: -10, progress: 0.0, time: -0.1, shaping: true, sha
 # The filter gives unmapped lidar points (the moving obstacle) 1 s of worst-case motion (0.11 m
 # at 0.11 m/s) and may back the robot out of their way; without (lead 0, forward only) the
 # obstacle pinned waiting policies against the barrier's tip (docs/results/physics.md).
-# filter_delay_s: commands reach the wheels up to 0.26 s late here, and late ones carry the robot
-# into the filter's margin, where it stood at the barrier's tip until the obstacle pushed it off
-# (docs/results/robustness.md). The filter predicts each arc from where the commands already sent
-# leave the robot, assuming 0.2 s (the top of action_delay_steps).
-prior: {filter_illegal: true, filter_lead_s: 1.0, filter_reverse: true, filter_delay_s: 0.2, demonstrations: 20}
+prior: {filter_illegal: true, filter_lead_s: 1.0, filter_reverse: true, demonstrations: 20}
 # keep_best: the policy of one episode is often not that of the next (greedy success flips between
 # evaluations): the run ends with the policy of its best test (20 episodes every 40, seeds apart
 # from rlnav eval's).
