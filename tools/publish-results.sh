@@ -2,6 +2,7 @@
 # Writes the measured results that docs/results/ shows, with the commands that measure them.
 #   sh tools/publish-results.sh paper      rlnav reproduce paper (defaults) -> docs/results/paper/
 #   sh tools/publish-results.sh physics    rlnav reproduce physics (defaults) -> docs/results/physics/
+#   sh tools/publish-results.sh robustness rlnav reproduce robustness (defaults) -> docs/results/robustness/
 #   sh tools/publish-results.sh bench      rlnav_bench (3 repetitions, medians) -> docs/results/bench.txt
 # Needs a Release build in build/ (sh tools/run-main.sh, or cmake and cmake --build).
 set -eu
@@ -26,12 +27,15 @@ physics)
   publish physics report.md comparison.csv comparison_curves.csv learning_curves.png improved_ddpg_best_top.png \
     improved_ddpg_best_chase.png
   ;;
+robustness)
+  publish robustness report.md robustness.csv robustness_runs.csv robustness.png
+  ;;
 bench)
   ./build/bin/rlnav_bench --benchmark_repetitions=3 --benchmark_report_aggregates_only=true \
     --benchmark_out=docs/results/bench.json --benchmark_out_format=json | tee docs/results/bench.txt
   ;;
 *)
-  echo "usage: sh tools/publish-results.sh paper|physics|bench" >&2
+  echo "usage: sh tools/publish-results.sh paper|physics|robustness|bench" >&2
   exit 2
   ;;
 esac
