@@ -56,7 +56,7 @@ TEST(RobotEnv, TheFilterNeverLetsTheRobotReachAWall) {
     env.reset(3);
     Outcome out = Outcome::None;
     int filtered = 0;
-    for (int i = 0; i < 500 && !env.done(); ++i) {
+    for (int i = 0; i < 600 && !env.done(); ++i) {
       const TimeStep ts = env.step({-1, act(1, 0)});
       filtered += ts.info.filtered;
       out = ts.info.outcome;
