@@ -165,18 +165,11 @@ const World& RobotEnv::world() const { return *rigs_[static_cast<std::size_t>(k_
 const SceneInfo& RobotEnv::scene_info() const { return rigs_[static_cast<std::size_t>(k_)]->info; }
 
 LidarConfig RobotEnv::true_lidar() const {
-  LidarConfig c = rigs_[static_cast<std::size_t>(k_)]->sc.sensors.lidar;
-  const SensorPerturbation& P = pert_.sensors;
-  if (P.lidar_beams > 0) {
-    c.beams = P.lidar_beams;
-    c.fov = P.lidar_fov;
-    c.angle_min = P.lidar_angle_min;
-  }
-  return c;
+  return perturbed_lidar(rigs_[static_cast<std::size_t>(k_)]->sc.sensors.lidar, pert_.sensors);
 }
 
 Eigen::Isometry3d RobotEnv::true_lidar_mount() const {
-  return rigs_[static_cast<std::size_t>(k_)]->X_RS * Eigen::AngleAxisd(pert_.sensors.lidar_yaw_offset, Eigen::Vector3d::UnitZ());
+  return rigs_[static_cast<std::size_t>(k_)]->X_RS * perturbed_mount_turn(pert_.sensors);
 }
 const Scenario& RobotEnv::scenario() const { return rigs_[static_cast<std::size_t>(k_)]->sc; }
 const PhysicsSim& RobotEnv::sim() const { return *rigs_[static_cast<std::size_t>(k_)]->sim; }
@@ -206,7 +199,6 @@ void RobotEnv::begin_episode(const PlanarPose& start, CellXY goal_cell, std::uin
   R.perception->set_goal(goal_x_, goal_y_);
   R.perception->reset(start, pert_.odom_radius_scale, pert_.odom_separation_scale);
   issued_.clear();
-  sent_.clear();
   route_m_ = R.field.at(start.x, start.y);
   bound_m_ = lower_bound(R.free_space, w, start.x, start.y, goal_x_, goal_y_);
   route_.clear();
@@ -304,7 +296,8 @@ void RobotEnv::actuate(double v, double omega) {
   StepActuation a;
   // A command issued D physics steps ago reaches the wheels now: within this control step, the
   // one of ceil(D / S) steps ago for the first D mod S substeps, then the one of floor(D / S).
-  issued_.emplace_back(v, omega);
+  // step() has appended this one, (v, omega), to issued_.
+  RLNAV_CHECK((!issued_.empty() && issued_.back() == std::pair<double, double>{v, omega}));
   const long long t = static_cast<long long>(issued_.size()) - 1;
   const long long q = pert_.delay_substeps / S;
   auto issued = [&](long long i) { return i >= 0 ? issued_[static_cast<std::size_t>(i)] : std::pair<double, double>{0, 0}; };
@@ -349,8 +342,8 @@ TimeStep RobotEnv::step(const EnvAction& a) {
     const int J = static_cast<int>(std::ceil(d / T - 1e-9));
     std::vector<PendingCommand> pending;
     for (int j = J; j >= 1; --j) {
-      const long long at = static_cast<long long>(sent_.size()) - j;
-      const auto c = at >= 0 ? sent_[static_cast<std::size_t>(at)] : std::pair<double, double>{0, 0};
+      const long long at = static_cast<long long>(issued_.size()) - j;
+      const auto c = at >= 0 ? issued_[static_cast<std::size_t>(at)] : std::pair<double, double>{0, 0};
       pending.push_back({c.first, c.second, j == J ? d - (J - 1) * T : T});
     }
     R.safety->set_pending(std::move(pending));
@@ -363,7 +356,7 @@ TimeStep RobotEnv::step(const EnvAction& a) {
       info.filtered = true;
     }
   }
-  if (R.safety->config().delay_s > 0) sent_.emplace_back(v, omega);
+  if (pert_.actuation || R.safety->config().delay_s > 0) issued_.emplace_back(v, omega);
   const PlanarPose from = R.sim->pose();
   const double t_before = R.sim->time();
   if (pert_.actuation) actuate(v, omega);

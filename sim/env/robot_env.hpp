@@ -157,8 +157,7 @@ class RobotEnv final : public Env {
   RewardTerms terms_;
   EpisodePerturbation pert_;
   Rng pert_rng_;                                    // per-step draws (jitter, wheel noise)
-  std::vector<std::pair<double, double>> issued_;   // this episode's commands, for the delay
-  std::vector<std::pair<double, double>> sent_;     // the commands sent so far (for the filter's delay)
+  std::vector<std::pair<double, double>> issued_;   // this episode's commands, for the delays (actuation, filter)
 };
 
 }  // namespace rlnav

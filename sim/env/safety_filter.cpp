@@ -60,19 +60,25 @@ double SafetyFilter::point_distance(double x, double y, double yaw) const {
   return std::min(nearest(c_, still_, x, y, yaw), nearest(c_, moving_, x, y, yaw));
 }
 
-// The pose and velocity after driving the pending commands from (pose, v, w), on the arcs'
-// kinematics (unicycle, the drive's acceleration limits, c.dt steps or less).
+// One step of h seconds towards command (tv, tw) within the drive's acceleration limits (a
+// unicycle at the midpoint heading): the kinematics of every predicted arc.
+static void advance(const DiffDriveLimits& lim, double h, double tv, double tw, double& x, double& y, double& th, double& v,
+                    double& w) {
+  v = approach(v, tv, lim.a_max * h);
+  w = approach(w, tw, lim.alpha_max * h);
+  const double mid = th + 0.5 * w * h;
+  x += v * h * std::cos(mid);
+  y += v * h * std::sin(mid);
+  th += w * h;
+}
+
+// The pose and velocity after driving the pending commands from (pose, v, w), in c.dt steps or less.
 static void drive_pending(const SafetyConfig& c, const DiffDriveLimits& lim, const std::vector<PendingCommand>& pending,
                           PlanarPose& pose, double& v, double& w) {
   for (const PendingCommand& p : pending)
     for (double left = p.duration_s; left > 1e-12;) {
       const double h = std::min(c.dt, left);
-      v = approach(v, p.v, lim.a_max * h);
-      w = approach(w, p.omega, lim.alpha_max * h);
-      const double mid = pose.yaw + 0.5 * w * h;
-      pose.x += v * h * std::cos(mid);
-      pose.y += v * h * std::sin(mid);
-      pose.yaw += w * h;
+      advance(lim, h, p.v, p.omega, pose.x, pose.y, pose.yaw, v, w);
       left -= h;
     }
 }
@@ -120,12 +126,7 @@ static bool along_arc(const SafetyConfig& c, const DiffDriveLimits& lim, const P
   double x = pose.x, y = pose.y, th = pose.yaw, cv = v0, cw = w0;
   const int n = static_cast<int>(std::ceil(c.horizon_s / c.dt - 1e-9));
   for (int i = 1; i <= n; ++i) {
-    cv = approach(cv, v, lim.a_max * c.dt);
-    cw = approach(cw, w, lim.alpha_max * c.dt);
-    const double mid = th + 0.5 * cw * c.dt;
-    x += cv * c.dt * std::cos(mid);
-    y += cv * c.dt * std::sin(mid);
-    th += cw * c.dt;
+    advance(lim, c.dt, v, w, x, y, th, cv, cw);
     if (!at(i, x, y, th)) return false;
   }
   return true;

@@ -33,6 +33,11 @@ Perception::Perception(const SensorSuite& sensors, const PhysicsSim& sim, StateV
   std::vector<std::string> frames;
   for (const auto& s : sensors.ultrasonic()) frames.push_back(s.frame);
   names_ = state_names(sc_, frames);
+  if (sc_.blind_from_map) {
+    const Eigen::Vector3d lidar = sim.robot().X_RL.at(sensors.config().lidar.frame).translation();
+    lidar_x_ = lidar.x();
+    lidar_y_ = lidar.y();
+  }
   const World& w = sim.world();
   if (loc.map) {
     matcher_ = std::make_unique<ScanMatcher>(w.map, loc, planar_from_3d(sim.robot().X_RL.at(sensors.config().lidar.frame)));
@@ -98,9 +103,8 @@ void Perception::build(double prev_v, double prev_omega) {
   in.omega_max = sim_.options().limits.omega_max;
   if (sc_.blind_from_map) {
     in.map_rays = &sensors_.raycaster();
-    const Eigen::Vector3d o = sim_.robot().X_RL.at(sensors_.config().lidar.frame).translation();
-    in.lidar_x = o.x();
-    in.lidar_y = o.y();
+    in.lidar_x = lidar_x_;
+    in.lidar_y = lidar_y_;
   }
   build_state(sc_, in, state_);
   RLNAV_CHECK(state_.size() == names_.size());

@@ -51,6 +51,7 @@ class Perception {
   std::vector<std::string> names_;
   std::vector<double> state_;
   double goal_x_ = 0, goal_y_ = 0;
+  double lidar_x_ = 0, lidar_y_ = 0;  // the lidar's origin in the base frame (blind sectors from the map)
 
   void build(double prev_v, double prev_omega);
 };

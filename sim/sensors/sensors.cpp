@@ -184,6 +184,16 @@ static void add_constant_bias(ImuReading& m, const SensorPerturbation& p) {
   m.linear_acceleration += p.accel_bias;
 }
 
+LidarConfig perturbed_lidar(const LidarConfig& configured, const SensorPerturbation& p) {
+  LidarConfig c = configured;
+  if (p.lidar_beams > 0) {
+    c.beams = p.lidar_beams;
+    c.fov = p.lidar_fov;
+    c.angle_min = p.lidar_angle_min;
+  }
+  return c;
+}
+
 bool SensorPerturbation::active() const {
   return lidar_beams != 0 || lidar_range_offset != 0 || lidar_range_scale != 1 || lidar_burst_prob != 0 ||
          lidar_yaw_offset != 0 || !gyro_bias.isZero(0) || !accel_bias.isZero(0);
@@ -255,17 +265,11 @@ void SensorSuite::sense() {
     // Another lidar, cast from its true mount out to where a scaled or offset return can still
     // fall in range; then the miscalibration, the range limits and the bursts.
     const SensorPerturbation& P = perturb_;
-    LidarConfig c = cfg_.lidar;
-    if (P.lidar_beams > 0) {
-      c.beams = P.lidar_beams;
-      c.fov = P.lidar_fov;
-      c.angle_min = P.lidar_angle_min;
-    }
+    LidarConfig c = perturbed_lidar(cfg_.lidar, P);
     c.range_min = 0;
     c.range_max = std::max(cfg_.lidar.range_max, (cfg_.lidar.range_max - P.lidar_range_offset) / P.lidar_range_scale);
     c.no_return_zero = false;
-    const Eigen::Isometry3d X_WS =
-        sim_.link_pose(cfg_.lidar.frame) * Eigen::AngleAxisd(P.lidar_yaw_offset, Eigen::Vector3d::UnitZ());
+    const Eigen::Isometry3d X_WS = sim_.link_pose(cfg_.lidar.frame) * perturbed_mount_turn(P);
     scan_ = scan_lidar(rc_, c, X_WS, circles, lr);
     const LidarConfig& n = cfg_.lidar;
     const double none = n.no_return_zero ? 0.0 : kInf;

@@ -111,6 +111,13 @@ struct SensorPerturbation {
   bool active() const;
 };
 
+// The lidar a perturbation makes of the configured one: its model (beams, field of view,
+// angle_min) and, mount_yaw, its true mount's turn about z from the URDF's.
+LidarConfig perturbed_lidar(const LidarConfig& configured, const SensorPerturbation& p);
+inline Eigen::AngleAxisd perturbed_mount_turn(const SensorPerturbation& p) {
+  return Eigen::AngleAxisd(p.lidar_yaw_offset, Eigen::Vector3d::UnitZ());
+}
+
 // Pass the suite to every PhysicsSim::step (it samples the IMU after each substep), then call
 // sense(). The sim must outlive the suite.
 class SensorSuite final : public PhysicsSim::SubstepObserver {
